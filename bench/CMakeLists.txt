@@ -1,0 +1,1 @@
+# Benchmarks (Google Benchmark micro-benchmarks and scripts); results in RESULTS.md.

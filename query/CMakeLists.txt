@@ -1,0 +1,4 @@
+# voxstore_query (DESIGN.md): may link only voxstore_index voxstore_storage.
+# The target is declared here once the folder has sources:
+#   voxstore_library(voxstore_query a.cc b.cc ...)
+#   target_link_libraries(voxstore_query PUBLIC voxstore_index voxstore_storage)

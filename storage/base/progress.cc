@@ -1,0 +1,10 @@
+#include "storage/base/progress.h"
+
+namespace voxstore {
+
+Progress* NoProgress() {
+  static NullProgress instance;
+  return &instance;
+}
+
+}  // namespace voxstore

@@ -1,0 +1,34 @@
+#include "storage/base/scalar_type.h"
+
+namespace voxstore {
+
+size_t ScalarSize(ScalarType type) {
+  return VisitScalarType(type, []<typename T>() { return sizeof(T); });
+}
+
+std::string_view ScalarTypeName(ScalarType type) {
+  switch (type) {
+    case ScalarType::kUint8: return "uint8";
+    case ScalarType::kUint16: return "uint16";
+    case ScalarType::kInt16: return "int16";
+    case ScalarType::kFloat32: return "float32";
+  }
+  return "unknown";
+}
+
+std::optional<ScalarType> ParseScalarType(std::string_view name) {
+  for (ScalarType t : {ScalarType::kUint8, ScalarType::kUint16, ScalarType::kInt16, ScalarType::kFloat32}) {
+    if (name == ScalarTypeName(t)) return t;
+  }
+  return std::nullopt;
+}
+
+double ScalarTypeLowest(ScalarType type) {
+  return VisitScalarType(type, []<typename T>() { return static_cast<double>(std::numeric_limits<T>::lowest()); });
+}
+
+double ScalarTypeMax(ScalarType type) {
+  return VisitScalarType(type, []<typename T>() { return static_cast<double>(std::numeric_limits<T>::max()); });
+}
+
+}  // namespace voxstore

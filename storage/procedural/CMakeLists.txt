@@ -1,0 +1,1 @@
+# Sources of voxstore_storage in storage/procedural (target_sources(voxstore_storage PRIVATE ...)).

@@ -1,0 +1,58 @@
+// VolumeSource: one streaming interface over every volume format (raw, NRRD, MetaImage, slice
+// stacks, procedural generators). A source hands out z-slabs, so a volume larger than memory is
+// never loaded whole.
+//
+// Owned by the caller; not thread-safe (one reader at a time). Sequential slabs in increasing z
+// are the fast path; sources whose encoding is a stream (gzip, zlib, zstd) restart from the
+// beginning when asked to go back.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "storage/base/endian.h"
+#include "storage/base/status.h"
+#include "storage/base/volume_info.h"
+#include "storage/file_system.h"
+
+namespace voxstore {
+
+class VolumeSource {
+ public:
+  virtual ~VolumeSource() = default;
+  virtual const VolumeInfo& info() const = 0;
+  // Reads slices [z_begin, z_begin + z_count) into `out` (z_count × info().SliceBytes() bytes):
+  // native-endian samples of info().type, x fastest then y. REQUIRES: the range lies inside the volume.
+  virtual Status ReadSlices(int64_t z_begin, int64_t z_count, void* out) = 0;
+  // A one-line description for `info` and error messages, e.g. "nrrd head.nhdr (gzip)".
+  virtual std::string Describe() const = 0;
+};
+
+// How to interpret headerless data (raw files and slice-stack slices).
+struct RawLayout {
+  std::optional<Dims> dims;        // slice stacks use x, y; z comes from the file count
+  std::optional<ScalarType> type;
+  Endian endian = Endian::kLittle;
+  uint64_t header_bytes = 0;       // bytes to skip at the start of each file
+  std::array<double, 3> spacing = {1.0, 1.0, 1.0};
+};
+
+// What the user named on the command line.
+struct SourceSpec {
+  // A file (.raw, .raw.zst, .nrrd, .nhdr, .mhd, .mha), or for a slice stack a directory.
+  std::string path;
+  // For slice stacks: printf-style pattern of the slice names inside `path`, e.g. "CThead.%d".
+  std::string slice_pattern;
+  RawLayout raw;
+};
+
+// Opens the source the spec names, chosen by the file name's extension (.nrrd/.nhdr → NRRD,
+// .mhd/.mha → MetaImage, a pattern → slice stack, anything else → raw). Raw files need dims and
+// type, given in `raw` or encoded in the name as "_NXxNYxNZ_type" (the shared data's convention).
+// Errors are one line naming the file and what was expected.
+Result<std::unique_ptr<VolumeSource>> OpenVolumeSource(FileSystem* fs, const SourceSpec& spec);
+
+}  // namespace voxstore

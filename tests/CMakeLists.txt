@@ -1,0 +1,22 @@
+# GoogleTest suites, one file per unit under test, mirroring the source tree.
+include(GoogleTest)
+
+# voxstore_test(NAME SOURCE LIBS...): one test binary, discovered by ctest.
+# Tests that read ../shared/data find it through VOXSTORE_SHARED_DATA and skip when it is absent.
+set(VOXSTORE_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Real volumes used by tests")
+function(voxstore_test name source)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE ${ARGN} voxstore_test_support GTest::gtest_main GTest::gmock)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "VOXSTORE_SHARED_DATA=${VOXSTORE_SHARED_DATA};VOXSTORE_BINARY=$<TARGET_FILE:voxstore>")
+endfunction()
+
+add_library(voxstore_test_support STATIC support/test_support.cc)
+target_include_directories(voxstore_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(voxstore_test_support PUBLIC voxstore_storage GTest::gtest)
+
+add_subdirectory(storage)
+add_subdirectory(index)
+add_subdirectory(query)
+add_subdirectory(render)
+add_subdirectory(tools)

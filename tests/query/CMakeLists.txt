@@ -1,0 +1,1 @@
+# Tests of query/. One voxstore_test() per unit: voxstore_test(name file.cc libs...).
