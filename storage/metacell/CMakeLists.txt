@@ -1,1 +1,4 @@
-# Sources of voxstore_storage in storage/metacell (target_sources(voxstore_storage PRIVATE ...)).
+# Metacell grid, encoding of metacell records from a VolumeSource.
+target_sources(voxstore_storage PRIVATE
+  metacell_grid.cc
+)
