@@ -6,9 +6,10 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config git
   libboost-iostreams-dev libboost-program-options-dev
-  libzstd-dev zlib1g-dev libpng-dev nlohmann-json3-dev
+  libzstd-dev zlib1g-dev libpng-dev nlohmann-json3-dev libxxhash-dev
   libopenexr-dev libopenmpi-dev openmpi-bin
   libgtest-dev libgmock-dev libbenchmark-dev
+  python3 python3-vtk9 python3-numpy
 )
 
 missing=()

@@ -1,6 +1,7 @@
 # voxstore_storage: file systems, volume sources, metacells, bricks, the catalog (DESIGN.md).
 # Each sub-folder adds its sources to this one target with target_sources().
 voxstore_library(voxstore_storage
+  base/checksum.cc
   base/endian.cc
   base/parallel.cc
   base/progress.cc
@@ -11,7 +12,7 @@ voxstore_library(voxstore_storage
   posix_file_system.cc
 )
 target_link_libraries(voxstore_storage PUBLIC Threads::Threads
-  PRIVATE Boost::iostreams ZLIB::ZLIB PkgConfig::ZSTD)
+  PRIVATE Boost::iostreams ZLIB::ZLIB PkgConfig::ZSTD PkgConfig::XXHASH)
 
 add_subdirectory(sources)
 add_subdirectory(procedural)

@@ -1,1 +1,6 @@
-# Tests of storage/. One voxstore_test() per unit: voxstore_test(name file.cc libs...).
+# Tests of storage/. Each sub-folder mirrors storage/<sub>.
+voxstore_test(file_system_test file_system_test.cc voxstore_storage)
+add_subdirectory(sources)
+add_subdirectory(procedural)
+add_subdirectory(metacell)
+add_subdirectory(store)

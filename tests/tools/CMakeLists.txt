@@ -1,1 +1,1 @@
-# Tests of tools/. One voxstore_test() per unit: voxstore_test(name file.cc libs...).
+# Tests of tools/ (subcommands run in-process or as the built binary).

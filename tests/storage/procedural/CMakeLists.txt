@@ -1,0 +1,1 @@
+# Tests of storage/procedural: voxstore_test(name file.cc voxstore_storage).

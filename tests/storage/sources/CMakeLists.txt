@@ -1,0 +1,1 @@
+# Tests of storage/sources: voxstore_test(name file.cc voxstore_storage).
