@@ -11,7 +11,7 @@ function(voxstore_test name source)
     PROPERTIES ENVIRONMENT "VOXSTORE_SHARED_DATA=${VOXSTORE_SHARED_DATA};VOXSTORE_BINARY=$<TARGET_FILE:voxstore>")
 endfunction()
 
-add_library(voxstore_test_support STATIC support/test_support.cc)
+add_library(voxstore_test_support STATIC support/test_support.cc support/memory_volume_source.cc)
 target_include_directories(voxstore_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(voxstore_test_support PUBLIC voxstore_storage GTest::gtest)
 
