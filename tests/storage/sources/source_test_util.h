@@ -1,0 +1,69 @@
+// Helpers for the volume-source tests: synthetic volumes in every sample type and byte order,
+// gzip/zlib/zstd encoders (independent of the decoders under test), file writing, a file system
+// wrapper that counts bytes read, and a checker that reads a source in many slab orders.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "storage/base/endian.h"
+#include "storage/base/scalar_type.h"
+#include "storage/base/volume_info.h"
+#include "storage/file_system.h"
+#include "storage/volume_source.h"
+
+namespace voxstore::testing {
+
+inline constexpr ScalarType kAllTypes[] = {ScalarType::kUint8, ScalarType::kUint16, ScalarType::kInt16,
+                                           ScalarType::kFloat32};
+
+// Native-endian samples of a deterministic, non-smooth pattern that spans the type's range.
+std::string MakeSamples(ScalarType type, const Dims& dims, uint64_t seed = 1);
+// `native` samples re-encoded in `endian` byte order.
+std::string EncodeSamples(const std::string& native, ScalarType type, Endian endian);
+
+std::string GzipCompress(const std::string& data);
+std::string ZlibCompress(const std::string& data);
+std::string ZstdCompress(const std::string& data);
+
+// Writes `data` to `path` (creating its parent directory); fails the test on error.
+void WriteFile(FileSystem* fs, const std::string& path, const std::string& data);
+
+// Reads the whole volume slab by slab in several slab sizes, in increasing, decreasing and shuffled
+// z order, and compares every byte with `expected` (native samples).
+::testing::AssertionResult ReadsVolume(VolumeSource* source, const std::string& expected);
+
+// Forwards to another FileSystem, counting the bytes returned by ReadableFile::ReadAt.
+class CountingFileSystem final : public FileSystem {
+ public:
+  explicit CountingFileSystem(FileSystem* base) : base_(base) {}
+  uint64_t bytes_read() const { return bytes_read_; }
+
+  Result<std::unique_ptr<ReadableFile>> NewReadableFile(const std::string& path, const FileOptions& options) override;
+  Result<std::unique_ptr<WritableFile>> NewWritableFile(const std::string& path, const FileOptions& options) override {
+    return base_->NewWritableFile(path, options);
+  }
+  bool FileExists(const std::string& path) override { return base_->FileExists(path); }
+  bool IsDirectory(const std::string& path) override { return base_->IsDirectory(path); }
+  Result<uint64_t> GetFileSize(const std::string& path) override { return base_->GetFileSize(path); }
+  Status RenameFile(const std::string& from, const std::string& to) override { return base_->RenameFile(from, to); }
+  Status RemoveFile(const std::string& path) override { return base_->RemoveFile(path); }
+  Status CreateDirs(const std::string& path) override { return base_->CreateDirs(path); }
+  Status RemoveDir(const std::string& path) override { return base_->RemoveDir(path); }
+  Result<std::vector<std::string>> ListDir(const std::string& path) override { return base_->ListDir(path); }
+  Status SyncDir(const std::string& path) override { return base_->SyncDir(path); }
+
+ private:
+  FileSystem* base_;
+  std::atomic<uint64_t> bytes_read_{0};
+};
+
+// True when `status` failed and its one-line message contains every one of `words`.
+::testing::AssertionResult FailsWith(const Status& status, const std::vector<std::string>& words);
+
+}  // namespace voxstore::testing
