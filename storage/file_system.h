@@ -24,6 +24,7 @@ namespace voxstore {
 struct FileOptions {
   bool direct_io = false;  // bypass the page cache (O_DIRECT) where the file system allows it
   bool use_mmap = false;   // readable files only: serve reads from a read-only mapping
+  size_t write_buffer_bytes = 0;  // writable files: bytes buffered before a write (0 = 4 MiB)
 };
 
 class ReadableFile {

@@ -68,8 +68,9 @@ class PosixReadableFile final : public ReadableFile {
 // Buffers appends; with direct I/O, writes whole aligned blocks and the unaligned tail buffered.
 class PosixWritableFile final : public WritableFile {
  public:
-  PosixWritableFile(std::string path, int fd, bool direct)
-      : path_(std::move(path)), fd_(fd), direct_(direct), buffer_(kBufferSize) {}
+  PosixWritableFile(std::string path, int fd, bool direct, size_t buffer_bytes)
+      : path_(std::move(path)), fd_(fd), direct_(direct),
+        buffer_(buffer_bytes ? AlignUp(buffer_bytes, kDirectIoAlignment) : kDefaultBufferBytes) {}
   ~PosixWritableFile() override {
     if (fd_ >= 0) (void)Close();
   }
@@ -103,7 +104,7 @@ class PosixWritableFile final : public WritableFile {
   uint64_t Size() const override { return size_; }
 
  private:
-  static constexpr size_t kBufferSize = 4 << 20;
+  static constexpr size_t kDefaultBufferBytes = 4 << 20;
 
   Status WriteAll(const char* p, size_t n) {
     while (n > 0) {
@@ -188,7 +189,7 @@ class PosixFileSystem final : public FileSystem {
     }
     if (fd < 0) fd = open(path.c_str(), flags, 0644);
     if (fd < 0) return PosixError(path, "create");
-    return std::unique_ptr<WritableFile>(new PosixWritableFile(path, fd, direct));
+    return std::unique_ptr<WritableFile>(new PosixWritableFile(path, fd, direct, options.write_buffer_bytes));
   }
 
   bool FileExists(const std::string& path) override { return access(path.c_str(), F_OK) == 0; }

@@ -1,10 +1,15 @@
 # voxstore_tools: the subcommands; the voxstore binary is a thin main() over them.
 voxstore_library(voxstore_tools
+  cli_values.cc
   command.cc
   commands.cc
+  format.cc
+  info_command.cc
+  ingest_command.cc
+  source_options.cc
   terminal_progress.cc
 )
-target_link_libraries(voxstore_tools PUBLIC voxstore_storage Boost::program_options
+target_link_libraries(voxstore_tools PUBLIC voxstore_index voxstore_storage Boost::program_options
   PRIVATE nlohmann_json::nlohmann_json)
 
 add_executable(voxstore main.cc)

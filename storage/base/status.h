@@ -65,18 +65,21 @@ class [[nodiscard]] Result {
 
 }  // namespace voxstore
 
-// Returns early from the enclosing function when `expr` yields a non-OK Status.
-#define VOXSTORE_RETURN_IF_ERROR(expr)            \
-  do {                                            \
-    ::voxstore::Status voxstore_status_ = (expr); \
-    if (!voxstore_status_.ok()) return voxstore_status_; \
-  } while (0)
-
 #define VOXSTORE_CONCAT_INNER(a, b) a##b
 #define VOXSTORE_CONCAT(a, b) VOXSTORE_CONCAT_INNER(a, b)
+
+// Returns early from the enclosing function when `expr` yields a non-OK Status. The variable name
+// is unique per expansion, so the macro nests (e.g. inside a lambda passed to another use).
+#define VOXSTORE_RETURN_IF_ERROR(expr) VOXSTORE_RETURN_IF_ERROR_IMPL(VOXSTORE_CONCAT(voxstore_status_, __COUNTER__), expr)
+#define VOXSTORE_RETURN_IF_ERROR_IMPL(tmp, expr) \
+  do {                                           \
+    ::voxstore::Status tmp = (expr);             \
+    if (!tmp.ok()) return tmp;                   \
+  } while (0)
+
 // VOXSTORE_ASSIGN_OR_RETURN(auto x, MakeX()): binds the value or returns the Status.
 #define VOXSTORE_ASSIGN_OR_RETURN(lhs, expr) \
-  VOXSTORE_ASSIGN_OR_RETURN_IMPL(VOXSTORE_CONCAT(voxstore_result_, __LINE__), lhs, expr)
+  VOXSTORE_ASSIGN_OR_RETURN_IMPL(VOXSTORE_CONCAT(voxstore_result_, __COUNTER__), lhs, expr)
 #define VOXSTORE_ASSIGN_OR_RETURN_IMPL(tmp, lhs, expr) \
   auto tmp = (expr);                                   \
   if (!tmp.ok()) return tmp.status();                  \

@@ -1,0 +1,231 @@
+#include "index/step/time_step_ingest.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include "index/compact_interval_tree.h"
+#include "index/standard_interval_tree_model.h"
+#include "storage/base/endian.h"
+#include "storage/metacell/metacell_encoder.h"
+#include "storage/metacell/metacell_record.h"
+#include "storage/store/blob_file.h"
+
+namespace voxstore::index {
+namespace {
+
+constexpr uint32_t kNoPosition = std::numeric_limits<uint32_t>::max();
+constexpr size_t kBucketPositionBytes = sizeof(uint32_t);
+// Write buffer of each bucket file (external path).
+constexpr size_t kBucketBufferBytes = 256 << 10;
+// Brick writer buffers, chunk staging and compression contexts.
+constexpr uint64_t kWriterBytes = 12u << 20;
+
+// Memory the ingest needs whatever the records: the encoder's slices and layer, the intervals and
+// (external path) the id → position table.
+uint64_t FixedMemoryBytes(const MetacellGrid& grid, const VolumeInfo& info) {
+  const Dims g = grid.counts();
+  const uint64_t encoder = static_cast<uint64_t>(grid.m() + 2) * static_cast<uint64_t>(info.SliceBytes()) +
+                           static_cast<uint64_t>(g.x * g.y) * grid.RecordBytes(info.type);
+  const uint64_t per_metacell = sizeof(MetacellInterval) + sizeof(uint32_t);
+  return encoder + static_cast<uint64_t>(grid.total()) * per_metacell + kWriterBytes;
+}
+
+struct FirstPass {
+  std::vector<MetacellInterval> intervals;  // of the stored (non-constant) metacells, in id order
+  std::vector<char> records;                // their records, same order; empty when they did not fit
+  bool records_fit = true;
+};
+
+Status RunFirstPass(VolumeSource* source, const MetacellGrid& grid, ScalarType type, uint64_t record_budget,
+                    int threads, Progress* progress, FirstPass* out) {
+  const size_t rb = grid.RecordBytes(type);
+  return ForEachMetacellLayer(
+      source, grid, progress,
+      [&](int64_t, const char* records, size_t count) -> Status {
+        for (size_t i = 0; i < count; ++i) {
+          const char* r = records + i * rb;
+          if (IsConstantRecord(r, type)) continue;
+          out->intervals.push_back(RecordInterval(r, type));
+          if (!out->records_fit) continue;
+          if (out->records.size() + rb > record_budget) {
+            out->records_fit = false;
+            std::vector<char>().swap(out->records);  // give the memory back before pass two
+            continue;
+          }
+          out->records.insert(out->records.end(), r, r + rb);
+        }
+        return Status::Ok();
+      },
+      MetacellEncodeOptions{.threads = threads});
+}
+
+// Appends records to the brick file in the tree's record order (in-memory path).
+Status WriteInRecordOrder(const FirstPass& pass, const std::vector<uint32_t>& order, size_t rb,
+                          BrickFileWriter* writer) {
+  // slot_of[id] = index of the metacell's record in pass.records (ids increase with slots).
+  std::vector<uint32_t> ids(pass.intervals.size());
+  for (size_t i = 0; i < ids.size(); ++i) ids[i] = pass.intervals[i].id;
+  constexpr size_t kStagingRecords = 4096;
+  std::vector<char> staging;
+  staging.reserve(kStagingRecords * rb);
+  for (uint32_t id : order) {
+    const size_t slot = std::lower_bound(ids.begin(), ids.end(), id) - ids.begin();
+    staging.insert(staging.end(), pass.records.data() + slot * rb, pass.records.data() + (slot + 1) * rb);
+    if (staging.size() == kStagingRecords * rb) {
+      VOXSTORE_RETURN_IF_ERROR(writer->Append(staging.data(), kStagingRecords));
+      staging.clear();
+    }
+  }
+  return writer->Append(staging.data(), staging.size() / rb);
+}
+
+// The external path: distribute records into bucket files by final position, then permute each
+// bucket in memory and append it. Bucket files live in the step directory and are removed.
+Status WriteExternally(FileSystem* fs, VolumeSource* source, const MetacellGrid& grid, ScalarType type,
+                       const std::vector<uint32_t>& order, uint64_t record_budget, const std::string& dir,
+                       int threads, Progress* progress, BrickFileWriter* writer, uint64_t* bucket_count) {
+  const size_t rb = grid.RecordBytes(type);
+  std::vector<uint32_t> position_of(static_cast<size_t>(grid.total()), kNoPosition);
+  for (size_t p = 0; p < order.size(); ++p) position_of[order[p]] = static_cast<uint32_t>(p);
+  // Permuting a bucket holds it twice (as read, and placed): 2·rb + 4 bytes per record.
+  const uint64_t per_bucket = std::max<uint64_t>(1, record_budget / (2 * rb + kBucketPositionBytes));
+  const uint64_t buckets = (order.size() + per_bucket - 1) / per_bucket;
+  if (buckets * kBucketBufferBytes > record_budget / 2) {
+    return Status::InvalidArgument("memory budget too small for " + std::to_string(order.size()) +
+                                   " records of " + std::to_string(rb) + " bytes: it would need " +
+                                   std::to_string(buckets) + " bucket files");
+  }
+  *bucket_count = buckets;
+  auto bucket_path = [&](uint64_t b) { return JoinPath(dir, "bucket-" + std::to_string(b) + ".tmp"); };
+
+  std::vector<std::unique_ptr<WritableFile>> files(buckets);
+  for (uint64_t b = 0; b < buckets; ++b) {
+    VOXSTORE_ASSIGN_OR_RETURN(files[b],
+                              fs->NewWritableFile(bucket_path(b), FileOptions{.write_buffer_bytes = kBucketBufferBytes}));
+  }
+  VOXSTORE_RETURN_IF_ERROR(ForEachMetacellLayer(
+      source, grid, progress,
+      [&](int64_t, const char* records, size_t count) -> Status {
+        char pos_bytes[kBucketPositionBytes];
+        for (size_t i = 0; i < count; ++i) {
+          const char* r = records + i * rb;
+          const uint32_t pos = position_of[RecordId(r)];
+          if (pos == kNoPosition) continue;  // constant metacell
+          StoreLE<uint32_t>(pos_bytes, pos);
+          WritableFile* f = files[pos / per_bucket].get();
+          VOXSTORE_RETURN_IF_ERROR(f->Append(pos_bytes, sizeof pos_bytes));
+          VOXSTORE_RETURN_IF_ERROR(f->Append(r, rb));
+        }
+        return Status::Ok();
+      },
+      MetacellEncodeOptions{.threads = threads}));
+  for (auto& f : files) VOXSTORE_RETURN_IF_ERROR(f->Close());
+  files.clear();
+  std::vector<uint32_t>().swap(position_of);
+
+  std::vector<char> bucket, placed;
+  for (uint64_t b = 0; b < buckets; ++b) {
+    const uint64_t first = b * per_bucket;
+    const uint64_t n = std::min<uint64_t>(per_bucket, order.size() - first);
+    VOXSTORE_ASSIGN_OR_RETURN(auto file, fs->NewReadableFile(bucket_path(b)));
+    if (file->Size() != n * (rb + kBucketPositionBytes)) {
+      return Status::Corruption(bucket_path(b) + ": holds " + std::to_string(file->Size()) + " bytes, expected " +
+                                std::to_string(n * (rb + kBucketPositionBytes)));
+    }
+    bucket.resize(file->Size());
+    VOXSTORE_ASSIGN_OR_RETURN(size_t got, file->ReadAt(0, bucket.data(), bucket.size()));
+    if (got != bucket.size()) return Status::IOError(bucket_path(b) + ": short read");
+    placed.resize(n * rb);
+    for (size_t off = 0; off < bucket.size(); off += rb + kBucketPositionBytes) {
+      const uint64_t pos = LoadLE<uint32_t>(bucket.data() + off);
+      std::memcpy(placed.data() + (pos - first) * rb, bucket.data() + off + kBucketPositionBytes, rb);
+    }
+    file.reset();
+    VOXSTORE_RETURN_IF_ERROR(fs->RemoveFile(bucket_path(b)));
+    VOXSTORE_RETURN_IF_ERROR(writer->Append(placed.data(), n));
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Result<IngestResult> IngestTimeStep(FileSystem* fs, const std::string& store_dir, int64_t timestep,
+                                    VolumeSource* source, const IngestOptions& options, Progress* progress) {
+  const auto start = std::chrono::steady_clock::now();
+  if (progress == nullptr) progress = NoProgress();
+  const VolumeInfo& info = source->info();
+  VOXSTORE_RETURN_IF_ERROR(MetacellGrid::Validate(info.dims, options.metacell_size));
+  if (timestep < 0 || timestep > kMaxTimestep) {
+    return Status::InvalidArgument("timestep " + std::to_string(timestep) + ": expected 0.." +
+                                   std::to_string(kMaxTimestep));
+  }
+  StoreDescription description{info, options.metacell_size, 1, options.compression};
+  VOXSTORE_ASSIGN_OR_RETURN(Catalog catalog, Catalog::Create(fs, store_dir, description));
+  VOXSTORE_ASSIGN_OR_RETURN(StepWriter step, catalog.BeginStep(timestep));
+
+  const MetacellGrid grid(info.dims, options.metacell_size);
+  const ScalarType type = info.type;
+  const size_t rb = grid.RecordBytes(type);
+  const uint64_t fixed = FixedMemoryBytes(grid, info);
+  constexpr uint64_t kMinRecordBytes = 8u << 20;
+  if (options.memory_budget < fixed + kMinRecordBytes) {
+    return Status::InvalidArgument("memory budget " + std::to_string(options.memory_budget >> 20) +
+                                   " MiB: a " + DimsToString(info.dims) + " volume needs at least " +
+                                   std::to_string((fixed + kMinRecordBytes + (1 << 20) - 1) >> 20) + " MiB");
+  }
+  const uint64_t record_budget = options.memory_budget - fixed;
+
+  IngestResult result;
+  result.input_bytes = static_cast<uint64_t>(info.TotalBytes());
+  FirstPass pass;
+  VOXSTORE_RETURN_IF_ERROR(RunFirstPass(source, grid, type, record_budget, options.threads, progress, &pass));
+  result.external = !pass.records_fit;
+
+  const auto standard = ModelStandardIntervalTree(pass.intervals, type);
+  const CompactIntervalTree tree = CompactIntervalTree::Build(std::move(pass.intervals), type);
+  const CompactIntervalTreeStats tree_stats = tree.stats();
+
+  BrickFileOptions brick_options;
+  brick_options.compression = options.compression;
+  brick_options.zstd_level = options.zstd_level;
+  const std::string bricks_path = JoinPath(step.path, kBricksFileName);
+  VOXSTORE_ASSIGN_OR_RETURN(auto writer,
+                            BrickFileWriter::Create(fs, bricks_path, static_cast<uint32_t>(rb), brick_options));
+  if (result.external) {
+    VOXSTORE_RETURN_IF_ERROR(WriteExternally(fs, source, grid, type, tree.RecordOrder(), record_budget, step.path,
+                                             options.threads, progress, writer.get(), &result.buckets));
+  } else {
+    VOXSTORE_RETURN_IF_ERROR(WriteInRecordOrder(pass, tree.RecordOrder(), rb, writer.get()));
+    std::vector<char>().swap(pass.records);
+  }
+  VOXSTORE_ASSIGN_OR_RETURN(BrickFileSummary bricks, writer->Finish());
+
+  const std::string index_bytes = tree.Serialize();
+  VOXSTORE_RETURN_IF_ERROR(WriteBlobFile(fs, JoinPath(step.path, kIndexFileName), kIndexBlobKind, index_bytes));
+
+  TimeStepEntry entry;
+  entry.timestep = timestep;
+  entry.directory = step.directory;
+  entry.stats.metacells = tree_stats.records;
+  entry.stats.distinct_intervals = tree_stats.distinct_intervals;
+  entry.stats.distinct_endpoints = tree_stats.distinct_endpoints;
+  entry.stats.index_bytes = index_bytes.size();
+  entry.stats.standard_index_bytes = standard.bytes;
+  entry.stats.data_bytes = bricks.file_bytes;
+  entry.stats.raw_bytes = bricks.raw_bytes;
+  entry.stats.record_bytes = rb;
+  entry.stats.extra["tree_nodes"] = static_cast<double>(tree_stats.nodes);
+  entry.stats.extra["bricks"] = static_cast<double>(tree_stats.entries);
+  entry.stats.extra["chunks"] = static_cast<double>(bricks.chunks);
+  VOXSTORE_RETURN_IF_ERROR(catalog.PublishStep(entry));
+
+  result.entry = entry;
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace voxstore::index

@@ -1,0 +1,46 @@
+#include "index/step/time_step_reader.h"
+
+#include "index/step/time_step_ingest.h"
+#include "storage/store/blob_file.h"
+
+namespace voxstore::index {
+
+std::string DescribeTimesteps(const Catalog& catalog) {
+  const auto steps = catalog.timesteps();
+  if (steps.empty()) return "none";
+  if (steps.back() - steps.front() + 1 == static_cast<int64_t>(steps.size())) {
+    return std::to_string(steps.front()) + ".." + std::to_string(steps.back());
+  }
+  std::string out;
+  for (size_t i = 0; i < steps.size() && i < 8; ++i) out += (i ? ", " : "") + std::to_string(steps[i]);
+  return steps.size() > 8 ? out + ", ..." : out;
+}
+
+Result<TimeStep> OpenTimeStep(FileSystem* fs, const Catalog& catalog, int64_t timestep,
+                              const FileOptions& brick_file_options) {
+  auto entry = catalog.Find(timestep);
+  if (!entry) {
+    return Status::NotFound("store " + catalog.dir() + ": no time step " + std::to_string(timestep) + " (has " +
+                            DescribeTimesteps(catalog) + ")");
+  }
+  const StoreDescription& d = catalog.description();
+  TimeStep step;
+  step.entry = *entry;
+  step.grid = MetacellGrid(d.volume.dims, d.metacell_size);
+  step.type = d.volume.type;
+  const std::string dir = catalog.StepPath(*entry);
+  const std::string index_path = JoinPath(dir, kIndexFileName);
+  VOXSTORE_ASSIGN_OR_RETURN(std::string bytes, ReadBlobFile(fs, index_path, kIndexBlobKind));
+  VOXSTORE_ASSIGN_OR_RETURN(step.tree, CompactIntervalTree::Deserialize(bytes, step.type, index_path));
+  VOXSTORE_ASSIGN_OR_RETURN(step.bricks,
+                            BrickFileReader::Open(fs, JoinPath(dir, kBricksFileName), brick_file_options));
+  const uint64_t expected_bytes = step.grid.RecordBytes(step.type);
+  if (step.bricks->record_bytes() != expected_bytes || step.bricks->record_count() != step.tree.record_count()) {
+    return Status::Corruption(step.bricks->path() + ": holds " + std::to_string(step.bricks->record_count()) +
+                              " records of " + std::to_string(step.bricks->record_bytes()) + " bytes, index expects " +
+                              std::to_string(step.tree.record_count()) + " of " + std::to_string(expected_bytes));
+  }
+  return step;
+}
+
+}  // namespace voxstore::index

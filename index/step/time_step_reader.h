@@ -1,0 +1,34 @@
+// OpenTimeStep: the read side of one published time step — its compact interval tree (loaded
+// only when the step is asked for, §4.5) and a reader over its brick file.
+// Thread safety: the returned TimeStep is immutable; its tree and reader may be used from many
+// threads (storage/store/brick_file_reader.h).
+#pragma once
+
+#include <memory>
+
+#include "index/compact_interval_tree.h"
+#include "storage/base/status.h"
+#include "storage/file_system.h"
+#include "storage/metacell/metacell_grid.h"
+#include "storage/store/brick_file_reader.h"
+#include "storage/store/catalog.h"
+
+namespace voxstore::index {
+
+struct TimeStep {
+  TimeStepEntry entry;
+  MetacellGrid grid{{}, 8};
+  ScalarType type = ScalarType::kUint8;
+  CompactIntervalTree tree;
+  std::unique_ptr<BrickFileReader> bricks;
+};
+
+// Opens `timestep` of `catalog`; "store S: no time step 7 (has 0..3)" when it is not published,
+// and one-line errors naming the file for a damaged index or brick file.
+Result<TimeStep> OpenTimeStep(FileSystem* fs, const Catalog& catalog, int64_t timestep,
+                              const FileOptions& brick_file_options = {});
+
+// "0..3", "0, 2, 5", "none": the published steps, for error messages.
+std::string DescribeTimesteps(const Catalog& catalog);
+
+}  // namespace voxstore::index
