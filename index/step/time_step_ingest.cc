@@ -64,17 +64,18 @@ Status RunFirstPass(VolumeSource* source, const MetacellGrid& grid, ScalarType t
 }
 
 // Appends records to the brick file in the tree's record order (in-memory path).
-Status WriteInRecordOrder(const FirstPass& pass, const std::vector<uint32_t>& order, size_t rb,
-                          BrickFileWriter* writer) {
-  // slot_of[id] = index of the metacell's record in pass.records (ids increase with slots).
-  std::vector<uint32_t> ids(pass.intervals.size());
-  for (size_t i = 0; i < ids.size(); ++i) ids[i] = pass.intervals[i].id;
+Status WriteInRecordOrder(const std::vector<char>& records, uint64_t total_metacells,
+                          const std::vector<uint32_t>& order, size_t rb, BrickFileWriter* writer) {
+  std::vector<uint32_t> slot_of(total_metacells, kNoPosition);
+  for (size_t slot = 0; slot * rb < records.size(); ++slot) {
+    slot_of[RecordId(records.data() + slot * rb)] = static_cast<uint32_t>(slot);
+  }
   constexpr size_t kStagingRecords = 4096;
   std::vector<char> staging;
   staging.reserve(kStagingRecords * rb);
   for (uint32_t id : order) {
-    const size_t slot = std::lower_bound(ids.begin(), ids.end(), id) - ids.begin();
-    staging.insert(staging.end(), pass.records.data() + slot * rb, pass.records.data() + (slot + 1) * rb);
+    const char* r = records.data() + static_cast<size_t>(slot_of[id]) * rb;
+    staging.insert(staging.end(), r, r + rb);
     if (staging.size() == kStagingRecords * rb) {
       VOXSTORE_RETURN_IF_ERROR(writer->Append(staging.data(), kStagingRecords));
       staging.clear();
@@ -199,7 +200,8 @@ Result<IngestResult> IngestTimeStep(FileSystem* fs, const std::string& store_dir
     VOXSTORE_RETURN_IF_ERROR(WriteExternally(fs, source, grid, type, tree.RecordOrder(), record_budget, step.path,
                                              options.threads, progress, writer.get(), &result.buckets));
   } else {
-    VOXSTORE_RETURN_IF_ERROR(WriteInRecordOrder(pass, tree.RecordOrder(), rb, writer.get()));
+    VOXSTORE_RETURN_IF_ERROR(
+        WriteInRecordOrder(pass.records, static_cast<uint64_t>(grid.total()), tree.RecordOrder(), rb, writer.get()));
     std::vector<char>().swap(pass.records);
   }
   VOXSTORE_ASSIGN_OR_RETURN(BrickFileSummary bricks, writer->Finish());
