@@ -10,6 +10,7 @@ voxstore_library(voxstore_storage
   file_system.cc
   memory_file_system.cc
   posix_file_system.cc
+  testing_file_system.cc
 )
 target_link_libraries(voxstore_storage PUBLIC Threads::Threads
   PRIVATE Boost::iostreams ZLIB::ZLIB PkgConfig::ZSTD PkgConfig::XXHASH)

@@ -1,1 +1,10 @@
-# Sources of voxstore_storage in storage/store (target_sources(voxstore_storage PRIVATE ...)).
+# Sources of voxstore_storage in storage/store: brick files, blob files, the time-step catalog.
+target_sources(voxstore_storage PRIVATE
+  blob_file.cc
+  brick_file_reader.cc
+  brick_file_writer.cc
+  brick_format.cc
+  catalog.cc
+  catalog_json.cc
+)
+target_link_libraries(voxstore_storage PRIVATE nlohmann_json::nlohmann_json)

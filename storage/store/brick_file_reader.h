@@ -1,0 +1,111 @@
+// BrickFileReader: reads record ranges of a brick file (storage/store/brick_format.h,
+// docs/store_format.md) with long sequential reads, verifying every chunk's checksum.
+//
+// Open() reads and verifies the header, footer and chunk table; a damaged file gives a one-line
+// error naming it ("<path>: chunk 17 checksum mismatch", "<path>: truncated (no footer in its 812
+// bytes)"). ReadRecords() fetches the chunks covering a record range, coalescing adjacent chunks
+// into requests of up to BrickReaderOptions::max_request_bytes, and hands the requested records to
+// a sink in order. ReadRecordsWhile() reads a prefix (the active metacells at the front of a brick,
+// §4.3 case 2), stopping at the first record that fails a predicate.
+//
+// Read modes come from FileOptions: buffered (default), direct (O_DIRECT; requests are widened to
+// the file's alignment and read into AlignedBuffers) or mmap (chunks are checksummed and, when not
+// compressed, handed to the sink straight from the mapping).
+// Ownership: the reader owns its ReadableFile. Records passed to a sink are valid only during the
+// call. Thread safety: every const method may be called from many threads at once (ReadAt is
+// const, buffers are per call, statistics are atomic).
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "storage/base/status.h"
+#include "storage/file_system.h"
+#include "storage/store/brick_format.h"
+
+namespace voxstore {
+
+struct BrickReaderOptions {
+  // Largest read request when coalescing adjacent chunks (one chunk larger than this is read alone).
+  size_t max_request_bytes = 2 << 20;
+};
+
+// Cumulative I/O of a reader (all threads), since Open() or ResetStats().
+struct BrickReadStats {
+  uint64_t bytes_read = 0;  // bytes requested from the file (or touched in the mapping)
+  uint64_t requests = 0;    // read requests (mapped spans count as one request each)
+  uint64_t chunks = 0;      // chunks checksummed (and decompressed)
+};
+
+// Chunks [first, end) hold a record range.
+struct ChunkSpan {
+  uint64_t first = 0;
+  uint64_t end = 0;
+  uint64_t size() const { return end - first; }
+};
+
+class BrickFileReader {
+ public:
+  // Called with `n` consecutive records (n × record_bytes() bytes at `records`); a non-OK Status
+  // stops the read and is returned.
+  using RecordSink = std::function<Status(const char* records, size_t n)>;
+  using RecordPredicate = std::function<bool(const char* record)>;
+
+  static Result<std::unique_ptr<BrickFileReader>> Open(FileSystem* fs, const std::string& path,
+                                                       const FileOptions& file_options = {},
+                                                       const BrickReaderOptions& options = {});
+
+  uint64_t record_count() const { return footer_.record_count; }
+  uint32_t record_bytes() const { return footer_.layout.record_bytes; }
+  uint32_t records_per_chunk() const { return footer_.layout.records_per_chunk; }
+  Compression compression() const { return footer_.layout.compression; }
+  uint64_t file_size() const { return footer_.file_size; }
+  const std::vector<ChunkEntry>& chunks() const { return chunks_; }
+  const std::string& path() const { return file_->path(); }
+  // Asks the OS to drop the file's cached pages (cold-cache measurements; best effort).
+  void DropCache() const { file_->DropCache(); }
+
+  // The chunks holding records [first_record, first_record + count); empty when count == 0.
+  // REQUIRES: the range lies within [0, record_count()).
+  ChunkSpan ChunkRange(uint64_t first_record, uint64_t count) const;
+
+  // Hands records [first, first + count) to `sink` in order, one call per chunk touched.
+  Status ReadRecords(uint64_t first, uint64_t count, const RecordSink& sink) const;
+  // Hands records first, first + 1, ... to `sink` while `predicate` holds, at most max_count of
+  // them, and returns how many it handed over. Reads start with one chunk and double the request
+  // (up to max_request_bytes) while the prefix goes on, so at most about half the bytes read lie
+  // beyond the prefix.
+  Result<uint64_t> ReadRecordsWhile(uint64_t first, uint64_t max_count, const RecordPredicate& predicate,
+                                    const RecordSink& sink) const;
+  // Reads every chunk, verifying checksums and decompressed sizes.
+  Status VerifyAll() const;
+
+  BrickReadStats stats() const;
+  void ResetStats();
+
+ private:
+  enum class Plan { kCoalesce, kGrow };
+  // Called per chunk with its raw records; returns false to stop.
+  using ChunkFn = std::function<Result<bool>(uint64_t chunk, const char* raw)>;
+
+  BrickFileReader(std::unique_ptr<ReadableFile> file, const BrickReaderOptions& options)
+      : file_(std::move(file)), options_(options) {}
+  Status Load();
+  Status CheckRange(uint64_t first, uint64_t count) const;
+  Status ForEachChunk(ChunkSpan span, Plan plan, const ChunkFn& fn) const;
+  uint64_t FirstRecordOf(uint64_t chunk) const { return chunk * records_per_chunk(); }
+
+  std::unique_ptr<ReadableFile> file_;
+  BrickReaderOptions options_;
+  BrickFooter footer_;
+  std::vector<ChunkEntry> chunks_;
+  mutable std::atomic<uint64_t> bytes_read_{0};
+  mutable std::atomic<uint64_t> requests_{0};
+  mutable std::atomic<uint64_t> chunks_read_{0};
+};
+
+}  // namespace voxstore

@@ -1,0 +1,127 @@
+// Catalog: the time-varying store (dissertation §4.5; DESIGN.md, "Store"). A store is a directory
+// holding `catalog.json` — the dataset description and one entry per published time step — and,
+// per time step, a directory `t<6-digit step>-<6-digit generation>` with that step's files (brick
+// files, index blobs). docs/store_format.md specifies the JSON and the protocol below.
+//
+// Writing a step: BeginStep(t) creates a fresh directory (a new generation, never one that exists),
+// the caller writes and syncs its files there, then PublishStep() makes it visible atomically:
+// fsync the step directory and the store directory, write catalog.json.tmp, fsync, rename it over
+// catalog.json, fsync the store directory, and only then remove the directory of the generation it
+// replaced. Published files are never modified, so a failed or killed ingest leaves every
+// published step intact and readable. Unpublished step directories (left by a killed ingest) are
+// ignored by Open() and removed by the next successful PublishStep(); removal is best effort — a
+// directory that cannot be removed stays unpublished and is retried after the next Open().
+// One process writes a store at a time (there is no inter-process lock).
+// Ownership: the FileSystem is not owned and must outlive the Catalog.
+// Thread safety: all methods may be called from many threads; BeginStep and PublishStep are
+// serialized by an internal mutex.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "storage/base/status.h"
+#include "storage/base/volume_info.h"
+#include "storage/file_system.h"
+#include "storage/store/brick_format.h"
+
+namespace voxstore {
+
+inline constexpr uint32_t kStoreFormatVersion = 1;
+inline constexpr char kCatalogFileName[] = "catalog.json";
+inline constexpr int64_t kMaxTimestep = 999999;  // six digits in a step directory name
+
+// The dataset a store holds; fixed when the store is created.
+struct StoreDescription {
+  VolumeInfo volume;  // dims, sample type, spacing
+  int metacell_size = 8;
+  int partitions = 1;
+  Compression compression = Compression::kNone;
+  bool operator==(const StoreDescription& o) const {
+    return volume.dims == o.volume.dims && volume.type == o.volume.type && volume.spacing == o.volume.spacing &&
+           metacell_size == o.metacell_size && partitions == o.partitions && compression == o.compression;
+  }
+};
+
+// Figures of one time step (the `info` table; dissertation Table 4.1).
+struct TimeStepStats {
+  uint64_t metacells = 0;             // stored (non-constant) metacells
+  uint64_t distinct_intervals = 0;    // distinct (vmin, vmax) pairs, Table 4.1's N
+  uint64_t distinct_endpoints = 0;    // distinct values among all vmin and vmax
+  uint64_t index_bytes = 0;           // compact interval tree
+  uint64_t standard_index_bytes = 0;  // standard interval tree, for comparison
+  uint64_t data_bytes = 0;            // bytes of the step's data files on disk
+  uint64_t raw_bytes = 0;             // the same records uncompressed
+  uint64_t record_bytes = 0;          // bytes of one metacell record
+  std::map<std::string, double> extra;  // free-form figures filled by the ingest
+  bool operator==(const TimeStepStats&) const = default;
+};
+
+struct TimeStepEntry {
+  int64_t timestep = 0;
+  std::string directory;  // name of the step directory inside the store, e.g. "t000003-000002"
+  TimeStepStats stats;
+  bool operator==(const TimeStepEntry&) const = default;
+};
+
+// A fresh, empty directory for the files of one time step (see BeginStep).
+struct StepWriter {
+  int64_t timestep = 0;
+  std::string directory;  // name inside the store; goes into TimeStepEntry::directory
+  std::string path;       // the directory's path, for creating files
+};
+
+// "t000003-000002".
+std::string StepDirectoryName(int64_t timestep, uint64_t generation);
+// Parses names of that form (exactly 6 digits, '-', at least 6 digits); false for anything else.
+bool ParseStepDirectoryName(std::string_view name, int64_t* timestep, uint64_t* generation);
+
+class Catalog {
+ public:
+  // Creates a store in `dir` (creating the directory) or, when `dir` already holds one, opens it
+  // and checks that it describes the same dataset: "store S: grid 64x64x64 uint8 differs from the
+  // input's 32x32x32 uint16" (likewise metacell size, partitions, compression, spacing).
+  static Result<Catalog> Create(FileSystem* fs, const std::string& dir, const StoreDescription& description);
+  // Opens an existing store, reading only catalog.json: "S: not a voxstore store (no
+  // catalog.json)"; malformed JSON or a bad field gives one line naming the file and the field.
+  static Result<Catalog> Open(FileSystem* fs, const std::string& dir);
+
+  const std::string& dir() const { return dir_; }
+  const StoreDescription& description() const { return description_; }
+  // Published time steps, increasing.
+  std::vector<int64_t> timesteps() const;
+  std::vector<TimeStepEntry> entries() const;
+  std::optional<TimeStepEntry> Find(int64_t timestep) const;
+  // Path of a published step's directory.
+  std::string StepPath(const TimeStepEntry& entry) const { return JoinPath(dir_, entry.directory); }
+
+  // Creates a new generation's directory for `timestep` (0 .. kMaxTimestep).
+  Result<StepWriter> BeginStep(int64_t timestep);
+  // Publishes (or replaces) entry.timestep with the files in entry.directory, which must come
+  // from BeginStep (or be an unpublished directory of that step) and hold only synced files.
+  // On failure the in-memory catalog is unchanged, no published directory is removed, and
+  // catalog.json lists either the old or the new set of steps (both complete and readable).
+  Status PublishStep(const TimeStepEntry& entry);
+
+ private:
+  Catalog(FileSystem* fs, std::string dir, StoreDescription description, std::vector<TimeStepEntry> steps);
+  // Unpublished step directories now in the store directory.
+  Result<std::vector<std::string>> UnpublishedDirectories() const;
+  // Best-effort removal of `name` and what it holds.
+  void RemoveDirectory(const std::string& name);
+
+  FileSystem* fs_;
+  std::string dir_;
+  StoreDescription description_;
+  std::unique_ptr<std::mutex> mu_;  // guards everything below
+  std::vector<TimeStepEntry> steps_;  // by increasing timestep
+  std::vector<std::string> stale_;    // unpublished directories found at open, removed on publish
+};
+
+}  // namespace voxstore
