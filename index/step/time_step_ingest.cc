@@ -21,6 +21,9 @@ constexpr uint32_t kNoPosition = std::numeric_limits<uint32_t>::max();
 constexpr size_t kBucketPositionBytes = sizeof(uint32_t);
 // Write buffer of each bucket file (external path).
 constexpr size_t kBucketBufferBytes = 256 << 10;
+// Target chunk sizes of the brick file.
+constexpr size_t kUncompressedChunkBytes = 16 << 10;
+constexpr size_t kCompressedChunkBytes = 64 << 10;
 // Brick writer buffers, chunk staging and compression contexts.
 constexpr uint64_t kWriterBytes = 12u << 20;
 
@@ -191,6 +194,10 @@ Result<IngestResult> IngestTimeStep(FileSystem* fs, const std::string& store_dir
   const CompactIntervalTreeStats tree_stats = tree.stats();
 
   BrickFileOptions brick_options;
+  // Small chunks keep a query's over-read low (a brick prefix costs at least one chunk); compressed
+  // chunks are larger so zstd has context.
+  const size_t chunk_bytes = options.compression == Compression::kNone ? kUncompressedChunkBytes : kCompressedChunkBytes;
+  brick_options.records_per_chunk = static_cast<uint32_t>(std::max<size_t>(1, chunk_bytes / rb));
   brick_options.compression = options.compression;
   brick_options.zstd_level = options.zstd_level;
   const std::string bricks_path = JoinPath(step.path, kBricksFileName);

@@ -1,0 +1,177 @@
+#include "query/isosurface_query.h"
+
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "storage/metacell/metacell_record.h"
+
+namespace voxstore::query {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// Batches of records from the reader thread to the triangulating thread. Bounded: the reader
+// blocks while `capacity` batches wait. Either side may close it (end of data or failure).
+class BatchQueue {
+ public:
+  explicit BatchQueue(size_t capacity) : capacity_(capacity) {}
+
+  // False when the consumer gave up (the reader should stop).
+  bool Push(std::vector<char> batch) {
+    std::unique_lock<std::mutex> lock(mu_);
+    not_full_.wait(lock, [&] { return batches_.size() < capacity_ || consumer_gone_; });
+    if (consumer_gone_) return false;
+    batches_.push_back(std::move(batch));
+    not_empty_.notify_one();
+    return true;
+  }
+  // Waits for a batch; false at the end of the data.
+  bool Pop(std::vector<char>* batch) {
+    std::unique_lock<std::mutex> lock(mu_);
+    not_empty_.wait(lock, [&] { return !batches_.empty() || producer_done_; });
+    if (batches_.empty()) return false;
+    *batch = std::move(batches_.front());
+    batches_.pop_front();
+    not_full_.notify_one();
+    return true;
+  }
+  void ProducerDone() {
+    std::lock_guard<std::mutex> lock(mu_);
+    producer_done_ = true;
+    not_empty_.notify_all();
+  }
+  void ConsumerGone() {
+    std::lock_guard<std::mutex> lock(mu_);
+    consumer_gone_ = true;
+    not_full_.notify_all();
+  }
+
+ private:
+  const size_t capacity_;
+  std::mutex mu_;
+  std::condition_variable not_full_, not_empty_;
+  std::deque<std::vector<char>> batches_;
+  bool producer_done_ = false, consumer_gone_ = false;
+};
+
+// The reader thread's work: every range of the query, in file order, cut into batches.
+Status ReadActiveRecords(const index::TimeStep& step, double iso, const QueryOptions& options, BatchQueue* queue,
+                         QueryStats* stats) {
+  const auto start = Clock::now();
+  std::vector<index::BrickRange> ranges;
+  step.tree.Query(iso, &ranges);
+  stats->ranges = ranges.size();
+  const size_t rb = step.bricks->record_bytes();
+  const size_t batch_records = std::max<size_t>(1, options.batch_bytes / rb);
+  std::vector<char> batch;
+  batch.reserve(batch_records * rb);
+  Status stopped = Status::Cancelled("query stopped by its consumer");
+  auto sink = [&](const char* records, size_t n) -> Status {
+    stats->active_metacells += n;
+    while (n > 0) {
+      const size_t take = std::min(n, batch_records - batch.size() / rb);
+      batch.insert(batch.end(), records, records + take * rb);
+      records += take * rb;
+      n -= take;
+      if (batch.size() == batch_records * rb) {
+        if (!queue->Push(std::move(batch))) return stopped;
+        batch = std::vector<char>();
+        batch.reserve(batch_records * rb);
+      }
+    }
+    return Status::Ok();
+  };
+  const ScalarType type = step.type;
+  auto below_iso = [&](const char* record) { return RecordInterval(record, type).vmin < iso; };
+  for (const index::BrickRange& r : ranges) {
+    if (r.prefix_only) {
+      VOXSTORE_ASSIGN_OR_RETURN(uint64_t n, step.bricks->ReadRecordsWhile(r.first_record, r.record_count, below_iso, sink));
+      (void)n;
+    } else {
+      VOXSTORE_RETURN_IF_ERROR(step.bricks->ReadRecords(r.first_record, r.record_count, sink));
+    }
+  }
+  if (!batch.empty() && !queue->Push(std::move(batch))) return stopped;
+  stats->retrieval_seconds = SecondsSince(start);
+  return Status::Ok();
+}
+
+// Triangulates batches until the reader is done; finishes the sink only when every read succeeded
+// (*read_status is final once Pop() reports the end: the reader sets it before ProducerDone()).
+template <typename T>
+Status Triangulate(const index::TimeStep& step, double iso, const QueryOptions& options, MeshSink* sink,
+                   BatchQueue* queue, const Status* read_status, IsosurfaceStats* out) {
+  IsosurfaceOptions iso_options;
+  iso_options.normals = options.normals;
+  iso_options.threads = options.threads;
+  IsosurfaceExtractor<T> extractor(step.grid, iso, iso_options, sink);
+  const size_t rb = step.bricks->record_bytes();
+  std::vector<char> batch;
+  Status status;
+  while (status.ok() && queue->Pop(&batch)) status = extractor.Add(batch.data(), batch.size() / rb);
+  queue->ConsumerGone();
+  if (status.ok() && read_status->ok()) status = extractor.Finish();
+  *out = extractor.stats();
+  return status;
+}
+
+}  // namespace
+
+Status ValidateIsovalue(double iso, ScalarType type) {
+  if (std::isnan(iso) || !std::isfinite(iso)) return Status::InvalidArgument("isovalue " + std::to_string(iso) + ": expected a finite number");
+  const double lo = ScalarTypeLowest(type), hi = ScalarTypeMax(type);
+  if (iso < lo || iso > hi) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "isovalue %g: outside the range of %s (%g..%g)", iso,
+                  std::string(ScalarTypeName(type)).c_str(), lo, hi);
+    return Status::InvalidArgument(buf);
+  }
+  return Status::Ok();
+}
+
+Status RunIsosurfaceQuery(const index::TimeStep& step, double iso, const QueryOptions& options, MeshSink* sink,
+                          QueryStats* stats) {
+  const auto start = Clock::now();
+  *stats = QueryStats();
+  VOXSTORE_RETURN_IF_ERROR(ValidateIsovalue(iso, step.type));
+  const BrickReadStats io_before = step.bricks->stats();
+
+  BatchQueue queue(static_cast<size_t>(std::max(1, options.queue_batches)));
+  Status read_status;
+  std::thread reader([&] {
+    read_status = ReadActiveRecords(step, iso, options, &queue, stats);
+    queue.ProducerDone();
+  });
+  IsosurfaceStats iso_stats;
+  Status status = VisitScalarType(step.type, [&]<typename T>() {
+    return Triangulate<T>(step, iso, options, sink, &queue, &read_status, &iso_stats);
+  });
+  reader.join();
+  // A read failure is the root cause when both failed (the consumer then just stopped).
+  if (!read_status.ok() && read_status.code() != Status::Code::kCancelled) return read_status;
+  VOXSTORE_RETURN_IF_ERROR(status);
+  VOXSTORE_RETURN_IF_ERROR(read_status);
+
+  const BrickReadStats io_after = step.bricks->stats();
+  stats->bytes_read = io_after.bytes_read - io_before.bytes_read;
+  stats->requests = io_after.requests - io_before.requests;
+  stats->active_bytes = stats->active_metacells * step.bricks->record_bytes();
+  stats->triangles = iso_stats.triangles;
+  stats->vertices = iso_stats.vertices;
+  stats->active_cells = iso_stats.active_cells;
+  stats->output_seconds = iso_stats.output_seconds;
+  stats->triangulation_seconds = std::max(0.0, iso_stats.seconds - iso_stats.output_seconds);
+  stats->total_seconds = SecondsSince(start);
+  return Status::Ok();
+}
+
+}  // namespace voxstore::query
