@@ -1,0 +1,115 @@
+#include "render/block_cache.h"
+
+namespace voxstore::render {
+
+BlockCache::BlockCache(const BlockSource* source, size_t budget_bytes) : source_(source), budget_(budget_bytes) {}
+
+BlockCache::~BlockCache() {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    stop_ = true;
+  }
+  prefetch_cv_.notify_all();
+  if (prefetcher_.joinable()) prefetcher_.join();
+}
+
+size_t BlockCache::BlockBytes() const {
+  return sizeof(CachedBlock) + source_->grid().ValueCount() * sizeof(float);
+}
+
+Result<BlockCache::Entry> BlockCache::Load(uint32_t id) const {
+  auto block = std::make_shared<CachedBlock>();
+  block->id = id;
+  block->values.resize(source_->grid().ValueCount());
+  VOXSTORE_RETURN_IF_ERROR(source_->ReadBlock(id, block->values.data()));
+  block->octree = index::BlockOctree::Build(block->values.data(), source_->grid().b(), source_->grid().CellExtent(id));
+  return Entry(std::move(block));
+}
+
+BlockCache::Entry BlockCache::InsertLocked(Entry entry) {
+  auto it = map_.find(entry->id);
+  if (it != map_.end()) return *it->second;  // another thread loaded it meanwhile
+  lru_.push_front(entry);
+  map_[entry->id] = lru_.begin();
+  const size_t block = BlockBytes();
+  while (lru_.size() > 1 && lru_.size() * block > budget_) {
+    map_.erase(lru_.back()->id);
+    lru_.pop_back();
+    ++stats_.evictions;
+  }
+  if (lru_.size() * block > budget_) {  // a budget below one block keeps nothing
+    map_.erase(entry->id);
+    lru_.pop_back();
+    ++stats_.evictions;
+  }
+  return entry;
+}
+
+Result<std::shared_ptr<const CachedBlock>> BlockCache::Get(uint32_t id) {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    auto it = map_.find(id);
+    if (it != map_.end()) {
+      ++stats_.hits;
+      lru_.splice(lru_.begin(), lru_, it->second);
+      return *it->second;
+    }
+  }
+  VOXSTORE_ASSIGN_OR_RETURN(Entry entry, Load(id));
+  std::lock_guard<std::mutex> lock(mu_);
+  ++stats_.misses;
+  stats_.bytes_read += source_->StoredBlockBytes();
+  return InsertLocked(std::move(entry));
+}
+
+void BlockCache::Prefetch(std::vector<uint32_t> ids) {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    prefetch_ids_ = std::move(ids);
+    prefetch_pos_ = 0;
+    if (!prefetcher_.joinable()) prefetcher_ = std::thread([this] { PrefetchLoop(); });
+  }
+  prefetch_cv_.notify_all();
+}
+
+void BlockCache::WaitForPrefetch() {
+  std::unique_lock<std::mutex> lock(mu_);
+  prefetch_cv_.wait(lock, [this] { return stop_ || (prefetch_pos_ >= prefetch_ids_.size() && !prefetch_busy_); });
+}
+
+void BlockCache::PrefetchLoop() {
+  std::unique_lock<std::mutex> lock(mu_);
+  while (true) {
+    if (prefetch_pos_ >= prefetch_ids_.size()) prefetch_cv_.notify_all();  // wakes WaitForPrefetch()
+    prefetch_cv_.wait(lock, [this] { return stop_ || prefetch_pos_ < prefetch_ids_.size(); });
+    if (stop_) return;
+    const uint32_t id = prefetch_ids_[prefetch_pos_++];
+    if (map_.count(id)) continue;
+    if ((lru_.size() + 1) * BlockBytes() > budget_) {  // full: prefetching more would evict what it loaded
+      prefetch_pos_ = prefetch_ids_.size();
+      continue;
+    }
+    prefetch_busy_ = true;
+    lock.unlock();
+    Result<Entry> entry = Load(id);  // a failed read is reported by the Get() that needs the block
+    lock.lock();
+    prefetch_busy_ = false;
+    if (entry.ok()) {
+      ++stats_.prefetched;
+      stats_.bytes_read += source_->StoredBlockBytes();
+      InsertLocked(std::move(entry).value());
+    }
+  }
+}
+
+BlockCacheStats BlockCache::stats() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return stats_;
+}
+
+size_t BlockCache::resident_bytes() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return lru_.size() * BlockBytes();
+}
+
+}  // namespace voxstore::render

@@ -1,0 +1,80 @@
+// BlockCache: the renderer's blocks in memory, paged in from a BlockSource under a byte budget,
+// least recently used first out; each cached block carries its min/max octree, built on load.
+//
+// Get() returns a shared pointer, so a block stays valid for its user even after eviction; the
+// budget bounds what the cache itself keeps (in-use blocks may exceed it by one per thread).
+// Prefetch() pages a list of blocks in on a background thread, in order, until the budget is
+// reached; it replaces any earlier prefetch request. The cache does not own the source.
+// Thread safety: all methods may be called from many threads at once.
+#pragma once
+
+#include <condition_variable>
+#include <cstddef>
+#include <cstdint>
+#include <list>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <unordered_map>
+#include <vector>
+
+#include "index/spatial/block_octree.h"
+#include "render/block_source.h"
+
+namespace voxstore::render {
+
+struct CachedBlock {
+  uint32_t id = 0;
+  std::vector<float> values;  // (b+1)^3 vertex samples, x fastest
+  index::BlockOctree octree;
+};
+
+struct BlockCacheStats {
+  int64_t hits = 0;
+  int64_t misses = 0;      // Get() calls that read the block
+  int64_t prefetched = 0;  // blocks read by Prefetch()
+  int64_t evictions = 0;
+  uint64_t bytes_read = 0;
+};
+
+class BlockCache {
+ public:
+  BlockCache(const BlockSource* source, size_t budget_bytes);
+  ~BlockCache();
+  BlockCache(const BlockCache&) = delete;
+  BlockCache& operator=(const BlockCache&) = delete;
+
+  Result<std::shared_ptr<const CachedBlock>> Get(uint32_t id);
+  void Prefetch(std::vector<uint32_t> ids);
+  // Waits until the current prefetch request is done (for tests and measurements).
+  void WaitForPrefetch();
+
+  BlockCacheStats stats() const;
+  size_t resident_bytes() const;
+  size_t budget_bytes() const { return budget_; }
+  // Memory one cached block takes.
+  size_t BlockBytes() const;
+
+ private:
+  using Entry = std::shared_ptr<const CachedBlock>;
+  Result<Entry> Load(uint32_t id) const;
+  // REQUIRES: mu_ held. Inserts (or finds) `entry`, evicting least recently used blocks.
+  Entry InsertLocked(Entry entry);
+  void PrefetchLoop();
+
+  const BlockSource* source_;
+  const size_t budget_;
+  mutable std::mutex mu_;
+  std::list<Entry> lru_;  // front: most recently used
+  std::unordered_map<uint32_t, std::list<Entry>::iterator> map_;
+  BlockCacheStats stats_;
+
+  std::condition_variable prefetch_cv_;
+  std::vector<uint32_t> prefetch_ids_;
+  size_t prefetch_pos_ = 0;
+  bool prefetch_busy_ = false;
+  bool stop_ = false;
+  std::thread prefetcher_;
+};
+
+}  // namespace voxstore::render

@@ -1,0 +1,53 @@
+// Phase I of the hybrid caster (dissertation §5.2.2, §5.3.1, §5.4.1): bounded block lists per
+// 2 × 2 pixel group, built by a front-to-back traversal of the BONO tree that projects the box of
+// every active node onto the screen.
+//
+// A list holds at most k block IDs, in front-to-back order (children of a BONO node are visited
+// nearest-octant-first relative to the eye, which is a visibility order for every ray from it). A
+// node is skipped when every list under its projection is full. Each thread builds the lists of
+// an equal band of group rows. Projections are conservative: a block whose box a pixel's ray
+// meets is projected onto that pixel's group.
+// BlockLists is a plain value; GenerateBlockLists runs its own threads.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "render/camera.h"
+#include "render/paged_volume.h"
+
+namespace voxstore::render {
+
+inline constexpr int kGroupSize = 2;  // pixels per group side
+
+class BlockLists {
+ public:
+  BlockLists(int width, int height, int k);
+  int groups_x() const { return groups_x_; }
+  int groups_y() const { return groups_y_; }
+  int k() const { return k_; }
+  int Group(int px, int py) const { return px / kGroupSize + groups_x_ * (py / kGroupSize); }
+  std::span<const uint32_t> List(int group) const {
+    return {ids_.data() + static_cast<size_t>(group) * k_, count_[group]};
+  }
+  bool Full(int group) const { return count_[group] >= static_cast<uint32_t>(k_); }
+  void Add(int group, uint32_t id) { ids_[static_cast<size_t>(group) * k_ + count_[group]++] = id; }
+
+ private:
+  int groups_x_, groups_y_, k_;
+  std::vector<uint32_t> ids_;
+  std::vector<uint32_t> count_;
+};
+
+struct Phase1ThreadWork {
+  int64_t nodes_visited = 0;  // BONO nodes projected
+  int64_t lists_full = 0;     // lists of this thread's band that reached k
+  double seconds = 0;
+};
+
+// Builds the lists with `threads` threads (one band each). REQUIRES: k >= 1.
+std::vector<Phase1ThreadWork> GenerateBlockLists(const PagedVolume& volume, const CameraRays& rays, double iso,
+                                                 int threads, BlockLists* lists);
+
+}  // namespace voxstore::render

@@ -1,0 +1,48 @@
+#include "render/block_source.h"
+
+#include "storage/blocks/block_file_writer.h"
+
+namespace voxstore::render {
+namespace {
+
+class BlockFileSource final : public BlockSource {
+ public:
+  explicit BlockFileSource(std::unique_ptr<BlockFileReader> reader) : reader_(std::move(reader)) {}
+  const BlockGrid& grid() const override { return reader_->grid(); }
+  ScalarType type() const override { return reader_->type(); }
+  index::ValueRange range(uint32_t id) const override {
+    const BlockTableEntry& e = reader_->entry(id);
+    return {static_cast<float>(e.vmin), static_cast<float>(e.vmax)};
+  }
+  Status ReadBlock(uint32_t id, float* out) const override { return reader_->ReadBlockAsFloat(id, out); }
+  size_t StoredBlockBytes() const override { return reader_->PayloadBytes(); }
+
+ private:
+  std::unique_ptr<BlockFileReader> reader_;
+};
+
+}  // namespace
+
+std::unique_ptr<BlockSource> NewBlockFileSource(std::unique_ptr<BlockFileReader> reader) {
+  return std::make_unique<BlockFileSource>(std::move(reader));
+}
+
+std::string BlockFileName(int b) { return "blocks" + std::to_string(b) + ".vxb"; }
+
+Result<std::unique_ptr<BlockSource>> OpenBlockDirectory(FileSystem* fs, const std::string& dir, int b) {
+  VOXSTORE_ASSIGN_OR_RETURN(auto reader, BlockFileReader::Open(fs, JoinPath(dir, BlockFileName(b))));
+  return NewBlockFileSource(std::move(reader));
+}
+
+Status BuildBlockDirectory(FileSystem* fs, const std::string& dir, VolumeSource* source, std::span<const int> sizes,
+                           Progress* progress) {
+  VOXSTORE_RETURN_IF_ERROR(fs->CreateDirs(dir));
+  for (int b : sizes) {
+    VOXSTORE_ASSIGN_OR_RETURN(auto summary,
+                              BlockFileWriter::Write(fs, JoinPath(dir, BlockFileName(b)), source, b, progress));
+    (void)summary;
+  }
+  return Status::Ok();
+}
+
+}  // namespace voxstore::render

@@ -1,0 +1,50 @@
+// BlockSource: where the renderer's blocks come from — the one seam between the renderer and the
+// storage layout. The block cache pages blocks in through it.
+//
+// The implementation here serves the block files of a directory (one file per block size, named
+// by BlockFileName()); a store integration only has to hand over the time step's directory.
+// Thread safety: every method is const and safe to call concurrently.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+
+#include "index/spatial/value_range.h"
+#include "storage/base/progress.h"
+#include "storage/base/scalar_type.h"
+#include "storage/base/status.h"
+#include "storage/blocks/block_file_reader.h"
+#include "storage/blocks/block_grid.h"
+#include "storage/file_system.h"
+#include "storage/volume_source.h"
+
+namespace voxstore::render {
+
+class BlockSource {
+ public:
+  virtual ~BlockSource() = default;
+  virtual const BlockGrid& grid() const = 0;
+  virtual ScalarType type() const = 0;
+  // (min, max) over block `id`'s vertices.
+  virtual index::ValueRange range(uint32_t id) const = 0;
+  // Reads block `id`'s grid().ValueCount() samples as float into `out`; errors name file and block.
+  virtual Status ReadBlock(uint32_t id, float* out) const = 0;
+  // Bytes read from storage per block read (for statistics).
+  virtual size_t StoredBlockBytes() const = 0;
+};
+
+// A BlockSource over one block file.
+std::unique_ptr<BlockSource> NewBlockFileSource(std::unique_ptr<BlockFileReader> reader);
+
+// "blocks4.vxb" / "blocks8.vxb": the file of block size b inside a block directory.
+std::string BlockFileName(int b);
+// Opens `dir`/BlockFileName(b).
+Result<std::unique_ptr<BlockSource>> OpenBlockDirectory(FileSystem* fs, const std::string& dir, int b);
+// Writes one block file per size in `sizes` into `dir` (created if missing), reading `source`
+// once per size.
+Status BuildBlockDirectory(FileSystem* fs, const std::string& dir, VolumeSource* source, std::span<const int> sizes,
+                           Progress* progress = NoProgress());
+
+}  // namespace voxstore::render

@@ -1,0 +1,67 @@
+// IsoTracer: the per-ray work shared by the hybrid caster and the octree baseline — the first
+// isosurface crossing of a ray inside one block (front-to-back walk of the block's min/max
+// octree, exact intersection of every active cell met) or over the whole volume (front-to-back
+// BONO traversal), and diffuse shading of a hit.
+//
+// Node boxes are tested slightly enlarged and cell boxes exactly, so the first hit of a ray is the
+// same whatever path reached its cell (block size, list order, k, thread): every caster produces
+// the same image. Committed once per frame (volume, λ); thread-safe: Trace* may run concurrently.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <span>
+
+#include "render/paged_volume.h"
+#include "render/vec3.h"
+
+namespace voxstore::render {
+
+struct Ray {
+  Ray(const Vec3& o, const Vec3& d);
+  Vec3 origin, dir, inv_dir;
+  int sign_mask = 0;  // bit a set when dir[a] < 0: the octant a front-to-back walk enters first
+};
+
+// Ray interval [*t0, *t1] inside the box [lo, hi] (t unrestricted); false when the ray misses it.
+bool RayBox(const Ray& ray, const Vec3& lo, const Vec3& hi, double* t0, double* t1);
+
+struct RayWork {
+  int64_t traversal_steps = 0;  // BONO and octree nodes visited
+  int64_t intersections = 0;    // exact ray–cell intersections computed
+};
+
+struct IsoHit {
+  double t = 0;   // distance from the ray origin (the eye)
+  Vec3 gradient;  // of the trilinear interpolant at the hit
+};
+
+class IsoTracer {
+ public:
+  IsoTracer(PagedVolume* volume, double iso) : volume_(volume), iso_(iso) {}
+
+  // Whether the ray (t >= 0) meets block `id`'s box; counts one traversal step.
+  bool MeetsBlock(const Ray& ray, uint32_t id, RayWork* work) const;
+  // First crossing inside block `id`, or nullopt in *hit.
+  Status TraceBlock(const Ray& ray, uint32_t id, RayWork* work, std::optional<IsoHit>* hit) const;
+  // First crossing over the whole volume, skipping the blocks listed in `skip`.
+  Status TraceVolume(const Ray& ray, std::span<const uint32_t> skip, RayWork* work,
+                     std::optional<IsoHit>* hit) const;
+
+ private:
+  bool TraceOctree(const Ray& ray, const CachedBlock& block, int level, int x, int y, int z, RayWork* work,
+                   std::optional<IsoHit>* hit) const;
+  bool TraceLeafCells(const Ray& ray, const CachedBlock& block, int x, int y, int z, RayWork* work,
+                      std::optional<IsoHit>* hit) const;
+  Status TraceBonoNode(const Ray& ray, uint32_t node, const std::array<int64_t, 3>& origin,
+                       std::span<const uint32_t> skip, RayWork* work, std::optional<IsoHit>* hit) const;
+
+  PagedVolume* volume_;
+  double iso_;
+};
+
+// RGBA of a hit under the diffuse model with a headlight (two-sided: |n·d|), alpha 1.
+std::array<float, 4> ShadeHit(const Ray& ray, const IsoHit& hit);
+
+}  // namespace voxstore::render
