@@ -1,4 +1,12 @@
 # voxstore_query (DESIGN.md): may link only voxstore_index voxstore_storage.
-# The target is declared here once the folder has sources:
-#   voxstore_library(voxstore_query a.cc b.cc ...)
-#   target_link_libraries(voxstore_query PUBLIC voxstore_index voxstore_storage)
+voxstore_library(voxstore_query
+  isosurface.cc
+  isosurface_query.cc
+  marching_cubes.cc
+  mesh_merger.cc
+  mesh_sink.cc
+  metacell_triangulator.cc
+  ply_reader.cc
+  ply_writer.cc
+)
+target_link_libraries(voxstore_query PUBLIC voxstore_index voxstore_storage)

@@ -1,0 +1,140 @@
+#include "query/isosurface.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <map>
+#include <mutex>
+#include <string>
+
+#include "storage/base/parallel.h"
+
+namespace voxstore::query {
+namespace {
+
+// Hands batches to the merger in index order, whichever thread finishes them; the thread that
+// completes the next batch in order merges every batch that is ready. Threads that run more than
+// `max_waiting` batches ahead wait, which bounds memory.
+class BatchSequencer {
+ public:
+  BatchSequencer(MeshMerger* merger, size_t max_waiting) : merger_(merger), max_waiting_(max_waiting) {}
+
+  Status Submit(int64_t index, BatchMesh batch) {
+    std::unique_lock<std::mutex> lock(mu_);
+    if (!failure_.ok()) return failure_;
+    waiting_.emplace(index, std::move(batch));
+    if (merging_) {
+      ready_.wait(lock, [&] { return !failure_.ok() || waiting_.size() <= max_waiting_; });
+      return failure_;
+    }
+    merging_ = true;
+    for (auto it = waiting_.find(next_); failure_.ok() && it != waiting_.end(); it = waiting_.find(next_)) {
+      BatchMesh ready = std::move(it->second);
+      waiting_.erase(it);
+      lock.unlock();
+      Status s = merger_->Merge(ready);
+      lock.lock();
+      if (!s.ok()) failure_ = s;
+      ++next_;
+      ready_.notify_all();
+    }
+    merging_ = false;
+    return failure_;
+  }
+  // Stops the sequence after a failure elsewhere (the missing batch will never come).
+  void Abort(const Status& why) {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (failure_.ok()) failure_ = why;
+    ready_.notify_all();
+  }
+
+ private:
+  MeshMerger* merger_;
+  const size_t max_waiting_;
+  std::mutex mu_;
+  std::condition_variable ready_;
+  std::map<int64_t, BatchMesh> waiting_;
+  int64_t next_ = 0;
+  bool merging_ = false;
+  Status failure_;
+};
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+template <typename T>
+IsosurfaceExtractor<T>::IsosurfaceExtractor(const MetacellGrid& grid, double iso, const IsosurfaceOptions& options,
+                                            MeshSink* sink)
+    : grid_(grid), iso_(iso), options_(options), sink_(sink), merger_(sink) {}
+
+template <typename T>
+Status IsosurfaceExtractor<T>::Validate() const {
+  VOXSTORE_RETURN_IF_ERROR(MetacellGrid::Validate(grid_.dims(), grid_.m()));
+  if (std::isnan(iso_)) return Status::InvalidArgument("isovalue nan: expected a number");
+  if (options_.records_per_batch < 1) {
+    return Status::InvalidArgument("records per batch " + std::to_string(options_.records_per_batch) +
+                                   ": expected at least 1");
+  }
+  return Status::Ok();
+}
+
+template <typename T>
+Status IsosurfaceExtractor<T>::Add(const char* records, size_t count) {
+  const auto start = std::chrono::steady_clock::now();
+  VOXSTORE_RETURN_IF_ERROR(Validate());
+  const size_t record_bytes = grid_.RecordBytes(ScalarTypeOf<T>::value);
+  const int64_t per_batch = options_.records_per_batch;
+  const int64_t batches = (static_cast<int64_t>(count) + per_batch - 1) / per_batch;
+  const int threads = ResolveThreads(options_.threads);
+  BatchSequencer sequencer(&merger_, 2 * static_cast<size_t>(threads) + 2);
+  Progress* progress = options_.progress != nullptr ? options_.progress : NoProgress();
+  Status status = ParallelFor(batches, 1, threads, [&](int64_t begin, int64_t end) -> Status {
+    for (int64_t b = begin; b < end; ++b) {
+      const size_t first = static_cast<size_t>(b * per_batch);
+      const size_t last = std::min(count, first + static_cast<size_t>(per_batch));
+      Status s = progress->Cancelled() ? Status::Cancelled("isosurface extraction cancelled") : Status::Ok();
+      MetacellTriangulator<T> triangulator(grid_, iso_, options_.normals);
+      for (size_t r = first; s.ok() && r < last; ++r) s = triangulator.Add(records + r * record_bytes);
+      if (!s.ok()) {
+        sequencer.Abort(s);
+        return s;
+      }
+      VOXSTORE_RETURN_IF_ERROR(sequencer.Submit(b, triangulator.TakeBatch()));
+      progress->Advance(last - first);
+    }
+    return Status::Ok();
+  });
+  UpdateStats(SecondsSince(start));
+  return status;
+}
+
+template <typename T>
+Status IsosurfaceExtractor<T>::Finish() {
+  const auto start = std::chrono::steady_clock::now();
+  Status status = sink_->Finish();
+  const double seconds = SecondsSince(start);
+  finish_seconds_ += seconds;
+  UpdateStats(seconds);
+  return status;
+}
+
+template <typename T>
+void IsosurfaceExtractor<T>::UpdateStats(double seconds) {
+  stats_.metacells = merger_.metacells();
+  stats_.active_cells = merger_.active_cells();
+  stats_.triangles = merger_.triangles();
+  stats_.vertices = merger_.vertices();
+  stats_.seconds += seconds;
+  stats_.output_seconds = finish_seconds_ + merger_.sink_seconds();
+}
+
+template class IsosurfaceExtractor<uint8_t>;
+template class IsosurfaceExtractor<uint16_t>;
+template class IsosurfaceExtractor<int16_t>;
+template class IsosurfaceExtractor<float>;
+
+}  // namespace voxstore::query

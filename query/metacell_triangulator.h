@@ -1,0 +1,109 @@
+// MetacellTriangulator: marching cubes over the active cells of metacell records
+// (storage/metacell/metacell_grid.h), producing a BatchMesh whose vertices are numbered within
+// the batch. IsosurfaceExtractor (query/isosurface.h) runs one per work item on every core and
+// merges the batches into one shared-vertex mesh with MeshMerger (query/mesh_merger.h).
+//
+// Vertex identity: one vertex per intersected grid edge. The global id of an edge is
+//   3 · (x + nx · (y + ny · z)) + axis,   (x, y, z) its lower vertex, axis 0/1/2 = x/y/z.
+// Only edges on a plane between two metacells (a coordinate other than the edge's axis is a
+// multiple of m strictly inside the volume) can belong to several metacells; such a vertex is
+// "shared" and carries its edge id (and how many metacells contain it, 2 or 4) so the merger can
+// deduplicate it. Every other vertex is numbered locally, without any lookup. Within a batch the
+// shared vertices are deduplicated through a hash map keyed by edge id, so memory is
+// O(vertices of the batch) here and O(face vertices) in the merger.
+// Positions: linear interpolation on the edge in voxel space (EdgeCrossing in
+// query/marching_cubes.h). Normals (optional): −gradient, normalised, interpolated along the edge
+// from the gradients at its two vertices; gradients are central differences, one-sided where the
+// neighbour lies outside the record's real vertices (metacell faces and the volume's border), as
+// a record holds no samples beyond its one-vertex overlap. A vertex where the gradient vanishes
+// gets the normal (0, 0, 0).
+// Only cells inside the record's CellExtent() are triangulated; the record's vmin/vmax header is
+// not consulted, so inactive records are allowed (they add nothing).
+// Thread safety: one triangulator per thread; it owns its scratch buffers and its batch.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "query/marching_cubes.h"
+#include "storage/base/status.h"
+#include "storage/metacell/metacell_grid.h"
+
+namespace voxstore::query {
+
+// The triangles of a batch of metacells, indexing the batch's own vertices.
+struct BatchMesh {
+  // A vertex on a plane between metacells, which other batches may produce too.
+  struct SharedVertex {
+    uint64_t edge = 0;       // global edge id
+    uint32_t vertex = 0;     // index into this batch's vertices
+    uint8_t sharers = 0;     // metacells that contain the edge (2 or 4)
+    uint8_t sightings = 0;   // metacells of this batch that produced it
+  };
+  std::vector<float> positions;      // x, y, z per vertex (voxel space)
+  std::vector<float> normals;        // nx, ny, nz per vertex when normals were asked for
+  std::vector<uint32_t> triangles;   // batch vertex indices, three per triangle
+  std::vector<SharedVertex> shared;  // the batch's shared vertices, in order of creation
+  int64_t metacells = 0;
+  int64_t active_cells = 0;
+
+  size_t vertex_count() const { return positions.size() / 3; }
+};
+
+template <typename T>
+class MetacellTriangulator {
+ public:
+  // REQUIRES: `grid` valid (MetacellGrid::Validate); `iso` not NaN.
+  MetacellTriangulator(const MetacellGrid& grid, double iso, bool normals);
+
+  // Triangulates the active cells of one record (grid.RecordBytes(type of T) bytes at `record`,
+  // read through storage/metacell/metacell_record.h) into the current batch. Fails when the
+  // record's id lies outside the grid.
+  Status Add(const char* record);
+  // Returns the batch built so far and starts an empty one.
+  BatchMesh TakeBatch();
+
+ private:
+  struct ActiveCell {
+    uint32_t vertex;  // local index of the cell's lowest vertex
+    uint8_t cube_case;
+  };
+  // The named stages of one metacell.
+  void LoadRecord(const char* record);
+  void ClassifyCells();
+  void EmitVertices();
+  void EmitTriangles();
+  uint32_t EmitVertex(uint32_t slot);
+  std::array<double, 3> Gradient(uint32_t vertex, const std::array<int, 3>& local) const;
+  std::array<int, 3> LocalCoords(uint32_t vertex) const;
+
+  MetacellGrid grid_;
+  double iso_;
+  bool normals_;
+  int side_;
+  std::array<uint32_t, 3> stride_;            // local index step along x, y, z
+  std::array<uint32_t, 8> corner_offset_;     // local index of corner c relative to the cell
+  std::array<uint32_t, 12> edge_slot_offset_;  // slot of edge e relative to 3 × the cell's index
+  const MarchingCubesTable& table_;
+
+  // The metacell being triangulated.
+  std::array<int64_t, 3> origin_{};
+  std::array<int, 3> extent_{};
+  std::vector<T> values_;
+  std::vector<uint8_t> inside_;
+  std::vector<ActiveCell> active_;
+  std::vector<int32_t> slot_vertex_;  // batch vertex of local edge slot 3·vertex + axis, or −1
+  std::vector<uint32_t> used_slots_;  // slots to reset before the next metacell
+
+  BatchMesh batch_;
+  std::unordered_map<uint64_t, uint32_t> shared_index_;  // edge id → index into batch_.shared
+};
+
+extern template class MetacellTriangulator<uint8_t>;
+extern template class MetacellTriangulator<uint16_t>;
+extern template class MetacellTriangulator<int16_t>;
+extern template class MetacellTriangulator<float>;
+
+}  // namespace voxstore::query
