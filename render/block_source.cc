@@ -27,8 +27,6 @@ std::unique_ptr<BlockSource> NewBlockFileSource(std::unique_ptr<BlockFileReader>
   return std::make_unique<BlockFileSource>(std::move(reader));
 }
 
-std::string BlockFileName(int b) { return "blocks" + std::to_string(b) + ".vxb"; }
-
 Result<std::unique_ptr<BlockSource>> OpenBlockDirectory(FileSystem* fs, const std::string& dir, int b) {
   VOXSTORE_ASSIGN_OR_RETURN(auto reader, BlockFileReader::Open(fs, JoinPath(dir, BlockFileName(b))));
   return NewBlockFileSource(std::move(reader));

@@ -16,6 +16,7 @@
 #include "storage/base/scalar_type.h"
 #include "storage/base/status.h"
 #include "storage/blocks/block_file_reader.h"
+#include "storage/blocks/block_format.h"
 #include "storage/blocks/block_grid.h"
 #include "storage/file_system.h"
 #include "storage/volume_source.h"
@@ -38,9 +39,7 @@ class BlockSource {
 // A BlockSource over one block file.
 std::unique_ptr<BlockSource> NewBlockFileSource(std::unique_ptr<BlockFileReader> reader);
 
-// "blocks4.vxb" / "blocks8.vxb": the file of block size b inside a block directory.
-std::string BlockFileName(int b);
-// Opens `dir`/BlockFileName(b).
+// Opens `dir`/BlockFileName(b) (storage/blocks/block_format.h).
 Result<std::unique_ptr<BlockSource>> OpenBlockDirectory(FileSystem* fs, const std::string& dir, int b);
 // Writes one block file per size in `sizes` into `dir` (created if missing), reading `source`
 // once per size.

@@ -34,6 +34,8 @@ Status WritePng(FileSystem* fs, const std::string& path, const Image& image);
 Status WriteExr(FileSystem* fs, const std::string& path, const Image& image, ExrPixelType type);
 // Reads an OpenEXR file with R, G, B, A and Z channels (as WriteExr writes them).
 Result<Image> ReadExr(FileSystem* fs, const std::string& path);
+// OK when `path` ends in .png or .exr, the outputs WriteImage knows.
+Status CheckImagePath(const std::string& path);
 // Writes PNG for ".png", OpenEXR (half RGBA) for ".exr"; anything else is an error.
 Status WriteImage(FileSystem* fs, const std::string& path, const Image& image);
 

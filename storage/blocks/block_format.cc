@@ -13,6 +13,8 @@ constexpr size_t kHeaderChecksumOffset = 56;
 
 }  // namespace
 
+std::string BlockFileName(int b) { return "blocks" + std::to_string(b) + ".vxb"; }
+
 void EncodeBlockFileHeader(const BlockFileHeader& header, char* dst) {
   std::memset(dst, 0, kBlockFileHeaderBytes);
   std::memcpy(dst, kBlockFileMagic, 8);

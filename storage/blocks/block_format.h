@@ -44,6 +44,10 @@ struct BlockFileFooter {
   uint64_t table_checksum = 0;  // Checksum64 of all table bytes
 };
 
+// "blocks4.vxb" / "blocks8.vxb": the name of the block file of block size b in a time step's
+// directory (or any block directory).
+std::string BlockFileName(int b);
+
 // Encoders write exactly k*Bytes bytes into dst.
 void EncodeBlockFileHeader(const BlockFileHeader& header, char* dst);
 void EncodeBlockTableEntry(const BlockTableEntry& entry, char* dst);

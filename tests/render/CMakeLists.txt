@@ -5,3 +5,4 @@ voxstore_test(ray_cell_intersection_test ray_cell_intersection_test.cc voxstore_
 voxstore_test(tile_schedule_test tile_schedule_test.cc voxstore_render)
 voxstore_test(block_cache_test block_cache_test.cc voxstore_render)
 voxstore_test(iso_renderer_test iso_renderer_test.cc voxstore_render)
+voxstore_test(render_command_test render_command_test.cc voxstore_tools voxstore_render)

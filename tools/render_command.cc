@@ -1,0 +1,222 @@
+// voxstore render: isosurface ray casting of a stored time step (or of an input volume) into a
+// PNG or OpenEXR image, with the renderer's statistics on --stats / --json (DESIGN.md).
+#include <nlohmann/json.hpp>
+#include <ostream>
+
+#include "index/step/time_step_reader.h"
+#include "render/block_source.h"
+#include "render/iso_renderer.h"
+#include "storage/base/parallel.h"
+#include "storage/store/catalog.h"
+#include "tools/cli_values.h"
+#include "tools/command.h"
+#include "tools/format.h"
+#include "tools/source_options.h"
+#include "tools/terminal_progress.h"
+
+namespace voxstore::tools {
+
+namespace po = boost::program_options;
+
+namespace {
+
+struct RenderArgs {
+  std::string store, mode = "iso", camera, view, size, out, block = "auto", cache_budget = "1G";
+  int64_t timestep = -1;
+  double iso = 0, phi = 45, theta = 22.5;
+  int k = 22, threads = 0;
+  bool stats = false, json = false;
+  SourceArgs source;
+};
+
+// Where the blocks come from: a time step's directory, or block files built from --input in memory.
+struct VolumeOrigin {
+  VolumeInfo info;
+  FileSystem* fs = nullptr;
+  std::string dir;
+  std::unique_ptr<FileSystem> scratch;  // holds the block files built from --input
+  std::unique_ptr<VolumeSource> input;
+};
+
+Result<VolumeOrigin> OpenOrigin(const RenderArgs& a, CommandContext& ctx) {
+  VolumeOrigin origin;
+  if (!a.store.empty()) {
+    if (!a.source.input.empty()) return Status::InvalidArgument("--store and --input: give one of them");
+    if (a.timestep < 0) return Status::InvalidArgument("--timestep: required with --store");
+    VOXSTORE_ASSIGN_OR_RETURN(Catalog catalog, Catalog::Open(ctx.fs, a.store));
+    auto entry = catalog.Find(a.timestep);
+    if (!entry) {
+      return Status::NotFound("store " + a.store + ": no time step " + std::to_string(a.timestep) + " (has " +
+                              index::DescribeTimesteps(catalog) + ")");
+    }
+    origin.info = catalog.description().volume;
+    origin.fs = ctx.fs;
+    origin.dir = catalog.StepPath(*entry);
+    return origin;
+  }
+  VOXSTORE_ASSIGN_OR_RETURN(SourceSpec spec, MakeSourceSpec(a.source));
+  VOXSTORE_ASSIGN_OR_RETURN(origin.input, OpenVolumeSource(ctx.fs, spec));
+  origin.info = origin.input->info();
+  origin.scratch = NewMemoryFileSystem();
+  origin.fs = origin.scratch.get();
+  origin.dir = "blocks";
+  return origin;
+}
+
+Result<render::Camera> MakeCamera(const RenderArgs& a, const Dims& dims, CommandContext& ctx) {
+  if (a.camera.empty() == a.view.empty()) return Status::InvalidArgument("--camera or --view: give exactly one");
+  render::Camera camera;
+  if (!a.camera.empty()) {
+    VOXSTORE_ASSIGN_OR_RETURN(std::string text, ReadFileToString(ctx.fs, a.camera));
+    VOXSTORE_ASSIGN_OR_RETURN(camera, render::ParseCameraJson(text, a.camera));
+  } else {
+    VOXSTORE_ASSIGN_OR_RETURN(render::ViewKind kind, render::ParseViewKind(a.view));
+    camera = render::MakeViewCamera(kind, a.phi, a.theta, dims, 512, 512);
+  }
+  if (!a.size.empty()) {
+    int w = 0, h = 0;
+    char x = 0, extra = 0;
+    if (std::sscanf(a.size.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X')) {
+      return Status::InvalidArgument("--size " + a.size + ": expected WxH, e.g. 1024x1024");
+    }
+    camera.width = w;
+    camera.height = h;
+  }
+  VOXSTORE_RETURN_IF_ERROR(render::ValidateCamera(camera, a.camera.empty() ? "camera" : a.camera));
+  return camera;
+}
+
+nlohmann::json StatsJson(const RenderArgs& a, const render::Camera& camera, int b, int threads,
+                         const render::IsoRenderStats& s, const render::PagedVolume& volume) {
+  nlohmann::json per_thread = nlohmann::json::array();
+  for (const auto& w : s.per_thread) {
+    per_thread.push_back({{"rays", w.rays},
+                          {"traversal_steps", w.traversal_steps},
+                          {"intersections", w.intersections},
+                          {"phase1_nodes", w.phase1_nodes},
+                          {"phase1_seconds", w.phase1_seconds},
+                          {"phase2_seconds", w.phase2_seconds}});
+  }
+  const auto cache = const_cast<render::PagedVolume&>(volume).cache().stats();
+  return {{"mode", "iso"},
+          {"iso", a.iso},
+          {"width", camera.width},
+          {"height", camera.height},
+          {"k", a.k},
+          {"block_size", b},
+          {"threads", threads},
+          {"seconds", {{"phase1", s.phase1_seconds}, {"phase2", s.phase2_seconds}, {"total", s.total_seconds}}},
+          {"rays", s.rays},
+          {"rays_without_hit", s.rays_without_hit},
+          {"resumed_rays", s.resumed_rays},
+          {"traversal_steps", s.traversal_steps},
+          {"intersections", s.intersections},
+          {"composition_steps", 0},
+          {"lists_full", s.lists_full},
+          {"tile_groups", s.tile_groups},
+          {"bono_bytes", volume.bono().SerializedBytes()},
+          {"cache", {{"hits", cache.hits}, {"misses", cache.misses}, {"prefetched", cache.prefetched},
+                     {"evictions", cache.evictions}, {"bytes_read", cache.bytes_read}}},
+          {"per_thread", per_thread}};
+}
+
+void PrintStats(const nlohmann::json& j, std::ostream& out) {
+  out << "render iso " << j["width"] << "x" << j["height"] << ", k=" << j["k"] << ", blocks of " << j["block_size"]
+      << "^3, " << j["threads"] << " thread(s)\n"
+      << "  phase I " << FormatSeconds(j["seconds"]["phase1"]) << ", phase II " << FormatSeconds(j["seconds"]["phase2"])
+      << ", total " << FormatSeconds(j["seconds"]["total"]) << "\n"
+      << "  rays " << j["rays"] << " (" << j["rays_without_hit"] << " without hit, " << j["resumed_rays"]
+      << " resumed after a full list), traversal steps " << j["traversal_steps"] << ", intersections "
+      << j["intersections"] << ", lists full " << j["lists_full"] << "\n"
+      << "  cache: " << j["cache"]["misses"] << " misses, " << j["cache"]["hits"] << " hits, "
+      << j["cache"]["prefetched"] << " prefetched, " << FormatBytes(j["cache"]["bytes_read"]) << " read\n";
+  for (size_t t = 0; t < j["per_thread"].size(); ++t) {
+    const auto& w = j["per_thread"][t];
+    out << "  thread " << t << ": rays " << w["rays"] << ", traversal " << w["traversal_steps"] << ", intersections "
+        << w["intersections"] << ", phase I " << FormatSeconds(w["phase1_seconds"]) << ", phase II "
+        << FormatSeconds(w["phase2_seconds"]) << "\n";
+  }
+}
+
+}  // namespace
+
+int RunRender(const std::vector<std::string>& args, CommandContext& ctx) {
+  po::options_description options("render options");
+  RenderArgs a;
+  options.add_options()
+      ("store", po::value(&a.store), "store directory (with --timestep)")
+      ("timestep", po::value(&a.timestep), "time step to render")
+      ("mode", po::value(&a.mode)->default_value("iso"), "iso (isosurface ray casting)")
+      ("iso", po::value(&a.iso)->required(), "isovalue λ: the surface where the field crosses it")
+      ("camera", po::value(&a.camera), "camera JSON file (DESIGN.md)")
+      ("view", po::value(&a.view), "far | close: the views of §5.6 (with --phi, --theta)")
+      ("phi", po::value(&a.phi)->default_value(45), "zenith angle of the eye, degrees")
+      ("theta", po::value(&a.theta)->default_value(22.5), "azimuth angle of the eye, degrees")
+      ("size", po::value(&a.size), "image size WxH (default: the camera's, 512x512 for --view)")
+      ("out", po::value(&a.out)->required(), "output image: .png (8-bit RGBA) or .exr (RGBA + Z)")
+      ("k", po::value(&a.k)->default_value(22), "block list bound per 2x2 pixels; 0 = octree ray caster")
+      ("block", po::value(&a.block)->default_value("auto"), "block size: auto | 4 | 8")
+      ("threads", po::value(&a.threads)->default_value(0), "threads (0 = all cores)")
+      ("cache-budget", po::value(&a.cache_budget)->default_value("1G"), "block cache budget, e.g. 512M")
+      ("stats", po::bool_switch(&a.stats), "print the renderer's statistics")
+      ("json", po::bool_switch(&a.json), "print the statistics as one JSON object");
+  AddSourceOptions(&options, &a.source);
+  po::variables_map vm;
+  bool help = false;
+  if (!ParseCommandLine("render", options, args, ctx, &vm, &help)) return 2;
+  if (help) return 0;
+  auto fail = [&](const Status& s) { return ReportError("render", s, ctx); };
+
+  if (a.mode != "iso") return fail(Status::Unsupported("--mode " + a.mode + ": expected iso"));
+  if (a.k < 0) return fail(Status::InvalidArgument("--k " + std::to_string(a.k) + ": expected >= 0"));
+  if (a.threads < 0) return fail(Status::InvalidArgument("--threads: expected >= 0"));
+  if (a.store.empty() && a.source.input.empty()) return fail(Status::InvalidArgument("--store or --input: required"));
+  if (Status s = render::CheckImagePath(a.out); !s.ok()) return fail(s);
+  auto budget = ParseByteSize("--cache-budget", a.cache_budget);
+  if (!budget.ok()) return fail(budget.status());
+  auto origin = OpenOrigin(a, ctx);
+  if (!origin.ok()) return fail(origin.status());
+  const VolumeInfo& info = origin->info;
+  if (!(a.iso >= ScalarTypeLowest(info.type) && a.iso <= ScalarTypeMax(info.type))) {
+    return fail(Status::InvalidArgument("--iso " + FormatFixed(a.iso, 3) + ": outside the " +
+                                        std::string(ScalarTypeName(info.type)) + " range [" +
+                                        FormatFixed(ScalarTypeLowest(info.type), 0) + ", " +
+                                        FormatFixed(ScalarTypeMax(info.type), 0) + "]"));
+  }
+  auto camera = MakeCamera(a, info.dims, ctx);
+  if (!camera.ok()) return fail(camera.status());
+  int b = 0;
+  if (a.block == "auto") {
+    b = render::ChooseBlockSize(*camera, info.dims);
+  } else if (a.block == "4" || a.block == "8") {
+    b = a.block[0] - '0';
+  } else {
+    return fail(Status::InvalidArgument("--block " + a.block + ": expected auto, 4 or 8"));
+  }
+  if (origin->input) {
+    TerminalProgress progress(ctx.out, ctx.interactive, "blocks");
+    const int sizes[] = {b};
+    Status built = render::BuildBlockDirectory(origin->fs, origin->dir, origin->input.get(), sizes, &progress);
+    progress.Finish();
+    if (!built.ok()) return fail(built);
+  }
+  const std::string block_file = JoinPath(origin->dir, BlockFileName(b));
+  if (!origin->input && !origin->fs->FileExists(block_file)) {
+    return fail(Status::NotFound("time step " + std::to_string(a.timestep) + " of store " + a.store +
+                                 ": no block file " + block_file + " (blocks of " + std::to_string(b) + "^3)"));
+  }
+  auto source = render::OpenBlockDirectory(origin->fs, origin->dir, b);
+  if (!source.ok()) return fail(source.status());
+  render::PagedVolume volume(std::move(source).value(), *budget);
+  const int threads = ResolveThreads(a.threads);
+  auto result = render::RenderIsosurface(&volume, *camera, {a.iso, a.k, threads, true});
+  if (!result.ok()) return fail(result.status());
+  Status written = render::WriteImage(ctx.fs, a.out, result->image);
+  if (!written.ok()) return fail(written);
+  const nlohmann::json j = StatsJson(a, *camera, b, threads, result->stats, volume);
+  if (a.json) ctx.out << j.dump() << "\n";
+  if (a.stats && !a.json) PrintStats(j, ctx.out);
+  return 0;
+}
+
+}  // namespace voxstore::tools
