@@ -20,22 +20,26 @@ namespace {
 constexpr uint32_t kNoPosition = std::numeric_limits<uint32_t>::max();
 constexpr size_t kBucketPositionBytes = sizeof(uint32_t);
 // Write buffer of each bucket file (external path).
-constexpr size_t kBucketBufferBytes = 256 << 10;
+constexpr uint64_t kMinBucketBufferBytes = 4 << 10;
+constexpr uint64_t kMaxBucketBufferBytes = 256 << 10;
 // Target chunk sizes of the brick file.
 constexpr size_t kUncompressedChunkBytes = 16 << 10;
 constexpr size_t kCompressedChunkBytes = 64 << 10;
 // Brick writer buffers, chunk staging and compression contexts.
 constexpr uint64_t kWriterBytes = 12u << 20;
 
-// Memory the ingest needs whatever the records: the encoder's slices and layer, the intervals and
-// (external path) the id → position table.
-uint64_t FixedMemoryBytes(const MetacellGrid& grid, const VolumeInfo& info) {
+}  // namespace
+
+uint64_t IngestFixedMemoryBytes(const VolumeInfo& info, int metacell_size) {
+  const MetacellGrid grid(info.dims, metacell_size);
   const Dims g = grid.counts();
   const uint64_t encoder = static_cast<uint64_t>(grid.m() + 2) * static_cast<uint64_t>(info.SliceBytes()) +
                            static_cast<uint64_t>(g.x * g.y) * grid.RecordBytes(info.type);
   const uint64_t per_metacell = sizeof(MetacellInterval) + sizeof(uint32_t);
   return encoder + static_cast<uint64_t>(grid.total()) * per_metacell + kWriterBytes;
 }
+
+namespace {
 
 struct FirstPass {
   std::vector<MetacellInterval> intervals;  // of the stored (non-constant) metacells, in id order
@@ -98,18 +102,16 @@ Status WriteExternally(FileSystem* fs, VolumeSource* source, const MetacellGrid&
   // Permuting a bucket holds it twice (as read, and placed): 2·rb + 4 bytes per record.
   const uint64_t per_bucket = std::max<uint64_t>(1, record_budget / (2 * rb + kBucketPositionBytes));
   const uint64_t buckets = (order.size() + per_bucket - 1) / per_bucket;
-  if (buckets * kBucketBufferBytes > record_budget / 2) {
-    return Status::InvalidArgument("memory budget too small for " + std::to_string(order.size()) +
-                                   " records of " + std::to_string(rb) + " bytes: it would need " +
-                                   std::to_string(buckets) + " bucket files");
-  }
+  // The buckets' write buffers share a quarter of the budget.
+  const size_t buffer_bytes = static_cast<size_t>(
+      std::clamp<uint64_t>(record_budget / 4 / buckets, kMinBucketBufferBytes, kMaxBucketBufferBytes));
   *bucket_count = buckets;
   auto bucket_path = [&](uint64_t b) { return JoinPath(dir, "bucket-" + std::to_string(b) + ".tmp"); };
 
   std::vector<std::unique_ptr<WritableFile>> files(buckets);
   for (uint64_t b = 0; b < buckets; ++b) {
     VOXSTORE_ASSIGN_OR_RETURN(files[b],
-                              fs->NewWritableFile(bucket_path(b), FileOptions{.write_buffer_bytes = kBucketBufferBytes}));
+                              fs->NewWritableFile(bucket_path(b), FileOptions{.write_buffer_bytes = buffer_bytes}));
   }
   VOXSTORE_RETURN_IF_ERROR(ForEachMetacellLayer(
       source, grid, progress,
@@ -174,12 +176,11 @@ Result<IngestResult> IngestTimeStep(FileSystem* fs, const std::string& store_dir
   const MetacellGrid grid(info.dims, options.metacell_size);
   const ScalarType type = info.type;
   const size_t rb = grid.RecordBytes(type);
-  const uint64_t fixed = FixedMemoryBytes(grid, info);
-  constexpr uint64_t kMinRecordBytes = 8u << 20;
-  if (options.memory_budget < fixed + kMinRecordBytes) {
+  const uint64_t fixed = IngestFixedMemoryBytes(info, options.metacell_size);
+  if (options.memory_budget < fixed + kMinIngestRecordBytes) {
     return Status::InvalidArgument("memory budget " + std::to_string(options.memory_budget >> 20) +
                                    " MiB: a " + DimsToString(info.dims) + " volume needs at least " +
-                                   std::to_string((fixed + kMinRecordBytes + (1 << 20) - 1) >> 20) + " MiB");
+                                   std::to_string((fixed + kMinIngestRecordBytes + (1 << 20) - 1) >> 20) + " MiB");
   }
   const uint64_t record_budget = options.memory_budget - fixed;
 

@@ -48,6 +48,11 @@ struct IngestResult {
   uint64_t buckets = 0;      // bucket files of the external path
 };
 
+// Memory an ingest of a volume of this shape needs whatever its records (encoder slices, intervals,
+// the id → position table, write buffers). A budget must exceed it by kMinIngestRecordBytes.
+uint64_t IngestFixedMemoryBytes(const VolumeInfo& info, int metacell_size);
+inline constexpr uint64_t kMinIngestRecordBytes = 64u << 10;
+
 // Ingests `source` as `timestep` into the store at `store_dir`, creating the store when it does not
 // exist (its grid, type, metacell size and compression come from the source and options; an
 // existing store must match them: one-line error otherwise).
