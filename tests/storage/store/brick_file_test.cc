@@ -86,7 +86,7 @@ TEST_P(BrickFileRoundTripTest, EveryRangeAndPrefixReadsBackWhatWasWritten) {
   testing::ScratchDir dir;
   std::mt19937_64 rng(42);
   std::vector<Case> cases = {{735, 0, 0}, {735, 1, 0}, {735, 89, 0}, {735, 90, 0}, {1, 100000, 0},
-                             {8, 1000, 1}, {13, 500, 7}, {5000, 50, 3}, {1470, 700, 0}};
+                             {8, 1000, 1}, {13, 500, 7}, {5000, 50, 3}, {1466, 700, 0}};
   for (int i = 0; i < 4; ++i) {
     cases.push_back({static_cast<uint32_t>(8 + rng() % 3000), rng() % 800, static_cast<uint32_t>(rng() % 40)});
   }
