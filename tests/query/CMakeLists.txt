@@ -10,7 +10,7 @@ voxstore_test(ply_writer_test ply_writer_test.cc voxstore_query_test_support)
 voxstore_test(ply_reader_test ply_reader_test.cc voxstore_query)
 
 # Counts against VTK's vtkFlyingEdges3D; skips itself when VOXSTORE_VTK_PYTHON cannot import vtk.
-set(VOXSTORE_VTK_PYTHON "/usr/bin/python3" CACHE FILEPATH "A Python that can import vtk (python3-vtk9)")
+set(VOXSTORE_VTK_PYTHON "/usr/bin/python3" CACHE STRING "A Python that can import vtk (python3-vtk9)")
 voxstore_test(vtk_flying_edges_test vtk_flying_edges_test.cc voxstore_query_test_support nlohmann_json::nlohmann_json)
 target_compile_definitions(vtk_flying_edges_test PRIVATE
   VOXSTORE_VTK_PYTHON="${VOXSTORE_VTK_PYTHON}"
