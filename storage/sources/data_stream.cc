@@ -115,10 +115,14 @@ class DecodingDataStream final : public DataStream {
 
 std::string_view CodecName(Codec codec) {
   switch (codec) {
-    case Codec::kNone: return "raw";
-    case Codec::kGzip: return "gzip";
-    case Codec::kZlib: return "zlib";
-    case Codec::kZstd: return "zstd";
+    case Codec::kNone:
+      return "raw";
+    case Codec::kGzip:
+      return "gzip";
+    case Codec::kZlib:
+      return "zlib";
+    case Codec::kZstd:
+      return "zstd";
   }
   return "unknown";
 }
@@ -129,8 +133,9 @@ Result<std::unique_ptr<DataStream>> OpenDataStream(FileSystem* fs, const std::st
   if (codec == Codec::kNone) {
     return std::unique_ptr<DataStream>(new PlainDataStream(std::move(file), file_offset));
   }
-  std::unique_ptr<Decoder> decoder = codec == Codec::kZstd ? NewZstdDecoder(file.get(), file_offset)
-                                                           : NewInflateDecoder(file.get(), file_offset, codec);
+  std::unique_ptr<Decoder> decoder = codec == Codec::kZstd
+                                         ? NewZstdDecoder(file.get(), file_offset)
+                                         : NewInflateDecoder(file.get(), file_offset, codec);
   return std::unique_ptr<DataStream>(new DecodingDataStream(std::move(file), codec, std::move(decoder)));
 }
 

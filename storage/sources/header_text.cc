@@ -99,7 +99,8 @@ Status MissingField(const std::string& path, int end_line, std::string_view fiel
 }
 
 Status FieldError(const std::string& path, int line, std::string_view field, const std::string& what) {
-  return Status::Corruption(path + ":" + std::to_string(line) + ": field '" + std::string(field) + "': " + what);
+  return Status::Corruption(path + ":" + std::to_string(line) + ": field '" + std::string(field) +
+                            "': " + what);
 }
 
 Status UnsupportedAt(const std::string& path, int line, const std::string& what) {

@@ -32,7 +32,7 @@ class HeaderLineReader {
 
  private:
   const ReadableFile* file_;
-  std::string buffer_;        // bytes read from the file from offset_ on
+  std::string buffer_;  // bytes read from the file from offset_ on
   uint64_t offset_ = 0;
   int line_number_ = 0;
 };

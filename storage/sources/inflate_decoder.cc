@@ -4,7 +4,6 @@
 #include <boost/iostreams/filter/gzip.hpp>
 #include <boost/iostreams/filter/zlib.hpp>
 #include <boost/iostreams/filtering_streambuf.hpp>
-
 #include <exception>
 #include <ios>
 #include <string>
@@ -48,6 +47,32 @@ class FileDevice {
   DeviceState* state_;
 };
 
+// What went wrong, in words, from zlib's return codes.
+std::string ZlibReason(int code) {
+  if (code == bio::zlib::data_error) return "invalid deflate data";
+  if (code == bio::zlib::buf_error) return "truncated deflate data";
+  if (code == bio::zlib::mem_error) return "out of memory";
+  return "zlib error " + std::to_string(code);
+}
+
+std::string GzipReason(const bio::gzip_error& e) {
+  switch (e.error()) {
+    case bio::gzip::zlib_error:
+      return ZlibReason(e.zlib_error_code());
+    case bio::gzip::bad_crc:
+      return "CRC mismatch";
+    case bio::gzip::bad_length:
+      return "length mismatch";
+    case bio::gzip::bad_header:
+      return "bad gzip header";
+    case bio::gzip::bad_footer:
+      return "missing or bad gzip footer";
+    case bio::gzip::bad_method:
+      return "unsupported compression method";
+  }
+  return e.what();
+}
+
 class InflateDecoder final : public Decoder {
  public:
   InflateDecoder(const ReadableFile* file, uint64_t offset, Codec codec)
@@ -63,13 +88,22 @@ class InflateDecoder final : public Decoder {
         if (got <= 0) break;
         total += static_cast<size_t>(got);
       }
+    } catch (const bio::gzip_error& e) {
+      return Failed(GzipReason(e));
+    } catch (const bio::zlib_error& e) {
+      return Failed(ZlibReason(e.error()));
     } catch (const std::exception& e) {
-      chain_.reset();  // the filter state is unusable; the next Read starts over
-      if (!state_.error.ok()) return state_.error;
-      return Status::Corruption(file_->path() + ": " + std::string(CodecName(codec_)) +
-                                " data is corrupt or truncated (" + e.what() + ")");
+      return Failed(e.what());
     }
     return total;
+  }
+
+  // The filter chain is unusable after an exception; the caller restarts before reading again.
+  Status Failed(const std::string& reason) {
+    chain_.reset();
+    if (!state_.error.ok()) return state_.error;  // the file read failed, not the decoding
+    return Status::Corruption(file_->path() + ": " + std::string(CodecName(codec_)) +
+                              " data is corrupt or truncated (" + reason + ")");
   }
 
   Status Restart() override {

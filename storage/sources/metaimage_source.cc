@@ -39,56 +39,69 @@ Status ParseField(const std::string& path, int line, std::string_view name, std:
                   MetaFields* f) {
   auto boolean = [&](HeaderField<bool>* out) {
     *out = {ParseBool(value), line};
-    return out->value ? Status::Ok() : FieldError(path, line, name, "expected True or False, got '" + std::string(value) + "'");
+    return out->value
+               ? Status::Ok()
+               : FieldError(path, line, name, "expected True or False, got '" + std::string(value) + "'");
   };
-  if (name == "NDims") return ParseIntField(path, line, name, value, &f->ndims);
+  if (name == "NDims") {
+    VOXSTORE_RETURN_IF_ERROR(ParseIntField(path, line, name, value, &f->ndims));
+    if (*f->ndims.value != 3)
+      return UnsupportedAt(path, line, "NDims " + std::string(value) + " is not supported (3)");
+    return Status::Ok();
+  }
   if (name == "HeaderSize") return ParseIntField(path, line, name, value, &f->header_size);
   if (name == "BinaryDataByteOrderMSB" || name == "ElementByteOrderMSB") return boolean(&f->big_endian);
   if (name == "CompressedData") return boolean(&f->compressed);
   if (name == "DimSize") {
     f->dim_size = {ParseIntList(value), line};
-    if (!f->dim_size.value || f->dim_size.value->size() != 3) return FieldError(path, line, name, "expected 3 integers");
+    if (!f->dim_size.value || f->dim_size.value->size() != 3)
+      return FieldError(path, line, name, "expected 3 integers");
   } else if (name == "ElementSpacing") {
     f->spacing = {ParseDoubleList(value), line};
-    if (!f->spacing.value || f->spacing.value->size() != 3) return FieldError(path, line, name, "expected 3 numbers");
+    if (!f->spacing.value || f->spacing.value->size() != 3)
+      return FieldError(path, line, name, "expected 3 numbers");
     for (double s : *f->spacing.value) {
       if (!std::isfinite(s) || s <= 0) return FieldError(path, line, name, "expected positive spacings");
     }
   } else if (name == "ElementType") {
     f->type = {ParseElementType(value), line};
     if (!f->type.value) {
-      return UnsupportedAt(path, line, "ElementType '" + std::string(value) +
-                                           "' is not supported (MET_UCHAR, MET_USHORT, MET_SHORT or MET_FLOAT)");
+      return UnsupportedAt(path, line,
+                           "ElementType '" + std::string(value) +
+                               "' is not supported (MET_UCHAR, MET_USHORT, MET_SHORT or MET_FLOAT)");
     }
   } else if (name == "ObjectType") {
-    if (value != "Image") return UnsupportedAt(path, line, "ObjectType '" + std::string(value) + "' is not supported (Image)");
+    if (value != "Image")
+      return UnsupportedAt(path, line, "ObjectType '" + std::string(value) + "' is not supported (Image)");
   } else if (name == "BinaryData") {
-    if (ParseBool(value) != true) return UnsupportedAt(path, line, "BinaryData '" + std::string(value) + "' is not supported (True)");
+    if (ParseBool(value) != true)
+      return UnsupportedAt(path, line, "BinaryData '" + std::string(value) + "' is not supported (True)");
   } else if (name == "ElementNumberOfChannels") {
-    if (value != "1") return UnsupportedAt(path, line, "ElementNumberOfChannels '" + std::string(value) + "' is not supported (1)");
+    if (value != "1")
+      return UnsupportedAt(path, line,
+                           "ElementNumberOfChannels '" + std::string(value) + "' is not supported (1)");
   } else if (name == "ElementDataFile") {
     if (value.empty()) return FieldError(path, line, name, "expected LOCAL or a file name");
     if (value.substr(0, 4) == "LIST" || value.find('%') != std::string_view::npos) {
-      return UnsupportedAt(path, line, "ElementDataFile '" + std::string(value) + "': multi-file data is not supported");
+      return UnsupportedAt(path, line,
+                           "ElementDataFile '" + std::string(value) + "': multi-file data is not supported");
     }
     f->data_file = {std::string(value), line};
   }
   return Status::Ok();
 }
 
-Result<std::unique_ptr<VolumeSource>> BuildSource(FileSystem* fs, const std::string& path, const MetaFields& f,
-                                                  int end_line, uint64_t header_end) {
+Result<std::unique_ptr<VolumeSource>> BuildSource(FileSystem* fs, const std::string& path,
+                                                  const MetaFields& f, int end_line, uint64_t header_end) {
   if (!f.data_file.value) return MissingField(path, end_line, "ElementDataFile");
   if (!f.ndims.value) return MissingField(path, end_line, "NDims");
-  if (*f.ndims.value != 3) {
-    return UnsupportedAt(path, f.ndims.line, "NDims " + std::to_string(*f.ndims.value) + " is not supported (3)");
-  }
   if (!f.dim_size.value) return MissingField(path, end_line, "DimSize");
   if (!f.type.value) return MissingField(path, end_line, "ElementType");
   VolumeInfo info;
   const std::vector<int64_t>& d = *f.dim_size.value;
   info.dims = Dims{d[0], d[1], d[2]};
-  VOXSTORE_RETURN_IF_ERROR(ValidateDims(info.dims, path + ":" + std::to_string(f.dim_size.line) + ": field 'DimSize'"));
+  VOXSTORE_RETURN_IF_ERROR(
+      ValidateDims(info.dims, path + ":" + std::to_string(f.dim_size.line) + ": field 'DimSize'"));
   info.type = *f.type.value;
   if (f.spacing.value) info.spacing = {(*f.spacing.value)[0], (*f.spacing.value)[1], (*f.spacing.value)[2]};
 
@@ -101,7 +114,8 @@ Result<std::unique_ptr<VolumeSource>> BuildSource(FileSystem* fs, const std::str
   const int64_t header_size = f.header_size.value.value_or(0);
   if (header_size < -1) return FieldError(path, f.header_size.line, "HeaderSize", "expected -1 or more");
   if (header_size == -1) {
-    if (data.codec != Codec::kNone) return FieldError(path, f.header_size.line, "HeaderSize", "-1 needs uncompressed data");
+    if (data.codec != Codec::kNone)
+      return FieldError(path, f.header_size.line, "HeaderSize", "-1 needs uncompressed data");
     data.skip_bytes = -1;
   } else {
     data.file_offset += static_cast<uint64_t>(header_size);  // MetaIO skips these bytes before decoding
@@ -123,8 +137,8 @@ Result<std::unique_ptr<VolumeSource>> OpenMetaImageSource(FileSystem* fs, const 
     if (text.empty()) continue;
     const size_t equals = text.find('=');
     if (equals == std::string_view::npos) {
-      return Status::Corruption(path + ":" + std::to_string(reader.line_number()) + ": expected 'Key = Value', got '" +
-                                std::string(text) + "'");
+      return Status::Corruption(path + ":" + std::to_string(reader.line_number()) +
+                                ": expected 'Key = Value', got '" + std::string(text) + "'");
     }
     VOXSTORE_RETURN_IF_ERROR(ParseField(path, reader.line_number(), TrimSpace(text.substr(0, equals)),
                                         TrimSpace(text.substr(equals + 1)), &fields));

@@ -3,6 +3,8 @@
 #include <array>
 #include <cmath>
 #include <optional>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "storage/sources/header_text.h"
@@ -25,14 +27,22 @@ struct NrrdFields {
 
 std::optional<ScalarType> ParseNrrdType(std::string_view name) {
   static constexpr std::pair<std::string_view, ScalarType> kSpellings[] = {
-      {"uchar", ScalarType::kUint8},          {"unsigned char", ScalarType::kUint8},
-      {"uint8", ScalarType::kUint8},          {"uint8_t", ScalarType::kUint8},
-      {"short", ScalarType::kInt16},          {"short int", ScalarType::kInt16},
-      {"signed short", ScalarType::kInt16},   {"signed short int", ScalarType::kInt16},
-      {"int16", ScalarType::kInt16},          {"int16_t", ScalarType::kInt16},
-      {"ushort", ScalarType::kUint16},        {"unsigned short", ScalarType::kUint16},
-      {"unsigned short int", ScalarType::kUint16}, {"uint16", ScalarType::kUint16},
-      {"uint16_t", ScalarType::kUint16},      {"float", ScalarType::kFloat32},
+      {"uchar", ScalarType::kUint8},
+      {"unsigned char", ScalarType::kUint8},
+      {"uint8", ScalarType::kUint8},
+      {"uint8_t", ScalarType::kUint8},
+      {"short", ScalarType::kInt16},
+      {"short int", ScalarType::kInt16},
+      {"signed short", ScalarType::kInt16},
+      {"signed short int", ScalarType::kInt16},
+      {"int16", ScalarType::kInt16},
+      {"int16_t", ScalarType::kInt16},
+      {"ushort", ScalarType::kUint16},
+      {"unsigned short", ScalarType::kUint16},
+      {"unsigned short int", ScalarType::kUint16},
+      {"uint16", ScalarType::kUint16},
+      {"uint16_t", ScalarType::kUint16},
+      {"float", ScalarType::kFloat32},
   };
   for (const auto& [spelling, type] : kSpellings) {
     if (name == spelling) return type;
@@ -71,7 +81,8 @@ Status ParseField(const std::string& path, int line, std::string_view name, std:
   auto ints = [&](HeaderField<std::vector<int64_t>>* out) {
     out->value = ParseIntList(value);
     out->line = line;
-    return out->value ? Status::Ok() : FieldError(path, line, name, "expected integers, got '" + std::string(value) + "'");
+    return out->value ? Status::Ok()
+                      : FieldError(path, line, name, "expected integers, got '" + std::string(value) + "'");
   };
   if (name == "dimension") return ParseIntField(path, line, name, value, &f->dimension);
   if (name == "sizes") return ints(&f->sizes);
@@ -79,7 +90,8 @@ Status ParseField(const std::string& path, int line, std::string_view name, std:
   if (name == "type") {
     f->type = {ParseNrrdType(value), line};
     if (!f->type.value) {
-      return UnsupportedAt(path, line, "type '" + std::string(value) + "' is not supported (uchar, ushort, short or float)");
+      return UnsupportedAt(
+          path, line, "type '" + std::string(value) + "' is not supported (uchar, ushort, short or float)");
     }
   } else if (name == "encoding") {
     if (value == "raw") {
@@ -87,19 +99,23 @@ Status ParseField(const std::string& path, int line, std::string_view name, std:
     } else if (value == "gzip" || value == "gz") {
       f->encoding = {Codec::kGzip, line};
     } else {
-      return UnsupportedAt(path, line, "encoding '" + std::string(value) + "' is not supported (raw or gzip)");
+      return UnsupportedAt(path, line,
+                           "encoding '" + std::string(value) + "' is not supported (raw or gzip)");
     }
   } else if (name == "endian") {
     if (value != "little" && value != "big") return FieldError(path, line, name, "expected little or big");
     f->endian = {value == "big" ? Endian::kBig : Endian::kLittle, line};
   } else if (name == "spacings") {
     f->spacings = {ParseDoubleList(value), line};
-    if (!f->spacings.value) return FieldError(path, line, name, "expected numbers, got '" + std::string(value) + "'");
+    if (!f->spacings.value)
+      return FieldError(path, line, name, "expected numbers, got '" + std::string(value) + "'");
   } else if (name == "space directions") {
     f->direction_norms = {ParseDirectionNorms(value), line};
-    if (!f->direction_norms.value) return FieldError(path, line, name, "expected vectors like (1,0,0) or none");
+    if (!f->direction_norms.value)
+      return FieldError(path, line, name, "expected vectors like (1,0,0) or none");
   } else if (name == "line skip") {
-    if (ParseOneInt(value) != 0) return UnsupportedAt(path, line, "field 'line skip' other than 0 is not supported");
+    if (ParseOneInt(value) != 0)
+      return UnsupportedAt(path, line, "field 'line skip' other than 0 is not supported");
   } else if (name == "data file" || name == "datafile") {
     if (value == "LIST" || value.find('%') != std::string_view::npos) {
       return UnsupportedAt(path, line, "field 'data file': multi-file data is not supported");
@@ -111,26 +127,29 @@ Status ParseField(const std::string& path, int line, std::string_view name, std:
 }
 
 // Keeps the last three entries of a per-axis list as x, y, z spacing.
-Status SpatialSpacing(const std::string& path, const HeaderField<std::vector<double>>& field, std::string_view name,
-                      int64_t dimension, std::array<double, 3>* spacing) {
+Status SpatialSpacing(const std::string& path, const HeaderField<std::vector<double>>& field,
+                      std::string_view name, int64_t dimension, std::array<double, 3>* spacing) {
   if (static_cast<int64_t>(field.value->size()) != dimension) {
     return FieldError(path, field.line, name, "expected " + std::to_string(dimension) + " entries");
   }
   for (int i = 0; i < 3; ++i) {
     const double s = (*field.value)[static_cast<size_t>(dimension - 3 + i)];
-    if (!std::isfinite(s) || s <= 0) return FieldError(path, field.line, name, "expected positive spatial spacings");
+    if (!std::isfinite(s) || s <= 0)
+      return FieldError(path, field.line, name, "expected positive spatial spacings");
     (*spacing)[static_cast<size_t>(i)] = s;
   }
   return Status::Ok();
 }
 
-Result<std::unique_ptr<VolumeSource>> BuildSource(FileSystem* fs, const std::string& path, const NrrdFields& f,
-                                                  int end_line, bool attached, uint64_t data_offset) {
+Result<std::unique_ptr<VolumeSource>> BuildSource(FileSystem* fs, const std::string& path,
+                                                  const NrrdFields& f, int end_line, bool attached,
+                                                  uint64_t data_offset) {
   if (!f.dimension.value) return MissingField(path, end_line, "dimension");
   const int64_t dimension = *f.dimension.value;
   if (dimension != 3 && dimension != 4) {
-    return UnsupportedAt(path, f.dimension.line, "dimension " + std::to_string(dimension) +
-                                                     " is not supported (3, or 4 with a leading axis of size 1)");
+    return UnsupportedAt(path, f.dimension.line,
+                         "dimension " + std::to_string(dimension) +
+                             " is not supported (3, or 4 with a leading axis of size 1)");
   }
   if (!f.type.value) return MissingField(path, end_line, "type");
   if (!f.sizes.value) return MissingField(path, end_line, "sizes");
@@ -140,15 +159,18 @@ Result<std::unique_ptr<VolumeSource>> BuildSource(FileSystem* fs, const std::str
     return FieldError(path, f.sizes.line, "sizes", "expected " + std::to_string(dimension) + " integers");
   }
   if (dimension == 4 && sizes[0] != 1) {
-    return UnsupportedAt(path, f.sizes.line, "field 'sizes': a 4-D volume needs a leading axis of size 1, got " +
-                                                 std::to_string(sizes[0]));
+    return UnsupportedAt(
+        path, f.sizes.line,
+        "field 'sizes': a 4-D volume needs a leading axis of size 1, got " + std::to_string(sizes[0]));
   }
   VolumeInfo info;
   info.type = *f.type.value;
   info.dims = Dims{sizes[dimension - 3], sizes[dimension - 2], sizes[dimension - 1]};
-  VOXSTORE_RETURN_IF_ERROR(ValidateDims(info.dims, path + ":" + std::to_string(f.sizes.line) + ": field 'sizes'"));
+  VOXSTORE_RETURN_IF_ERROR(
+      ValidateDims(info.dims, path + ":" + std::to_string(f.sizes.line) + ": field 'sizes'"));
   if (f.direction_norms.value) {
-    VOXSTORE_RETURN_IF_ERROR(SpatialSpacing(path, f.direction_norms, "space directions", dimension, &info.spacing));
+    VOXSTORE_RETURN_IF_ERROR(
+        SpatialSpacing(path, f.direction_norms, "space directions", dimension, &info.spacing));
   } else if (f.spacings.value) {
     VOXSTORE_RETURN_IF_ERROR(SpatialSpacing(path, f.spacings, "spacings", dimension, &info.spacing));
   }
@@ -197,8 +219,8 @@ Result<std::unique_ptr<VolumeSource>> OpenNrrdSource(FileSystem* fs, const std::
     const size_t key_value = line.find(":=");
     if (key_value != std::string::npos && (colon == std::string::npos || key_value < colon)) continue;
     if (colon == std::string::npos) {
-      return Status::Corruption(path + ":" + std::to_string(reader.line_number()) + ": expected 'field: value', got '" +
-                                line + "'");
+      return Status::Corruption(path + ":" + std::to_string(reader.line_number()) +
+                                ": expected 'field: value', got '" + line + "'");
     }
     VOXSTORE_RETURN_IF_ERROR(ParseField(path, reader.line_number(), std::string_view(line).substr(0, colon),
                                         TrimSpace(std::string_view(line).substr(colon + 2)), &fields));

@@ -17,10 +17,13 @@ bool HasExtension(const std::string& path, std::string_view ext) {
 Result<std::unique_ptr<VolumeSource>> OpenVolumeSource(FileSystem* fs, const SourceSpec& spec) {
   if (!spec.slice_pattern.empty()) return OpenSliceStackSource(fs, spec.path, spec.slice_pattern, spec.raw);
   if (fs->IsDirectory(spec.path)) {
-    return Status::InvalidArgument(spec.path + ": is a directory; a slice stack needs a slice pattern (e.g. CThead.%d)");
+    return Status::InvalidArgument(spec.path +
+                                   ": is a directory; a slice stack needs a slice pattern (e.g. CThead.%d)");
   }
-  if (HasExtension(spec.path, ".nrrd") || HasExtension(spec.path, ".nhdr")) return OpenNrrdSource(fs, spec.path);
-  if (HasExtension(spec.path, ".mhd") || HasExtension(spec.path, ".mha")) return OpenMetaImageSource(fs, spec.path);
+  if (HasExtension(spec.path, ".nrrd") || HasExtension(spec.path, ".nhdr"))
+    return OpenNrrdSource(fs, spec.path);
+  if (HasExtension(spec.path, ".mhd") || HasExtension(spec.path, ".mha"))
+    return OpenMetaImageSource(fs, spec.path);
   return OpenRawSource(fs, spec.path, spec.raw);
 }
 

@@ -66,7 +66,8 @@ Result<std::unique_ptr<VolumeSource>> OpenRawSource(FileSystem* fs, const std::s
   info.spacing = layout.spacing;
   VOXSTORE_RETURN_IF_ERROR(ValidateDims(info.dims, path));
   if (layout.header_bytes > static_cast<uint64_t>(std::numeric_limits<int64_t>::max())) {
-    return Status::InvalidArgument(path + ": header bytes " + std::to_string(layout.header_bytes) + " are too many");
+    return Status::InvalidArgument(path + ": header bytes " + std::to_string(layout.header_bytes) +
+                                   " are too many");
   }
 
   DataLayout data;

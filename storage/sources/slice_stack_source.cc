@@ -36,7 +36,8 @@ struct SlicePattern {
     while (!middle.empty() && middle.front() == ' ') middle.remove_prefix(1);
     int64_t n = 0;
     auto [end, ec] = std::from_chars(middle.data(), middle.data() + middle.size(), n);
-    if (ec != std::errc() || end != middle.data() + middle.size() || n < 0 || Format(n) != name) return std::nullopt;
+    if (ec != std::errc() || end != middle.data() + middle.size() || n < 0 || Format(n) != name)
+      return std::nullopt;
     return n;
   }
 };
@@ -73,15 +74,20 @@ Result<SlicePattern> ParseSlicePattern(const std::string& pattern) {
     }
     if (i == pattern.size() || (pattern[i] != 'd' && pattern[i] != 'i' && pattern[i] != 'u')) return bad();
   }
-  if (!seen || out.prefix.find('/') != std::string::npos || out.suffix.find('/') != std::string::npos) return bad();
+  if (!seen || out.prefix.find('/') != std::string::npos || out.suffix.find('/') != std::string::npos)
+    return bad();
   return out;
 }
 
 class SliceStackSource final : public VolumeSource {
  public:
-  SliceStackSource(FileSystem* fs, std::vector<std::string> paths, const VolumeInfo& info, const RawLayout& layout,
-                   std::string description)
-      : fs_(fs), paths_(std::move(paths)), info_(info), layout_(layout), description_(std::move(description)) {}
+  SliceStackSource(FileSystem* fs, std::vector<std::string> paths, const VolumeInfo& info,
+                   const RawLayout& layout, std::string description)
+      : fs_(fs),
+        paths_(std::move(paths)),
+        info_(info),
+        layout_(layout),
+        description_(std::move(description)) {}
 
   const VolumeInfo& info() const override { return info_; }
 
@@ -90,7 +96,8 @@ class SliceStackSource final : public VolumeSource {
     auto* dst = static_cast<char*>(out);
     for (int64_t z = z_begin; z < z_begin + z_count; ++z, dst += info_.SliceBytes()) {
       const std::string& path = paths_[static_cast<size_t>(z)];
-      VOXSTORE_ASSIGN_OR_RETURN(std::unique_ptr<DataStream> slice, OpenDataStream(fs_, path, 0, Codec::kNone));
+      VOXSTORE_ASSIGN_OR_RETURN(std::unique_ptr<DataStream> slice,
+                                OpenDataStream(fs_, path, 0, Codec::kNone));
       VOXSTORE_RETURN_IF_ERROR(ReadSamples(slice.get(), layout_.header_bytes, info_.type, layout_.endian,
                                            static_cast<size_t>(info_.dims.SliceVoxels()), dst));
     }
@@ -110,7 +117,8 @@ class SliceStackSource final : public VolumeSource {
 }  // namespace
 
 Result<std::unique_ptr<VolumeSource>> OpenSliceStackSource(FileSystem* fs, const std::string& dir,
-                                                           const std::string& pattern, const RawLayout& layout) {
+                                                           const std::string& pattern,
+                                                           const RawLayout& layout) {
   VOXSTORE_ASSIGN_OR_RETURN(SlicePattern parsed, ParseSlicePattern(pattern));
   if (!layout.dims || !layout.type) {
     return Status::InvalidArgument(dir + ": a slice stack needs the slice dims (x, y) and the sample type");
@@ -128,8 +136,9 @@ Result<std::unique_ptr<VolumeSource>> OpenSliceStackSource(FileSystem* fs, const
   info.type = layout.type.value();
   info.spacing = layout.spacing;
   if (layout.dims->z != 0 && layout.dims->z != info.dims.z) {
-    return Status::InvalidArgument(dir + ": dims give " + std::to_string(layout.dims->z) + " slices, the pattern '" +
-                                   pattern + "' matches " + std::to_string(info.dims.z));
+    return Status::InvalidArgument(dir + ": dims give " + std::to_string(layout.dims->z) +
+                                   " slices, the pattern '" + pattern + "' matches " +
+                                   std::to_string(info.dims.z));
   }
   VOXSTORE_RETURN_IF_ERROR(ValidateDims(info.dims, dir + "/" + pattern));
   const std::string slice_shape = std::to_string(info.dims.x) + "x" + std::to_string(info.dims.y) + " " +
@@ -138,11 +147,14 @@ Result<std::unique_ptr<VolumeSource>> OpenSliceStackSource(FileSystem* fs, const
   for (auto& [n, path] : slices) {
     VOXSTORE_ASSIGN_OR_RETURN(uint64_t size, fs->GetFileSize(path));
     VOXSTORE_RETURN_IF_ERROR(CheckFileSize(path, size, layout.header_bytes,
-                                           static_cast<uint64_t>(info.SliceBytes()), slice_shape, /*exact=*/true));
+                                           static_cast<uint64_t>(info.SliceBytes()), slice_shape,
+                                           /*exact=*/true));
     paths.push_back(std::move(path));
   }
-  std::string description = "slice stack " + JoinPath(dir, pattern) + " (" + std::to_string(paths.size()) + " slices)";
-  return std::unique_ptr<VolumeSource>(new SliceStackSource(fs, std::move(paths), info, layout, std::move(description)));
+  std::string description =
+      "slice stack " + JoinPath(dir, pattern) + " (" + std::to_string(paths.size()) + " slices)";
+  return std::unique_ptr<VolumeSource>(
+      new SliceStackSource(fs, std::move(paths), info, layout, std::move(description)));
 }
 
 }  // namespace voxstore

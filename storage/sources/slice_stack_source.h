@@ -22,6 +22,7 @@ namespace voxstore {
 
 // `layout.dims` gives x and y; its z, when not 0, must equal the number of slices found.
 Result<std::unique_ptr<VolumeSource>> OpenSliceStackSource(FileSystem* fs, const std::string& dir,
-                                                           const std::string& pattern, const RawLayout& layout);
+                                                           const std::string& pattern,
+                                                           const RawLayout& layout);
 
 }  // namespace voxstore

@@ -56,8 +56,9 @@ Status CheckFileSize(const std::string& path, uint64_t size, uint64_t header_byt
 
 Status CheckSliceRange(const VolumeInfo& info, int64_t z_begin, int64_t z_count) {
   if (z_begin < 0 || z_count < 0 || z_begin > info.dims.z - z_count) {
-    return Status::InvalidArgument("slices [" + std::to_string(z_begin) + ", " + std::to_string(z_begin + z_count) +
-                                   ") outside the volume's z range [0, " + std::to_string(info.dims.z) + ")");
+    return Status::InvalidArgument("slices [" + std::to_string(z_begin) + ", " +
+                                   std::to_string(z_begin + z_count) + ") outside the volume's z range [0, " +
+                                   std::to_string(info.dims.z) + ")");
   }
   return Status::Ok();
 }
@@ -85,7 +86,8 @@ Result<std::unique_ptr<VolumeSource>> OpenStreamVolume(FileSystem* fs, const Dat
                                              ShapeString(info), layout.exact_size));
     }
   } else if (layout.skip_bytes < 0) {
-    return Status::InvalidArgument(layout.path + ": data at the end of the file (skip -1) needs uncompressed data, not " +
+    return Status::InvalidArgument(layout.path +
+                                   ": data at the end of the file (skip -1) needs uncompressed data, not " +
                                    std::string(CodecName(layout.codec)));
   }
   VOXSTORE_ASSIGN_OR_RETURN(std::unique_ptr<DataStream> stream,

@@ -21,9 +21,9 @@ namespace voxstore {
 
 // Where the samples of a volume lie.
 struct DataLayout {
-  std::string path;            // the file holding the samples
+  std::string path;  // the file holding the samples
   Codec codec = Codec::kNone;
-  uint64_t file_offset = 0;    // where the data section (for a codec: the compressed stream) starts
+  uint64_t file_offset = 0;  // where the data section (for a codec: the compressed stream) starts
   // Bytes between the start of the (decoded) data section and the first sample; -1 means the samples
   // are the last bytes of the file (uncompressed data only).
   int64_t skip_bytes = 0;

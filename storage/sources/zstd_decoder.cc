@@ -41,7 +41,9 @@ class ZstdDecoder final : public Decoder {
   }
 
  private:
-  struct FreeDCtx { void operator()(ZSTD_DCtx* d) const { ZSTD_freeDCtx(d); } };
+  struct FreeDCtx {
+    void operator()(ZSTD_DCtx* d) const { ZSTD_freeDCtx(d); }
+  };
 
   void Rewind() {
     if (dctx_ != nullptr) ZSTD_DCtx_reset(dctx_.get(), ZSTD_reset_session_only);

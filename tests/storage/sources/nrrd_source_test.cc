@@ -18,18 +18,23 @@ Result<std::unique_ptr<VolumeSource>> Open(FileSystem* fs, const std::string& pa
 
 std::string NrrdTypeName(ScalarType type) {
   switch (type) {
-    case ScalarType::kUint8: return "uchar";
-    case ScalarType::kUint16: return "ushort";
-    case ScalarType::kInt16: return "short";
-    case ScalarType::kFloat32: return "float";
+    case ScalarType::kUint8:
+      return "uchar";
+    case ScalarType::kUint16:
+      return "ushort";
+    case ScalarType::kInt16:
+      return "short";
+    case ScalarType::kFloat32:
+      return "float";
   }
   return "";
 }
 
-std::string Header(ScalarType type, Endian endian, const std::string& encoding, const std::string& extra = "") {
-  return "NRRD0004\n# a comment\ntype: " + NrrdTypeName(type) + "\ndimension: 3\nsizes: 6 5 9\nendian: " +
-         (endian == Endian::kBig ? "big" : "little") + "\nencoding: " + encoding + "\nspacings: 0.5 1 2.5\n" +
-         "creator:=voxstore test\n" + extra;
+std::string Header(ScalarType type, Endian endian, const std::string& encoding,
+                   const std::string& extra = "") {
+  return "NRRD0004\n# a comment\ntype: " + NrrdTypeName(type) +
+         "\ndimension: 3\nsizes: 6 5 9\nendian: " + (endian == Endian::kBig ? "big" : "little") +
+         "\nencoding: " + encoding + "\nspacings: 0.5 1 2.5\n" + "creator:=voxstore test\n" + extra;
 }
 
 const Dims kDims{6, 5, 9};
@@ -64,8 +69,9 @@ TEST(NrrdSourceTest, RoundTripsDetachedHeadersRelativeToTheHeaderDirectory) {
     const std::string native = testing::MakeSamples(ScalarType::kUint16, kDims);
     const std::string stored = testing::EncodeSamples(native, ScalarType::kUint16, Endian::kBig);
     testing::WriteFile(fs.get(), "h/data/v.raw", gzip ? testing::GzipCompress(stored) : stored);
-    testing::WriteFile(fs.get(), "h/head.nhdr",
-                       Header(ScalarType::kUint16, Endian::kBig, gzip ? "gz" : "raw", "data file: data/v.raw\n"));
+    testing::WriteFile(
+        fs.get(), "h/head.nhdr",
+        Header(ScalarType::kUint16, Endian::kBig, gzip ? "gz" : "raw", "data file: data/v.raw\n"));
     auto source = Open(fs.get(), "h/head.nhdr");
     ASSERT_TRUE(source.ok()) << source.status().message();
     EXPECT_TRUE(ReadsVolume(source->get(), native));
@@ -76,10 +82,12 @@ TEST(NrrdSourceTest, ByteSkipAppliesToTheFileForRawAndToTheDecodedBytesForGzip) 
   const std::string native = testing::MakeSamples(ScalarType::kInt16, kDims);
   const std::string stored = testing::EncodeSamples(native, ScalarType::kInt16, Endian::kLittle);
   auto fs = NewMemoryFileSystem();
-  testing::WriteFile(fs.get(), "s/raw.nrrd", Header(ScalarType::kInt16, Endian::kLittle, "raw", "byte skip: 13\n") +
-                                                 "\n" + std::string(13, 'j') + stored);
-  testing::WriteFile(fs.get(), "s/gz.nrrd", Header(ScalarType::kInt16, Endian::kLittle, "gzip", "byte skip: 13\n") +
-                                                "\n" + testing::GzipCompress(std::string(13, 'j') + stored));
+  testing::WriteFile(fs.get(), "s/raw.nrrd",
+                     Header(ScalarType::kInt16, Endian::kLittle, "raw", "byte skip: 13\n") + "\n" +
+                         std::string(13, 'j') + stored);
+  testing::WriteFile(fs.get(), "s/gz.nrrd",
+                     Header(ScalarType::kInt16, Endian::kLittle, "gzip", "byte skip: 13\n") + "\n" +
+                         testing::GzipCompress(std::string(13, 'j') + stored));
   testing::WriteFile(fs.get(), "s/v.dat", std::string(101, 'j') + stored);
   testing::WriteFile(fs.get(), "s/end.nhdr",
                      Header(ScalarType::kInt16, Endian::kLittle, "raw", "byte skip: -1\ndata file: v.dat\n"));
@@ -93,20 +101,29 @@ TEST(NrrdSourceTest, ByteSkipAppliesToTheFileForRawAndToTheDecodedBytesForGzip) 
 
 TEST(NrrdSourceTest, AcceptsEveryTypeSpelling) {
   const std::pair<const char*, ScalarType> spellings[] = {
-      {"uchar", ScalarType::kUint8},           {"unsigned char", ScalarType::kUint8},
-      {"uint8", ScalarType::kUint8},           {"uint8_t", ScalarType::kUint8},
-      {"ushort", ScalarType::kUint16},         {"unsigned short", ScalarType::kUint16},
-      {"unsigned short int", ScalarType::kUint16}, {"uint16", ScalarType::kUint16},
-      {"uint16_t", ScalarType::kUint16},       {"short", ScalarType::kInt16},
-      {"short int", ScalarType::kInt16},       {"signed short", ScalarType::kInt16},
-      {"signed short int", ScalarType::kInt16}, {"int16", ScalarType::kInt16},
-      {"int16_t", ScalarType::kInt16},         {"float", ScalarType::kFloat32},
+      {"uchar", ScalarType::kUint8},
+      {"unsigned char", ScalarType::kUint8},
+      {"uint8", ScalarType::kUint8},
+      {"uint8_t", ScalarType::kUint8},
+      {"ushort", ScalarType::kUint16},
+      {"unsigned short", ScalarType::kUint16},
+      {"unsigned short int", ScalarType::kUint16},
+      {"uint16", ScalarType::kUint16},
+      {"uint16_t", ScalarType::kUint16},
+      {"short", ScalarType::kInt16},
+      {"short int", ScalarType::kInt16},
+      {"signed short", ScalarType::kInt16},
+      {"signed short int", ScalarType::kInt16},
+      {"int16", ScalarType::kInt16},
+      {"int16_t", ScalarType::kInt16},
+      {"float", ScalarType::kFloat32},
   };
   for (const auto& [spelling, type] : spellings) {
     auto fs = NewMemoryFileSystem();
-    testing::WriteFile(fs.get(), "t.nrrd", "NRRD0005\ntype: " + std::string(spelling) +
-                                               "\ndimension: 3\nsizes: 2 2 2\nendian: little\nencoding: raw\n\n" +
-                                               std::string(8 * ScalarSize(type), '\0'));
+    testing::WriteFile(fs.get(), "t.nrrd",
+                       "NRRD0005\ntype: " + std::string(spelling) +
+                           "\ndimension: 3\nsizes: 2 2 2\nendian: little\nencoding: raw\n\n" +
+                           std::string(8 * ScalarSize(type), '\0'));
     auto source = Open(fs.get(), "t.nrrd");
     ASSERT_TRUE(source.ok()) << spelling << ": " << source.status().message();
     EXPECT_EQ((*source)->info().type, type) << spelling;
@@ -116,10 +133,11 @@ TEST(NrrdSourceTest, AcceptsEveryTypeSpelling) {
 TEST(NrrdSourceTest, FourDimensionalWithLeadingUnitAxisAndSpaceDirections) {
   auto fs = NewMemoryFileSystem();
   const std::string native = testing::MakeSamples(ScalarType::kFloat32, kDims);
-  testing::WriteFile(fs.get(), "f.nrrd",
-                     "NRRD0004\r\ntype: float\r\ndimension: 4\r\nsizes: 1 6 5 9\r\nendian: little\r\n"
-                     "encoding: raw\r\nspace dimension: 3\r\nspace directions: none (0,2,0) (3,0,0) (0,0,-4)\r\n\r\n" +
-                         testing::EncodeSamples(native, ScalarType::kFloat32, Endian::kLittle));
+  testing::WriteFile(
+      fs.get(), "f.nrrd",
+      "NRRD0004\r\ntype: float\r\ndimension: 4\r\nsizes: 1 6 5 9\r\nendian: little\r\n"
+      "encoding: raw\r\nspace dimension: 3\r\nspace directions: none (0,2,0) (3,0,0) (0,0,-4)\r\n\r\n" +
+          testing::EncodeSamples(native, ScalarType::kFloat32, Endian::kLittle));
   auto source = Open(fs.get(), "f.nrrd");
   ASSERT_TRUE(source.ok()) << source.status().message();
   EXPECT_EQ((*source)->info().dims, kDims);
@@ -137,17 +155,21 @@ TEST(NrrdSourceTest, MalformedFieldsNameTheFieldAndLine) {
 
   const std::pair<std::string, std::vector<std::string>> cases[] = {
       {"NRRD0004\ntype: uchar\ndimension: 3\nencoding: raw\n\n", {"x.nrrd:5:", "field 'sizes'", "missing"}},
-      {"NRRD0004\ntype: uchar\nsizes: 2 2 2\nencoding: raw\n\n", {"x.nrrd:5:", "field 'dimension'", "missing"}},
-      {"NRRD0004\ntype: ushort\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n\n", {"field 'endian'", "missing"}},
+      {"NRRD0004\ntype: uchar\nsizes: 2 2 2\nencoding: raw\n\n",
+       {"x.nrrd:5:", "field 'dimension'", "missing"}},
+      {"NRRD0004\ntype: ushort\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n\n",
+       {"field 'endian'", "missing"}},
       {"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\n\n", {"field 'encoding'", "missing"}},
       {"NRRD0004\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n\n", {"field 'type'", "missing"}},
       {"NRRD0004\ntype: uchar\ndimension: three\n", {"x.nrrd:3:", "field 'dimension'"}},
       {"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 x 2\n", {"x.nrrd:4:", "field 'sizes'"}},
-      {"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 1 2\nencoding: raw\n\n", {"x.nrrd:4:", "sizes", "2x1x2"}},
+      {"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 1 2\nencoding: raw\n\n",
+       {"x.nrrd:4:", "sizes", "2x1x2"}},
       {"NRRD0004\ntype: ushort\nendian: middle\n", {"x.nrrd:3:", "field 'endian'", "little or big"}},
       {"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\nspacings: 1 1\n\n",
        {"x.nrrd:6:", "field 'spacings'", "3 entries"}},
-      {"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\nspace directions: (1,0,0) (0,1,0\n\n",
+      {"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\nspace directions: (1,0,0) "
+       "(0,1,0\n\n",
        {"x.nrrd:6:", "field 'space directions'"}},
       {"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: gzip\nbyte skip: -1\n\n",
        {"x.nrrd:6:", "field 'byte skip'", "raw"}},
@@ -162,7 +184,8 @@ TEST(NrrdSourceTest, MalformedFieldsNameTheFieldAndLine) {
 
 TEST(NrrdSourceTest, DetachedHeaderWithoutDataFileIsAnError) {
   auto fs = NewMemoryFileSystem();
-  testing::WriteFile(fs.get(), "d.nhdr", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n");
+  testing::WriteFile(fs.get(), "d.nhdr",
+                     "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n");
   EXPECT_TRUE(FailsWith(Open(fs.get(), "d.nhdr").status(), {"d.nhdr:5:", "field 'data file'", "missing"}));
 }
 
@@ -195,8 +218,9 @@ TEST(NrrdSourceTest, ShortDataAndTruncatedGzipNameTheFile) {
 
   const std::string stored = testing::MakeSamples(ScalarType::kUint16, kDims);
   const std::string packed = testing::GzipCompress(stored);
-  testing::WriteFile(fs.get(), "h/t.nrrd",
-                     Header(ScalarType::kUint16, Endian::kLittle, "gzip") + "\n" + packed.substr(0, packed.size() / 2));
+  testing::WriteFile(
+      fs.get(), "h/t.nrrd",
+      Header(ScalarType::kUint16, Endian::kLittle, "gzip") + "\n" + packed.substr(0, packed.size() / 2));
   auto source = Open(fs.get(), "h/t.nrrd");
   ASSERT_TRUE(source.ok()) << source.status().message();
   std::string all(stored.size(), '\0');

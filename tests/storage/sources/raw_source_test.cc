@@ -18,7 +18,8 @@ struct Variant {
 
 std::string Identity(const std::string& s) { return s; }
 
-const Variant kVariants[] = {{".raw", Identity}, {".raw.zst", testing::ZstdCompress}, {".raw.gz", testing::GzipCompress}};
+const Variant kVariants[] = {
+    {".raw", Identity}, {".raw.zst", testing::ZstdCompress}, {".raw.gz", testing::GzipCompress}};
 
 Result<std::unique_ptr<VolumeSource>> Open(FileSystem* fs, const std::string& path, RawLayout layout = {}) {
   SourceSpec spec;
@@ -61,8 +62,9 @@ TEST(RawSourceTest, RoundTripsEveryTypeEndiannessCodecAndHeader) {
           auto fs = NewMemoryFileSystem();
           const std::string native = testing::MakeSamples(type, dims);
           const std::string path = std::string("vol/v") + variant.suffix;
-          testing::WriteFile(fs.get(), path,
-                             variant.encode(std::string(header, 'h') + testing::EncodeSamples(native, type, endian)));
+          testing::WriteFile(
+              fs.get(), path,
+              variant.encode(std::string(header, 'h') + testing::EncodeSamples(native, type, endian)));
           RawLayout layout;
           layout.dims = dims;
           layout.type = type;
@@ -138,7 +140,8 @@ TEST(RawSourceTest, WrongSizeNamesBothNumbers) {
   layout.type = ScalarType::kUint16;
   auto source = Open(fs.get(), "x.raw", layout);
   ASSERT_FALSE(source.ok());
-  EXPECT_EQ(source.status().message(), "x.raw: size 1000 bytes, expected 1024 (8x8x8 uint16 + 0 header bytes)");
+  EXPECT_EQ(source.status().message(),
+            "x.raw: size 1000 bytes, expected 1024 (8x8x8 uint16 + 0 header bytes)");
 }
 
 TEST(RawSourceTest, HeaderBytesCountInTheExpectedSize) {

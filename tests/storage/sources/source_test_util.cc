@@ -100,8 +100,8 @@ void WriteFile(FileSystem* fs, const std::string& path, const std::string& data)
   const int64_t nz = info.dims.z;
   const size_t slice = static_cast<size_t>(info.SliceBytes());
   if (static_cast<size_t>(info.TotalBytes()) != expected.size()) {
-    return ::testing::AssertionFailure() << source->Describe() << ": " << info.TotalBytes() << " bytes, expected "
-                                         << expected.size();
+    return ::testing::AssertionFailure()
+           << source->Describe() << ": " << info.TotalBytes() << " bytes, expected " << expected.size();
   }
   std::mt19937 rng(7);
   for (int64_t slab : {int64_t{1}, int64_t{2}, int64_t{3}, int64_t{5}, nz}) {
@@ -116,8 +116,8 @@ void WriteFile(FileSystem* fs, const std::string& path, const std::string& data)
         std::string got(static_cast<size_t>(count) * slice, '\0');
         const Status status = source->ReadSlices(z, count, got.data());
         if (!status.ok()) {
-          return ::testing::AssertionFailure() << "slab " << slab << " order " << o << " z " << z << ": "
-                                               << status.message();
+          return ::testing::AssertionFailure()
+                 << "slab " << slab << " order " << o << " z " << z << ": " << status.message();
         }
         if (got != expected.substr(static_cast<size_t>(z) * slice, got.size())) {
           return ::testing::AssertionFailure() << source->Describe() << ": slab " << slab << " order " << o

@@ -3,13 +3,13 @@
 // wrapper that counts bytes read, and a checker that reads a source in many slab orders.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <atomic>
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "storage/base/endian.h"
 #include "storage/base/scalar_type.h"
@@ -44,14 +44,18 @@ class CountingFileSystem final : public FileSystem {
   explicit CountingFileSystem(FileSystem* base) : base_(base) {}
   uint64_t bytes_read() const { return bytes_read_; }
 
-  Result<std::unique_ptr<ReadableFile>> NewReadableFile(const std::string& path, const FileOptions& options) override;
-  Result<std::unique_ptr<WritableFile>> NewWritableFile(const std::string& path, const FileOptions& options) override {
+  Result<std::unique_ptr<ReadableFile>> NewReadableFile(const std::string& path,
+                                                        const FileOptions& options) override;
+  Result<std::unique_ptr<WritableFile>> NewWritableFile(const std::string& path,
+                                                        const FileOptions& options) override {
     return base_->NewWritableFile(path, options);
   }
   bool FileExists(const std::string& path) override { return base_->FileExists(path); }
   bool IsDirectory(const std::string& path) override { return base_->IsDirectory(path); }
   Result<uint64_t> GetFileSize(const std::string& path) override { return base_->GetFileSize(path); }
-  Status RenameFile(const std::string& from, const std::string& to) override { return base_->RenameFile(from, to); }
+  Status RenameFile(const std::string& from, const std::string& to) override {
+    return base_->RenameFile(from, to);
+  }
   Status RemoveFile(const std::string& path) override { return base_->RemoveFile(path); }
   Status CreateDirs(const std::string& path) override { return base_->CreateDirs(path); }
   Status RemoveDir(const std::string& path) override { return base_->RemoveDir(path); }
