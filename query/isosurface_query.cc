@@ -152,9 +152,15 @@ Status RunIsosurfaceQuery(const index::TimeStep& step, double iso, const QueryOp
     queue.ProducerDone();
   });
   IsosurfaceStats iso_stats;
-  Status status = VisitScalarType(step.type, [&]<typename T>() {
-    return Triangulate<T>(step, iso, options, sink, &queue, &read_status, &iso_stats);
-  });
+  Status status;
+  if (options.triangulate) {
+    status = VisitScalarType(step.type, [&]<typename T>() {
+      return Triangulate<T>(step, iso, options, sink, &queue, &read_status, &iso_stats);
+    });
+  } else {
+    std::vector<char> discarded;
+    while (queue.Pop(&discarded)) {}
+  }
   reader.join();
   // A read failure is the root cause when both failed (the consumer then just stopped).
   if (!read_status.ok() && read_status.code() != Status::Code::kCancelled) return read_status;

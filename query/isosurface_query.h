@@ -25,6 +25,7 @@ struct QueryOptions {
   int threads = 0;                      // triangulation threads; 0 = all hardware threads
   size_t batch_bytes = size_t{4} << 20; // records handed from the reader to the triangulation at once
   int queue_batches = 4;                // batches in flight between reader and triangulation
+  bool triangulate = true;              // false: retrieve the active records only (I/O benchmarks)
 };
 
 struct QueryStats {
@@ -44,7 +45,8 @@ struct QueryStats {
 // Checks that λ is a finite value inside the range of `type` (one-line error naming it otherwise).
 Status ValidateIsovalue(double iso, ScalarType type);
 
-// Runs the query and finishes the sink on success. On failure (a corrupt chunk, a sink error) the
+// Runs the query and finishes the sink on success (with triangulate == false the sink gets
+// nothing and is not finished; stats count the retrieval only). On failure (a corrupt chunk, a sink error) the
 // sink is not finished, so a file sink leaves no partial mesh behind.
 Status RunIsosurfaceQuery(const index::TimeStep& step, double iso, const QueryOptions& options, MeshSink* sink,
                           QueryStats* stats);

@@ -20,7 +20,7 @@ int RunIngest(const std::vector<std::string>& args, CommandContext& ctx) {
   std::string store, compress, budget;
   int64_t timestep = 0;
   index::IngestOptions ingest;
-  bool json = false;
+  bool json = false, no_blocks = false;
   options.add_options()
       ("store", po::value(&store)->required(), "store directory (created when missing)")
       ("timestep", po::value(&timestep)->default_value(0), "time step to add or replace")
@@ -29,6 +29,7 @@ int RunIngest(const std::vector<std::string>& args, CommandContext& ctx) {
       ("level", po::value(&ingest.zstd_level)->default_value(3), "zstd level")
       ("memory-budget", po::value(&budget)->default_value("2G"), "memory the ingest may use (e.g. 512M, 2G)")
       ("threads", po::value(&ingest.threads)->default_value(0), "threads (0 = all cores)")
+      ("no-blocks", po::bool_switch(&no_blocks), "skip the renderer's block files (queries only)")
       ("json", po::bool_switch(&json), "print the result as one JSON object");
   po::variables_map vm;
   bool help = false;
@@ -43,6 +44,7 @@ int RunIngest(const std::vector<std::string>& args, CommandContext& ctx) {
   auto bytes = ParseByteSize("memory-budget", budget);
   if (!bytes.ok()) return ReportError("ingest", bytes.status(), ctx);
   ingest.memory_budget = *bytes;
+  ingest.blocks = !no_blocks;
 
   auto source = OpenVolumeSource(ctx.fs, *spec);
   if (!source.ok()) return ReportError("ingest", source.status(), ctx);

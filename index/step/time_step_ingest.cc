@@ -10,6 +10,8 @@
 #include "index/compact_interval_tree.h"
 #include "index/standard_interval_tree_model.h"
 #include "storage/base/endian.h"
+#include "storage/blocks/block_file_writer.h"
+#include "storage/blocks/block_format.h"
 #include "storage/metacell/metacell_encoder.h"
 #include "storage/metacell/metacell_record.h"
 #include "storage/store/blob_file.h"
@@ -217,6 +219,15 @@ Result<IngestResult> IngestTimeStep(FileSystem* fs, const std::string& store_dir
   const std::string index_bytes = tree.Serialize();
   VOXSTORE_RETURN_IF_ERROR(WriteBlobFile(fs, JoinPath(step.path, kIndexFileName), kIndexBlobKind, index_bytes));
 
+  uint64_t block_bytes = 0;
+  if (options.blocks) {
+    for (int b : {4, 8}) {
+      VOXSTORE_ASSIGN_OR_RETURN(BlockFileSummary blocks,
+                                BlockFileWriter::Write(fs, JoinPath(step.path, BlockFileName(b)), source, b, progress));
+      block_bytes += blocks.file_bytes;
+    }
+  }
+
   TimeStepEntry entry;
   entry.timestep = timestep;
   entry.directory = step.directory;
@@ -231,6 +242,7 @@ Result<IngestResult> IngestTimeStep(FileSystem* fs, const std::string& store_dir
   entry.stats.extra["tree_nodes"] = static_cast<double>(tree_stats.nodes);
   entry.stats.extra["bricks"] = static_cast<double>(tree_stats.entries);
   entry.stats.extra["chunks"] = static_cast<double>(bricks.chunks);
+  if (options.blocks) entry.stats.extra["block_file_bytes"] = static_cast<double>(block_bytes);
   VOXSTORE_RETURN_IF_ERROR(catalog.PublishStep(entry));
 
   result.entry = entry;

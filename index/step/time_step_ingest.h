@@ -38,6 +38,7 @@ struct IngestOptions {
   int zstd_level = 3;
   uint64_t memory_budget = uint64_t{2} << 30;  // bytes of memory the ingest may use
   int threads = 0;                             // 0 = all hardware threads
+  bool blocks = true;  // also write the renderer's block files (4³ and 8³ cells; storage/blocks/)
 };
 
 struct IngestResult {
