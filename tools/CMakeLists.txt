@@ -7,6 +7,7 @@ voxstore_library(voxstore_tools
   info_command.cc
   ingest_command.cc
   source_options.cc
+  synth_command.cc
   terminal_progress.cc
 )
 target_link_libraries(voxstore_tools PUBLIC voxstore_index voxstore_storage Boost::program_options

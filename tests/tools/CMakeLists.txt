@@ -1,1 +1,2 @@
 # Tests of tools/ (subcommands run in-process or as the built binary).
+voxstore_test(synth_command_test synth_command_test.cc voxstore_tools)

@@ -1,1 +1,7 @@
 # Tests of storage/procedural: voxstore_test(name file.cc voxstore_storage).
+voxstore_test(procedural_source_test procedural_source_test.cc voxstore_storage)
+voxstore_test(rmi_source_test rmi_source_test.cc voxstore_storage)
+voxstore_test(sphere_source_test sphere_source_test.cc voxstore_storage)
+voxstore_test(marschner_lobb_source_test marschner_lobb_source_test.cc voxstore_storage)
+voxstore_test(noise_source_test noise_source_test.cc voxstore_storage)
+voxstore_test(lattice_noise_test lattice_noise_test.cc voxstore_storage)
