@@ -1,16 +1,22 @@
 # voxstore_tools: the subcommands; the voxstore binary is a thin main() over them.
 voxstore_library(voxstore_tools
+  bench_command.cc
+  bench_io_command.cc
+  bench_query_command.cc
   cli_values.cc
   command.cc
   commands.cc
+  demo_command.cc
   format.cc
   info_command.cc
   ingest_command.cc
+  render_command.cc
+  query_command.cc
   source_options.cc
   synth_command.cc
   terminal_progress.cc
 )
-target_link_libraries(voxstore_tools PUBLIC voxstore_index voxstore_storage Boost::program_options
+target_link_libraries(voxstore_tools PUBLIC voxstore_query voxstore_render voxstore_index voxstore_storage Boost::program_options
   PRIVATE nlohmann_json::nlohmann_json)
 
 add_executable(voxstore main.cc)

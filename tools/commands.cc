@@ -3,15 +3,23 @@
 
 namespace voxstore::tools {
 
+int RunBench(const std::vector<std::string>& args, CommandContext& ctx);
+int RunDemo(const std::vector<std::string>& args, CommandContext& ctx);
 int RunIngest(const std::vector<std::string>& args, CommandContext& ctx);
 int RunInfo(const std::vector<std::string>& args, CommandContext& ctx);
+int RunRender(const std::vector<std::string>& args, CommandContext& ctx);
+int RunQuery(const std::vector<std::string>& args, CommandContext& ctx);
 int RunSynth(const std::vector<std::string>& args, CommandContext& ctx);
 
 const std::vector<Command>& Commands() {
   static const std::vector<Command> commands = {
       {"ingest", "turn a volume into a time step of a store", RunIngest},
       {"info", "describe a store: grid, time steps, index and data sizes (--verify)", RunInfo},
+      {"render", "ray-cast an isosurface of a time step into a PNG or OpenEXR image", RunRender},
+      {"query", "isosurfaces of (time step, isovalue) pairs as PLY meshes, with statistics", RunQuery},
       {"synth", "generate a synthetic volume (rmi, sphere, marschner-lobb, noise)", RunSynth},
+      {"bench", "benchmarks against baselines in the same run: io, query", RunBench},
+      {"demo", "a tour of what voxstore does, on a generated time-varying volume", RunDemo},
   };
   return commands;
 }

@@ -45,12 +45,23 @@ int RunDemo(const std::vector<std::string>& args, CommandContext& ctx) {
   if (!made.ok()) return ReportError("demo", made, ctx);
   ctx.out << "voxstore demo: writing into " << dir << "\n";
   const std::string raw = JoinPath(dir, "rmi.raw");
-  const std::string last = std::to_string(steps - 1);
   const std::string store = JoinPath(dir, "store");
+  char step_name[32];
   std::vector<std::vector<std::string>> tour = {
-      {"synth", "--kind", "rmi", "--dims", dims, "--type", "uint8", "--seed", "7", "--timesteps", "0:" + last,
-       "--out", raw},
+      {"synth", "--kind", "rmi", "--dims", dims, "--type", "uint8", "--seed", "7", "--timesteps",
+       "0:" + std::to_string(steps - 1), "--out", raw},
   };
+  for (int t = 0; t < steps; ++t) {
+    std::snprintf(step_name, sizeof step_name, "rmi_t%04d.nhdr", t);
+    tour.push_back({"ingest", "--input", JoinPath(dir, step_name), "--store", store, "--timestep", std::to_string(t)});
+  }
+  tour.push_back({"info", "--store", store, "--verify"});
+  tour.push_back({"query", "--store", store, "--timestep", "0:" + std::to_string(steps - 1), "--iso", "64:192:64", "--stats"});
+  tour.push_back({"query", "--store", store, "--timestep", std::to_string(steps - 1), "--iso", "128", "--out",
+                  JoinPath(dir, "rmi_iso128.ply")});
+  tour.push_back({"render", "--store", store, "--timestep", std::to_string(steps - 1), "--mode", "iso", "--iso", "128",
+                  "--view", "far", "--phi", "60", "--theta", "30", "--size", "512x512", "--out",
+                  JoinPath(dir, "rmi_iso128.png"), "--stats"});
   for (const auto& step : tour) {
     if (const int rc = Step(step, ctx); rc != 0) return rc;
   }
