@@ -10,7 +10,8 @@
 //
 // Read modes come from FileOptions: buffered (default), direct (O_DIRECT; requests are widened to
 // the file's alignment and read into AlignedBuffers) or mmap (chunks are checksummed and, when not
-// compressed, handed to the sink straight from the mapping).
+// compressed, handed to the sink straight from the mapping; like any mapping it must not be
+// truncated while open, which published store files never are).
 // Ownership: the reader owns its ReadableFile. Records passed to a sink are valid only during the
 // call. Thread safety: every const method may be called from many threads at once (ReadAt is
 // const, buffers are per call, statistics are atomic).
