@@ -1,6 +1,10 @@
 #include "index/compact_interval_tree.h"
 
 #include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <limits>
+#include <type_traits>
 
 #include "index/span_space_partition.h"
 
@@ -15,6 +19,15 @@ CompactIntervalTree CompactIntervalTree::Build(std::vector<MetacellInterval> int
   intervals = {};  // the partition holds what is needed; free the input early
   const std::vector<double>& values = partition.values();
   tree.distinct_endpoints_ = values.size();
+  assert(VisitScalarType(type, [&]<typename T>() {
+    return std::all_of(values.begin(), values.end(), [](double v) {  // representable in T
+      if constexpr (std::is_floating_point_v<T>) {
+        return static_cast<double>(static_cast<T>(v)) == v;
+      } else {
+        return v >= std::numeric_limits<T>::lowest() && v <= std::numeric_limits<T>::max() && v == std::floor(v);
+      }
+    });
+  }));
 
   partition.Visit([&](const PartitionNode& pn) {
     Node node;
