@@ -16,6 +16,7 @@ bool HasExtension(const std::string& path, std::string_view ext) {
 
 Result<std::unique_ptr<VolumeSource>> OpenVolumeSource(FileSystem* fs, const SourceSpec& spec) {
   if (!spec.slice_pattern.empty()) return OpenSliceStackSource(fs, spec.path, spec.slice_pattern, spec.raw);
+  if (!fs->FileExists(spec.path)) return Status::NotFound(spec.path + ": no such file or directory");
   if (fs->IsDirectory(spec.path)) {
     return Status::InvalidArgument(spec.path +
                                    ": is a directory; a slice stack needs a slice pattern (e.g. CThead.%d)");

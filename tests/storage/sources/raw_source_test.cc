@@ -167,9 +167,11 @@ TEST(RawSourceTest, UnknownDimsOrTypeAreErrors) {
 
 TEST(RawSourceTest, MissingFileIsNotFound) {
   auto fs = NewMemoryFileSystem();
-  auto source = Open(fs.get(), "gone_4x4x4_uint8.raw");
-  ASSERT_FALSE(source.ok());
-  EXPECT_EQ(source.status().code(), Status::Code::kNotFound);
+  for (const char* path : {"gone_4x4x4_uint8.raw", "gone.raw", "gone.nrrd", "gone.mha"}) {
+    const Status status = Open(fs.get(), path).status();
+    EXPECT_TRUE(FailsWith(status, {path, "no such file"}));
+    EXPECT_EQ(status.code(), Status::Code::kNotFound);
+  }
 }
 
 TEST(RawSourceTest, TruncatedCompressedDataIsAOneLineError) {

@@ -4,9 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <optional>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -62,12 +62,35 @@ std::vector<std::string> Lines(const std::string& text) {
   return lines;
 }
 
+bool IsNumberChar(char c) { return (c >= '0' && c <= '9') || c == '.'; }
+
+// The number ending just before `end` / starting at `begin` (digits and '.'), if any.
+std::optional<double> NumberBefore(const std::string& s, size_t end) {
+  size_t begin = end;
+  while (begin > 0 && IsNumberChar(s[begin - 1])) --begin;
+  if (begin == end) return std::nullopt;
+  return std::stod(s.substr(begin, end - begin));
+}
+std::optional<double> NumberAfter(const std::string& s, size_t begin, size_t* end = nullptr) {
+  size_t stop = begin;
+  while (stop < s.size() && IsNumberChar(s[stop])) ++stop;
+  if (end != nullptr) *end = stop;
+  if (stop == begin) return std::nullopt;
+  return std::stod(s.substr(begin, stop - begin));
+}
+
+// "A … B, mean M" or "A … B (note), mean M".
 std::optional<Range> ParseRange(const std::string& line) {
-  static const std::regex kRange(std::string("([0-9.]+) ") + kEllipsis +
-                                 " ([0-9.]+)( \\([^)]*\\))?, mean ([0-9.]+)");
-  std::smatch m;
-  if (!std::regex_search(line, m, kRange)) return std::nullopt;
-  return Range{std::stod(m[1]), std::stod(m[2]), std::stod(m[4])};
+  const size_t dots = line.find(std::string(" ") + kEllipsis + " ");
+  if (dots == std::string::npos) return std::nullopt;
+  size_t max_end = 0;
+  const std::optional<double> min = NumberBefore(line, dots);
+  const std::optional<double> max = NumberAfter(line, dots + 2 + std::strlen(kEllipsis), &max_end);
+  const size_t mean_at = line.find(", mean ", max_end);
+  if (!min || !max || mean_at == std::string::npos) return std::nullopt;
+  const std::optional<double> mean = NumberAfter(line, mean_at + 7);
+  if (!mean) return std::nullopt;
+  return Range{*min, *max, *mean};
 }
 
 bool ContainsNoCase(std::string text, const std::string& lower_word) {
@@ -75,14 +98,25 @@ bool ContainsNoCase(std::string text, const std::string& lower_word) {
   return text.find(lower_word) != std::string::npos;
 }
 
+// The cells of a Markdown table row "| a | b |", trimmed.
+std::vector<std::string> Cells(const std::string& line) {
+  std::vector<std::string> cells;
+  std::istringstream in(line);
+  for (std::string cell; std::getline(in, cell, '|');) {
+    const size_t first = cell.find_first_not_of(' ');
+    const size_t last = cell.find_last_not_of(' ');
+    cells.push_back(first == std::string::npos ? "" : cell.substr(first, last - first + 1));
+  }
+  return cells;
+}
+
 Expected ParseReadme(const std::string& readme, const std::string& file) {
   Expected e;
   const std::string quoted = "`" + file + "`";
-  std::smatch m;
   for (const std::string& line : Lines(readme)) {
     if (line.rfind("| " + quoted + " |", 0) == 0) {  // | `file` | dims | type | bytes raw | ...
-      static const std::regex kRow("^\\|[^|]*\\|[^|]*\\|[^|]*\\| *([0-9]+) *\\|");
-      if (std::regex_search(line, m, kRow)) e.raw_bytes = std::stoull(m[1]);
+      const std::vector<std::string> cells = Cells(line);
+      if (cells.size() > 4) e.raw_bytes = std::stoull(cells[4]);
     } else if (line.find(quoted + ": range") != std::string::npos) {
       e.range = ParseRange(line);  // per-file line of a multi-file dataset
     } else if (!e.range && ContainsNoCase(line, "range seen")) {
@@ -90,24 +124,34 @@ Expected ParseReadme(const std::string& readme, const std::string& file) {
     } else if (line.find("Inside the field of view") != std::string::npos) {
       e.inside_range = ParseRange(line);
     }
-    static const std::regex kPadding("Padding value ([0-9]+).*: ([0-9]+) voxels");
-    if (std::regex_search(line, m, kPadding)) {
-      e.padding_value = std::stod(m[1]);
-      e.padding_voxels = std::stoull(m[2]);
+    const size_t padding = line.find("Padding value ");
+    if (padding != std::string::npos) {  // "Padding value P ... : N voxels"
+      e.padding_value = NumberAfter(line, padding + 14);
+      for (size_t at = line.find(" voxels", padding); at != std::string::npos && !e.padding_voxels;
+           at = line.find(" voxels", at + 1)) {
+        if (const std::optional<double> count = NumberBefore(line, at))
+          e.padding_voxels = static_cast<uint64_t>(*count);
+      }
     }
-    static const std::regex kZeros("~([0-9.]+) % of voxels are 0");
-    if (std::regex_search(line, m, kZeros)) e.zero_percent = std::stod(m[1]);
+    const size_t zeros = line.find(" % of voxels are 0");
+    if (zeros != std::string::npos && line.find('~') != std::string::npos)
+      e.zero_percent = NumberBefore(line, zeros);
   }
   return e;
 }
 
-// Dataset folders named in INDEX.md's table ("| ... | `ctbunny/` |").
+// Dataset folders named in the last column of INDEX.md's table ("| ... | `ctbunny/` |").
 std::vector<std::string> IndexedFolders(const std::string& index) {
-  static const std::regex kFolder("`([A-Za-z0-9_.-]+)/` *\\|\\s*$");
   std::vector<std::string> folders;
-  std::smatch m;
   for (const std::string& line : Lines(index)) {
-    if (std::regex_search(line, m, kFolder)) folders.push_back(m[1]);
+    if (line.empty() || line[0] != '|') continue;
+    std::vector<std::string> cells = Cells(line);
+    while (!cells.empty() && cells.back().empty()) cells.pop_back();
+    if (cells.empty()) continue;
+    const std::string& last = cells.back();
+    if (last.size() > 3 && last.front() == '`' && last.compare(last.size() - 2, 2, "/`") == 0) {
+      folders.push_back(last.substr(1, last.size() - 3));
+    }
   }
   return folders;
 }
