@@ -1,16 +1,24 @@
 # voxstore_render (DESIGN.md): may link only voxstore_index voxstore_storage.
 voxstore_library(voxstore_render
   block_cache.cc
+  block_discrimination.cc
   block_lists.cc
   block_source.cc
   camera.cc
+  dvr_renderer.cc
+  dvr_tracer.cc
   exr_io.cc
+  gradient.cc
   iso_renderer.cc
   iso_tracer.cc
   paged_volume.cc
   png_writer.cc
   ray_cell_intersection.cc
   tile_schedule.cc
+  transfer_function.cc
+  transfer_function_json.cc
+  transfer_function_preintegration.cc
+  transfer_function_presets.cc
 )
 target_link_libraries(voxstore_render PUBLIC voxstore_index voxstore_storage
   PRIVATE PNG::PNG OpenEXR::OpenEXR nlohmann_json::nlohmann_json)

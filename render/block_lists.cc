@@ -18,14 +18,15 @@ struct GroupRect {
 
 class Phase1Walker {
  public:
-  Phase1Walker(const PagedVolume& volume, const CameraRays& rays, double iso, int band_y0, int band_y1,
-               BlockLists* lists)
-      : volume_(volume), rays_(rays), iso_(iso), band_y0_(band_y0), band_y1_(band_y1), lists_(lists) {}
+  Phase1Walker(const PagedVolume& volume, const CameraRays& rays, const BonoNodeFilter& contributes, int band_y0,
+               int band_y1, BlockLists* lists)
+      : volume_(volume), rays_(rays), contributes_(contributes), band_y0_(band_y0), band_y1_(band_y1),
+        lists_(lists) {}
 
   void Walk(uint32_t index, const std::array<int64_t, 3>& origin, Phase1ThreadWork* work) {
     const index::BonoTree& bono = volume_.bono();
     const index::BonoTree::Node& node = bono.nodes()[index];
-    if (!node.range.Active(iso_)) return;
+    if (!contributes_(index)) return;
     ++work->nodes_visited;
     const BlockGrid& grid = volume_.grid();
     const Dims& d = grid.dims();
@@ -98,7 +99,7 @@ class Phase1Walker {
 
   const PagedVolume& volume_;
   const CameraRays& rays_;
-  double iso_;
+  const BonoNodeFilter& contributes_;
   int band_y0_, band_y1_;  // group rows [band_y0_, band_y1_)
   BlockLists* lists_;
 };
@@ -114,6 +115,13 @@ BlockLists::BlockLists(int width, int height, int k)
 
 std::vector<Phase1ThreadWork> GenerateBlockLists(const PagedVolume& volume, const CameraRays& rays, double iso,
                                                  int threads, BlockLists* lists) {
+  const auto& nodes = volume.bono().nodes();
+  return GenerateBlockLists(
+      volume, rays, [&](uint32_t n) { return nodes[n].range.Active(iso); }, threads, lists);
+}
+
+std::vector<Phase1ThreadWork> GenerateBlockLists(const PagedVolume& volume, const CameraRays& rays,
+                                                 const BonoNodeFilter& contributes, int threads, BlockLists* lists) {
   std::vector<Phase1ThreadWork> work(static_cast<size_t>(threads));
   std::vector<std::thread> pool;
   for (int t = 0; t < threads; ++t) {
@@ -121,12 +129,41 @@ std::vector<Phase1ThreadWork> GenerateBlockLists(const PagedVolume& volume, cons
       const auto start = std::chrono::steady_clock::now();
       const int y0 = static_cast<int>(int64_t{lists->groups_y()} * t / threads);
       const int y1 = static_cast<int>(int64_t{lists->groups_y()} * (t + 1) / threads);
-      if (y0 < y1) Phase1Walker(volume, rays, iso, y0, y1, lists).Walk(0, {0, 0, 0}, &work[t]);
+      if (y0 < y1) Phase1Walker(volume, rays, contributes, y0, y1, lists).Walk(0, {0, 0, 0}, &work[t]);
       work[t].seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     });
   }
   for (auto& th : pool) th.join();
   return work;
+}
+
+int64_t TileWeight(const BlockLists& lists, const Tile& tile, TileWeightRule rule) {
+  int64_t weight = 0;
+  const int gx0 = tile.x0 / kGroupSize, gy0 = tile.y0 / kGroupSize;
+  for (int gy = gy0; gy < std::min(gy0 + kTileSize / kGroupSize, lists.groups_y()); ++gy)
+    for (int gx = gx0; gx < std::min(gx0 + kTileSize / kGroupSize, lists.groups_x()); ++gx) {
+      const size_t size = lists.List(gx + lists.groups_x() * gy).size();
+      weight += rule == TileWeightRule::kListSizes ? static_cast<int64_t>(size) : (size > 0 ? 1 : 0);
+    }
+  return weight;
+}
+
+std::vector<uint32_t> ListedBlocksInOrder(const BlockLists& lists, const std::vector<Tile>& tiles,
+                                          int64_t total_blocks) {
+  std::vector<bool> seen(static_cast<size_t>(total_blocks), false);
+  std::vector<uint32_t> order;
+  for (const Tile& tile : tiles) {
+    const int gx0 = tile.x0 / kGroupSize, gy0 = tile.y0 / kGroupSize;
+    for (int gy = gy0; gy < std::min(gy0 + kTileSize / kGroupSize, lists.groups_y()); ++gy)
+      for (int gx = gx0; gx < std::min(gx0 + kTileSize / kGroupSize, lists.groups_x()); ++gx)
+        for (uint32_t id : lists.List(gx + lists.groups_x() * gy)) {
+          if (!seen[id]) {
+            seen[id] = true;
+            order.push_back(id);
+          }
+        }
+  }
+  return order;
 }
 
 }  // namespace voxstore::render

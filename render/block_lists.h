@@ -7,15 +7,19 @@
 // node is skipped when every list under its projection is full. Each thread builds the lists of
 // an equal band of group rows. Projections are conservative: a block whose box a pixel's ray
 // meets is projected onto that pixel's group.
+// Which nodes count is the caller's: isosurfaces keep the nodes active for λ, DVR the nodes that
+// are not transparent (block_discrimination.h).
 // BlockLists is a plain value; GenerateBlockLists runs its own threads.
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
 #include "render/camera.h"
 #include "render/paged_volume.h"
+#include "render/tile_schedule.h"
 
 namespace voxstore::render {
 
@@ -46,8 +50,25 @@ struct Phase1ThreadWork {
   double seconds = 0;
 };
 
+// Whether BONO node `node` (an index into volume.bono().nodes()) may contribute to the image; a
+// node that may not is skipped with its subtree. Called concurrently.
+using BonoNodeFilter = std::function<bool(uint32_t node)>;
+
 // Builds the lists with `threads` threads (one band each). REQUIRES: k >= 1.
+std::vector<Phase1ThreadWork> GenerateBlockLists(const PagedVolume& volume, const CameraRays& rays,
+                                                 const BonoNodeFilter& contributes, int threads, BlockLists* lists);
+// The isosurface lists: nodes active for `iso`.
 std::vector<Phase1ThreadWork> GenerateBlockLists(const PagedVolume& volume, const CameraRays& rays, double iso,
                                                  int threads, BlockLists* lists);
+
+// Phase II weight of a tile (§5.4.2): isosurfaces count its non-empty lists; DVR (§6.1.4) sums
+// the sizes of its lists.
+enum class TileWeightRule { kNonEmptyLists, kListSizes };
+int64_t TileWeight(const BlockLists& lists, const Tile& tile, TileWeightRule rule);
+
+// Every listed block once, in the order Phase II over `tiles` first needs it (for prefetching);
+// `total_blocks` is the volume's block count.
+std::vector<uint32_t> ListedBlocksInOrder(const BlockLists& lists, const std::vector<Tile>& tiles,
+                                          int64_t total_blocks);
 
 }  // namespace voxstore::render

@@ -7,6 +7,7 @@
 
 #include "render/block_lists.h"
 #include "render/iso_tracer.h"
+#include "render/thread_team.h"
 #include "render/tile_schedule.h"
 #include "storage/base/parallel.h"
 
@@ -15,34 +16,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-// Runs fn(thread) on `threads` threads; returns the first error any of them reported.
-class ThreadTeam {
- public:
-  template <typename Fn>
-  Status Run(int threads, Fn&& fn) {
-    std::vector<std::thread> pool;
-    for (int t = 0; t < threads; ++t) {
-      pool.emplace_back([&, t] {
-        Status s = fn(t);
-        if (!s.ok()) Fail(std::move(s));
-      });
-    }
-    for (auto& th : pool) th.join();
-    return first_error_;
-  }
-  bool failed() const { return failed_.load(std::memory_order_relaxed); }
-
- private:
-  void Fail(Status s) {
-    std::lock_guard<std::mutex> lock(mu_);
-    if (first_error_.ok()) first_error_ = std::move(s);
-    failed_ = true;
-  }
-  std::mutex mu_;
-  Status first_error_;
-  std::atomic<bool> failed_{false};
-};
 
 struct RayOutcome {
   bool hit = false;
@@ -119,10 +92,10 @@ class Renderer {
     }
     const std::vector<Tile> tiles = ZOrderTiles(image_.width, image_.height);
     std::vector<int64_t> weights(tiles.size(), 0);
-    for (size_t n = 0; n < tiles.size(); ++n) weights[n] = TileWeight(lists, tiles[n]);
+    for (size_t n = 0; n < tiles.size(); ++n) weights[n] = TileWeight(lists, tiles[n], TileWeightRule::kNonEmptyLists);
     const std::vector<TileGroup> groups = GroupTilesByWeight(weights, threads_);
     stats_.tile_groups = static_cast<int64_t>(groups.size());
-    if (options_.prefetch) volume_->cache().Prefetch(ListedBlocksInOrder(lists, tiles));
+    if (options_.prefetch) volume_->cache().Prefetch(ListedBlocksInOrder(lists, tiles, volume_->grid().total()));
     stats_.phase1_seconds = Since(start);
 
     start = Clock::now();
@@ -141,33 +114,6 @@ class Renderer {
     });
     stats_.phase2_seconds = Since(start);
     return s;
-  }
-
-  static int64_t TileWeight(const BlockLists& lists, const Tile& tile) {
-    int64_t weight = 0;
-    const int gx0 = tile.x0 / kGroupSize, gy0 = tile.y0 / kGroupSize;
-    for (int gy = gy0; gy < std::min(gy0 + kTileSize / kGroupSize, lists.groups_y()); ++gy)
-      for (int gx = gx0; gx < std::min(gx0 + kTileSize / kGroupSize, lists.groups_x()); ++gx)
-        weight += lists.List(gx + lists.groups_x() * gy).empty() ? 0 : 1;
-    return weight;
-  }
-
-  // Every listed block once, in the order Phase II will first need it.
-  std::vector<uint32_t> ListedBlocksInOrder(const BlockLists& lists, const std::vector<Tile>& tiles) const {
-    std::vector<bool> seen(static_cast<size_t>(volume_->grid().total()), false);
-    std::vector<uint32_t> order;
-    for (const Tile& tile : tiles) {
-      const int gx0 = tile.x0 / kGroupSize, gy0 = tile.y0 / kGroupSize;
-      for (int gy = gy0; gy < std::min(gy0 + kTileSize / kGroupSize, lists.groups_y()); ++gy)
-        for (int gx = gx0; gx < std::min(gx0 + kTileSize / kGroupSize, lists.groups_x()); ++gx)
-          for (uint32_t id : lists.List(gx + lists.groups_x() * gy)) {
-            if (!seen[id]) {
-              seen[id] = true;
-              order.push_back(id);
-            }
-          }
-    }
-    return order;
   }
 
   Status CastTile(const BlockLists& lists, const Tile& tile, RenderThreadWork* work) {

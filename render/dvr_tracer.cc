@@ -1,0 +1,177 @@
+#include "render/dvr_tracer.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "render/ray_cell_intersection.h"
+
+namespace voxstore::render {
+namespace {
+
+constexpr double kNodeSlack = 1e-6;  // enlargement of culling boxes (voxels); sampling uses exact boxes
+constexpr double kAmbient = 0.2;
+
+const index::ValueRange kZeroRange{0, 0};
+
+Vec3 ToVec(const std::array<int64_t, 3>& a) {
+  return {static_cast<double>(a[0]), static_cast<double>(a[1]), static_cast<double>(a[2])};
+}
+
+bool RayMeetsBox(const Ray& ray, const Vec3& lo, const Vec3& hi) {
+  const Vec3 slack{kNodeSlack, kNodeSlack, kNodeSlack};
+  double t0, t1;
+  return RayBox(ray, lo - slack, hi + slack, &t0, &t1) && t1 >= 0;
+}
+
+}  // namespace
+
+struct DvrTracer::Blocks {
+  std::shared_ptr<const CachedBlock> values, gradient;  // gradient: null for 1D transfer functions
+  std::array<int64_t, 3> origin;
+  std::array<int, 3> cells;
+};
+
+BlockClass DvrTracer::ClassifyBonoNode(uint32_t node) const {
+  return frame_.discrimination->Classify(values_->bono().nodes()[node].range,
+                                         gradient_ ? gradient_->bono().nodes()[node].range : kZeroRange);
+}
+
+bool DvrTracer::MeetsBlock(const Ray& ray, uint32_t id, DvrRayWork* work) const {
+  ++work->traversal_steps;
+  const BlockGrid& grid = values_->grid();
+  const Vec3 lo = ToVec(grid.Origin(id));
+  const auto cells = grid.CellExtent(id);
+  return RayMeetsBox(ray, lo, lo + Vec3{double(cells[0]), double(cells[1]), double(cells[2])});
+}
+
+Status DvrTracer::TraceBlock(const Ray& ray, uint32_t id, DvrRayState* state, DvrRayWork* work) const {
+  Blocks blocks;
+  VOXSTORE_ASSIGN_OR_RETURN(blocks.values, values_->cache().Get(id));
+  if (gradient_) {
+    VOXSTORE_ASSIGN_OR_RETURN(blocks.gradient, gradient_->cache().Get(id));
+  }
+  blocks.origin = values_->grid().Origin(id);
+  blocks.cells = values_->grid().CellExtent(id);
+  WalkOctree(ray, blocks, 0, 0, 0, 0, state, work);
+  return Status::Ok();
+}
+
+void DvrTracer::WalkOctree(const Ray& ray, const Blocks& blocks, int level, int x, int y, int z,
+                           DvrRayState* state, DvrRayWork* work) const {
+  ++work->traversal_steps;
+  const BlockClass cls = frame_.discrimination->Classify(
+      blocks.values->octree.node(level, x, y, z),
+      blocks.gradient ? blocks.gradient->octree.node(level, x, y, z) : kZeroRange);
+  if (cls == BlockClass::kTransparent) return;
+  const int s = values_->grid().b() >> level;
+  const int lo[3] = {x * s, y * s, z * s};
+  const int hi[3] = {std::min(lo[0] + s, blocks.cells[0]), std::min(lo[1] + s, blocks.cells[1]),
+                     std::min(lo[2] + s, blocks.cells[2])};
+  const Vec3 o = ToVec(blocks.origin);
+  double t0, t1;
+  if (!RayBox(ray, o + Vec3{double(lo[0]), double(lo[1]), double(lo[2])},
+              o + Vec3{double(hi[0]), double(hi[1]), double(hi[2])}, &t0, &t1) ||
+      t1 < 0) {
+    return;
+  }
+  if (cls == BlockClass::kDiffuse || level == blocks.values->octree.leaf_level()) {
+    CompositeSpan(ray, blocks, lo, hi, std::max(t0, 0.0), t1, state, work);
+    return;
+  }
+  for (int i = 0; i < 8 && !state->done; ++i) {
+    const int c = i ^ ray.sign_mask;
+    WalkOctree(ray, blocks, level + 1, 2 * x + (c & 1), 2 * y + ((c >> 1) & 1), 2 * z + (c >> 2), state, work);
+  }
+}
+
+void DvrTracer::CompositeSpan(const Ray& ray, const Blocks& blocks, const int lo[3], const int hi[3], double t0,
+                              double t1, DvrRayState* state, DvrRayWork* work) const {
+  const double step = frame_.step;
+  // The first sample index with i·Δt >= t0, exactly as the products compare.
+  int64_t i = static_cast<int64_t>(std::ceil(t0 / step));
+  while (static_cast<double>(i) * step < t0) ++i;
+  while (i > 0 && static_cast<double>(i - 1) * step >= t0) --i;
+  const int side = values_->grid().side();
+  const float* vals = blocks.values->values.data();
+  const float* grads = blocks.gradient ? blocks.gradient->values.data() : nullptr;
+  const Vec3 o = ToVec(blocks.origin);
+  for (; !state->done; ++i) {
+    const double t = static_cast<double>(i) * step;
+    if (!(t < t1)) break;
+    const Vec3 local = ray.origin + ray.dir * t - o;
+    int c[3];
+    double w[3];
+    for (int a = 0; a < 3; ++a) {
+      c[a] = std::clamp(static_cast<int>(std::floor(local[a])), lo[a], hi[a] - 1);
+      w[a] = std::clamp(local[a] - c[a], 0.0, 1.0);
+    }
+    CellCorners cell;
+    double v = 0, g = 0;
+    for (int k = 0; k < 8; ++k) {
+      const int at = (c[0] + (k & 1)) + side * ((c[1] + ((k >> 1) & 1)) + side * (c[2] + (k >> 2)));
+      const double weight = ((k & 1) ? w[0] : 1 - w[0]) * ((k & 2) ? w[1] : 1 - w[1]) * ((k & 4) ? w[2] : 1 - w[2]);
+      cell.v[k] = vals[at];
+      v += weight * cell.v[k];
+      if (grads) g += weight * grads[at];
+    }
+    float rgb[3];
+    double alpha;
+    if (frame_.preintegrated) {
+      frame_.preintegrated->Segment(state->last_index == i - 1 ? state->last_value : v, v, step, rgb, &alpha);
+    } else {
+      const TfSample s = frame_.tf->Evaluate(v, g);
+      rgb[0] = s.r, rgb[1] = s.g, rgb[2] = s.b;
+      alpha = 1 - std::exp(-static_cast<double>(s.opacity) * step);
+    }
+    state->last_index = i;
+    state->last_value = v;
+    ++work->composition_steps;
+    if (!(alpha > 0)) continue;
+    double light = 1;
+    if (frame_.shading) {
+      const Vec3 n = TrilinearGradient(cell, {w[0], w[1], w[2]});
+      const double len = Length(n);
+      light = kAmbient + (1 - kAmbient) * (len > 0 ? std::abs(Dot(n, ray.dir)) / len : 1.0);
+    }
+    if (state->first_t == std::numeric_limits<double>::infinity()) state->first_t = t;
+    const double transmit = (1 - state->alpha) * alpha;
+    for (int ch = 0; ch < 3; ++ch) state->rgb[ch] += transmit * rgb[ch] * light;
+    state->alpha += transmit;
+    if (state->alpha >= frame_.ert) state->done = true;
+  }
+}
+
+Status DvrTracer::TraceBonoNode(const Ray& ray, uint32_t index, const std::array<int64_t, 3>& origin,
+                                std::span<const uint32_t> skip, DvrRayState* state, DvrRayWork* work) const {
+  if (ClassifyBonoNode(index) == BlockClass::kTransparent) return Status::Ok();
+  const index::BonoTree& bono = values_->bono();
+  const index::BonoTree::Node& node = bono.nodes()[index];
+  if (node.leaf()) {
+    if (std::find(skip.begin(), skip.end(), node.first) != skip.end()) return Status::Ok();
+    if (!MeetsBlock(ray, node.first, work)) return Status::Ok();
+    return TraceBlock(ray, node.first, state, work);
+  }
+  ++work->traversal_steps;
+  const BlockGrid& grid = values_->grid();
+  const Dims& d = grid.dims();
+  const int64_t span = int64_t{grid.b()} << node.level;
+  const Vec3 hi{double(std::min(origin[0] * grid.b() + span, d.x - 1)),
+                double(std::min(origin[1] * grid.b() + span, d.y - 1)),
+                double(std::min(origin[2] * grid.b() + span, d.z - 1))};
+  if (!RayMeetsBox(ray, ToVec(origin) * grid.b(), hi)) return Status::Ok();
+  for (int i = 0; i < 8 && !state->done; ++i) {
+    const int c = i ^ ray.sign_mask;
+    if (!((node.child_mask >> c) & 1)) continue;
+    VOXSTORE_RETURN_IF_ERROR(TraceBonoNode(ray, bono.Child(node, c), index::BonoTree::ChildOrigin(origin, node.level, c),
+                                           skip, state, work));
+  }
+  return Status::Ok();
+}
+
+Status DvrTracer::TraceVolume(const Ray& ray, std::span<const uint32_t> skip, DvrRayState* state,
+                              DvrRayWork* work) const {
+  if (state->done) return Status::Ok();
+  return TraceBonoNode(ray, 0, {0, 0, 0}, skip, state, work);
+}
+
+}  // namespace voxstore::render

@@ -1,0 +1,122 @@
+#include "render/transfer_function.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace voxstore::render {
+namespace {
+
+TfSample Lerp(const TfSample& a, const TfSample& b, double w) {
+  auto mix = [w](float x, float y) { return static_cast<float>(x + (y - x) * w); };
+  return {mix(a.r, b.r), mix(a.g, b.g), mix(a.b, b.b), mix(a.opacity, b.opacity)};
+}
+
+// Normalised Gaussian falloff in [0, 1] for squared distance r2 (in standard deviations).
+double Falloff(double r2) {
+  static const double floor_value = std::exp(-0.5 * kGaussianCutoff * kGaussianCutoff);
+  return std::max(0.0, (std::exp(-0.5 * r2) - floor_value) / (1 - floor_value));
+}
+
+double WidgetOpacity(const TfWidget& w, double v, double g) {
+  if (w.kind == TfWidget::Kind::kBox) {
+    return (v >= w.lo[0] && v <= w.hi[0] && g >= w.lo[1] && g <= w.hi[1]) ? w.opacity : 0.0;
+  }
+  const double dv = (v - w.center[0]) / w.width[0], dg = (g - w.center[1]) / w.width[1];
+  return w.opacity * Falloff(dv * dv + dg * dg);
+}
+
+// Squared normalised distance from the Gaussian's centre to the nearest (far = false) or farthest
+// point of the rectangle.
+double RectDistance2(const TfWidget& w, const double lo[2], const double hi[2], bool far) {
+  double r2 = 0;
+  for (int a = 0; a < 2; ++a) {
+    const double c = w.center[a];
+    const double d = far ? std::max(std::abs(lo[a] - c), std::abs(hi[a] - c))
+                         : (c < lo[a] ? lo[a] - c : c > hi[a] ? c - hi[a] : 0.0);
+    r2 += (d / w.width[a]) * (d / w.width[a]);
+  }
+  return r2;
+}
+
+}  // namespace
+
+TransferFunction TransferFunction::OneD(std::vector<TfPoint> points) {
+  TransferFunction tf;
+  tf.points_ = std::move(points);
+  return tf;
+}
+
+TransferFunction TransferFunction::TwoD(std::vector<TfWidget> widgets) {
+  TransferFunction tf;
+  tf.two_d_ = true;
+  tf.widgets_ = std::move(widgets);
+  return tf;
+}
+
+TfSample TransferFunction::Evaluate(double v, double g) const {
+  if (!two_d_) {
+    if (points_.empty()) return {};
+    if (v <= points_.front().value) return points_.front().sample;
+    if (v >= points_.back().value) return points_.back().sample;
+    // First point with value > v; its predecessor has value <= v.
+    const auto it = std::upper_bound(points_.begin(), points_.end(), v,
+                                     [](double x, const TfPoint& p) { return x < p.value; });
+    const TfPoint& a = *(it - 1);
+    const TfPoint& b = *it;
+    return Lerp(a.sample, b.sample, (v - a.value) / (b.value - a.value));
+  }
+  double max_opacity = 0, weight = 0, rgb[3] = {0, 0, 0};
+  for (const TfWidget& w : widgets_) {
+    const double o = WidgetOpacity(w, v, g);
+    if (o <= 0) continue;
+    max_opacity = std::max(max_opacity, o);
+    weight += o;
+    for (int c = 0; c < 3; ++c) rgb[c] += o * w.color[c];
+  }
+  if (weight <= 0) return {};
+  return {static_cast<float>(rgb[0] / weight), static_cast<float>(rgb[1] / weight),
+          static_cast<float>(rgb[2] / weight), static_cast<float>(max_opacity)};
+}
+
+double TransferFunction::MaxOpacity(double v0, double v1, double g0, double g1) const {
+  if (!two_d_) {
+    double m = std::max(Evaluate(v0, 0).opacity, Evaluate(v1, 0).opacity);
+    for (const TfPoint& p : points_) {
+      if (p.value > v0 && p.value < v1) m = std::max(m, static_cast<double>(p.sample.opacity));
+    }
+    return m;
+  }
+  const double lo[2] = {v0, g0}, hi[2] = {v1, g1};
+  double m = 0;
+  for (const TfWidget& w : widgets_) {
+    if (w.kind == TfWidget::Kind::kBox) {
+      if (v1 >= w.lo[0] && v0 <= w.hi[0] && g1 >= w.lo[1] && g0 <= w.hi[1]) m = std::max(m, double(w.opacity));
+    } else {
+      m = std::max(m, w.opacity * Falloff(RectDistance2(w, lo, hi, false)));
+    }
+  }
+  return m;
+}
+
+double TransferFunction::MinOpacityBound(double v0, double v1, double g0, double g1) const {
+  if (!two_d_) {
+    double m = std::min(Evaluate(v0, 0).opacity, Evaluate(v1, 0).opacity);
+    for (const TfPoint& p : points_) {
+      if (p.value > v0 && p.value < v1) m = std::min(m, static_cast<double>(p.sample.opacity));
+    }
+    return m;
+  }
+  // The opacity is the largest widget opacity, so the best widget minimum bounds it from below.
+  const double lo[2] = {v0, g0}, hi[2] = {v1, g1};
+  double m = 0;
+  for (const TfWidget& w : widgets_) {
+    if (w.kind == TfWidget::Kind::kBox) {
+      if (v0 >= w.lo[0] && v1 <= w.hi[0] && g0 >= w.lo[1] && g1 <= w.hi[1]) m = std::max(m, double(w.opacity));
+    } else {
+      m = std::max(m, w.opacity * Falloff(RectDistance2(w, lo, hi, true)));
+    }
+  }
+  return m;
+}
+
+}  // namespace voxstore::render
