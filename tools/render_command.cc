@@ -1,11 +1,15 @@
-// voxstore render: isosurface ray casting of a stored time step (or of an input volume) into a
-// PNG or OpenEXR image, with the renderer's statistics on --stats / --json (DESIGN.md).
+// voxstore render: isosurface ray casting (--mode iso) or direct volume rendering with a 1D/2D
+// transfer function (--mode dvr) of a stored time step (or of an input volume) into a PNG or
+// OpenEXR image, with the renderer's statistics on --stats / --json (DESIGN.md).
 #include <nlohmann/json.hpp>
 #include <ostream>
 
 #include "index/step/time_step_reader.h"
 #include "render/block_source.h"
+#include "render/dvr_renderer.h"
+#include "render/gradient.h"
 #include "render/iso_renderer.h"
+#include "render/transfer_function.h"
 #include "storage/base/parallel.h"
 #include "storage/store/catalog.h"
 #include "tools/cli_values.h"
@@ -21,11 +25,11 @@ namespace po = boost::program_options;
 namespace {
 
 struct RenderArgs {
-  std::string store, mode = "iso", camera, view, size, out, block = "auto", cache_budget = "1G";
+  std::string store, mode = "iso", camera, view, size, out, block = "auto", cache_budget = "1G", tf;
   int64_t timestep = -1;
-  double iso = 0, phi = 45, theta = 22.5;
+  double iso = 0, phi = 45, theta = 22.5, step = 0.5, ert = 0.99, epsilon = 0;
   int k = 22, threads = 0;
-  bool stats = false, json = false;
+  bool stats = false, json = false, preintegrate = false, shading = false;
   SourceArgs source;
 };
 
@@ -138,6 +142,107 @@ void PrintStats(const nlohmann::json& j, std::ostream& out) {
   }
 }
 
+nlohmann::json DvrStatsJson(const RenderArgs& a, const render::Camera& camera, int b, int threads,
+                            const render::DvrRenderStats& s, const render::PagedVolume& volume) {
+  nlohmann::json per_thread = nlohmann::json::array();
+  for (const auto& w : s.per_thread) {
+    per_thread.push_back({{"rays", w.rays},
+                          {"traversal_steps", w.traversal_steps},
+                          {"composition_steps", w.composition_steps},
+                          {"phase1_nodes", w.phase1_nodes},
+                          {"phase1_seconds", w.phase1_seconds},
+                          {"phase2_seconds", w.phase2_seconds}});
+  }
+  const auto cache = const_cast<render::PagedVolume&>(volume).cache().stats();
+  return {{"mode", "dvr"},
+          {"tf", a.tf},
+          {"step", a.step},
+          {"ert", a.ert},
+          {"epsilon", a.epsilon},
+          {"preintegrate", a.preintegrate},
+          {"shading", a.shading},
+          {"width", camera.width},
+          {"height", camera.height},
+          {"k", a.k},
+          {"block_size", b},
+          {"threads", threads},
+          {"seconds", {{"phase1", s.phase1_seconds}, {"phase2", s.phase2_seconds}, {"total", s.total_seconds}}},
+          {"rays", s.rays},
+          {"rays_without_hit", s.rays_without_hit},
+          {"resumed_rays", s.resumed_rays},
+          {"early_terminated", s.early_terminated},
+          {"traversal_steps", s.traversal_steps},
+          {"composition_steps", s.composition_steps},
+          {"composition_steps_beyond_k", s.composition_steps_beyond_k},
+          {"esl_efficiency", s.EslEfficiency()},
+          {"lists_full", s.lists_full},
+          {"tile_groups", s.tile_groups},
+          {"bono_bytes", volume.bono().SerializedBytes()},
+          {"cache", {{"hits", cache.hits}, {"misses", cache.misses}, {"prefetched", cache.prefetched},
+                     {"evictions", cache.evictions}, {"bytes_read", cache.bytes_read}}},
+          {"per_thread", per_thread}};
+}
+
+void PrintDvrStats(const nlohmann::json& j, std::ostream& out) {
+  out << "render dvr " << j["width"] << "x" << j["height"] << ", k=" << j["k"] << ", blocks of " << j["block_size"]
+      << "^3, " << j["threads"] << " thread(s), step " << j["step"] << ", ert " << j["ert"] << "\n"
+      << "  phase I " << FormatSeconds(j["seconds"]["phase1"]) << ", phase II " << FormatSeconds(j["seconds"]["phase2"])
+      << ", total " << FormatSeconds(j["seconds"]["total"]) << "\n"
+      << "  rays " << j["rays"] << " (" << j["rays_without_hit"] << " without contribution, " << j["resumed_rays"]
+      << " resumed after a full list, " << j["early_terminated"] << " terminated early)\n"
+      << "  composition steps " << j["composition_steps"] << " (" << j["composition_steps_beyond_k"]
+      << " beyond the lists), traversal steps " << j["traversal_steps"] << ", ESL efficiency "
+      << FormatFixed(100.0 * j["esl_efficiency"].get<double>(), 1) << "%, lists full " << j["lists_full"] << "\n"
+      << "  cache: " << j["cache"]["misses"] << " misses, " << j["cache"]["hits"] << " hits, "
+      << j["cache"]["prefetched"] << " prefetched, " << FormatBytes(j["cache"]["bytes_read"]) << " read\n";
+  for (size_t t = 0; t < j["per_thread"].size(); ++t) {
+    const auto& w = j["per_thread"][t];
+    out << "  thread " << t << ": rays " << w["rays"] << ", composition " << w["composition_steps"] << ", traversal "
+        << w["traversal_steps"] << ", phase I " << FormatSeconds(w["phase1_seconds"]) << ", phase II "
+        << FormatSeconds(w["phase2_seconds"]) << "\n";
+  }
+}
+
+// --tf FILE or --tf preset:NAME.
+Result<render::TransferFunction> LoadTransferFunction(const std::string& tf, CommandContext& ctx) {
+  if (tf.empty()) return Status::InvalidArgument("--tf: required with --mode dvr (a JSON file or preset:NAME)");
+  constexpr std::string_view kPreset = "preset:";
+  if (tf.rfind(kPreset, 0) == 0) return render::PresetTransferFunction(std::string_view(tf).substr(kPreset.size()));
+  VOXSTORE_ASSIGN_OR_RETURN(std::string text, ReadFileToString(ctx.fs, tf));
+  return render::ParseTransferFunctionJson(text, tf);
+}
+
+// Renders with --mode dvr and reports; returns the exit status.
+int RenderDvr(RenderArgs& a, const render::Camera& camera, int b, size_t budget, render::PagedVolume* volume,
+              CommandContext& ctx) {
+  auto fail = [&](const Status& s) { return ReportError("render", s, ctx); };
+  auto tf = LoadTransferFunction(a.tf, ctx);
+  if (!tf.ok()) return fail(tf.status());
+  const int threads = ResolveThreads(a.threads);
+  std::unique_ptr<render::PagedVolume> gradient;
+  if (tf->uses_gradient()) {
+    auto opened = render::OpenGradientVolume(volume, budget, threads);
+    if (!opened.ok()) return fail(opened.status());
+    gradient = std::move(opened).value();
+  }
+  render::DvrRenderOptions options;
+  options.step = a.step;
+  options.ert = a.ert;
+  options.epsilon = a.epsilon;
+  options.k = a.k;
+  options.threads = threads;
+  options.preintegrate = a.preintegrate;
+  options.shading = a.shading;
+  auto result = render::RenderVolumeDvr({volume, gradient.get()}, camera, *tf, options);
+  if (!result.ok()) return fail(result.status());
+  Status written = render::WriteImage(ctx.fs, a.out, result->image);
+  if (!written.ok()) return fail(written);
+  const nlohmann::json j = DvrStatsJson(a, camera, b, threads, result->stats, *volume);
+  if (a.json) ctx.out << j.dump() << "\n";
+  if (a.stats && !a.json) PrintDvrStats(j, ctx.out);
+  return 0;
+}
+
 }  // namespace
 
 int RunRender(const std::vector<std::string>& args, CommandContext& ctx) {
@@ -146,15 +251,21 @@ int RunRender(const std::vector<std::string>& args, CommandContext& ctx) {
   options.add_options()
       ("store", po::value(&a.store), "store directory (with --timestep)")
       ("timestep", po::value(&a.timestep), "time step to render")
-      ("mode", po::value(&a.mode)->default_value("iso"), "iso (isosurface ray casting)")
-      ("iso", po::value(&a.iso)->required(), "isovalue λ: the surface where the field crosses it")
+      ("mode", po::value(&a.mode)->default_value("iso"), "iso (isosurface ray casting) | dvr (direct volume rendering)")
+      ("iso", po::value(&a.iso), "iso: isovalue λ, the surface where the field crosses it (required)")
+      ("tf", po::value(&a.tf), "dvr: transfer function JSON file, or preset:ct-bone|ct-skin|rmi (required)")
+      ("step", po::value(&a.step)->default_value(0.5), "dvr: sample distance Δt (voxels)")
+      ("ert", po::value(&a.ert)->default_value(0.99), "dvr: early ray termination opacity (1 = off)")
+      ("epsilon", po::value(&a.epsilon)->default_value(0), "dvr: opacity ε under which blocks count as transparent")
+      ("preintegrate", po::bool_switch(&a.preintegrate), "dvr: pre-integrated 1D transfer function")
+      ("shading", po::bool_switch(&a.shading), "dvr: gradient (headlight) shading")
       ("camera", po::value(&a.camera), "camera JSON file (DESIGN.md)")
       ("view", po::value(&a.view), "far | close: the views of §5.6 (with --phi, --theta)")
       ("phi", po::value(&a.phi)->default_value(45), "zenith angle of the eye, degrees")
       ("theta", po::value(&a.theta)->default_value(22.5), "azimuth angle of the eye, degrees")
       ("size", po::value(&a.size), "image size WxH (default: the camera's, 512x512 for --view)")
       ("out", po::value(&a.out)->required(), "output image: .png (8-bit RGBA) or .exr (RGBA + Z)")
-      ("k", po::value(&a.k)->default_value(22), "block list bound per 2x2 pixels; 0 = octree ray caster")
+      ("k", po::value(&a.k), "block list bound per 2x2 pixels (default 22 iso, 55 dvr); 0 = octree ray caster")
       ("block", po::value(&a.block)->default_value("auto"), "block size: auto | 4 | 8")
       ("threads", po::value(&a.threads)->default_value(0), "threads (0 = all cores)")
       ("cache-budget", po::value(&a.cache_budget)->default_value("1G"), "block cache budget, e.g. 512M")
@@ -167,7 +278,10 @@ int RunRender(const std::vector<std::string>& args, CommandContext& ctx) {
   if (help) return 0;
   auto fail = [&](const Status& s) { return ReportError("render", s, ctx); };
 
-  if (a.mode != "iso") return fail(Status::Unsupported("--mode " + a.mode + ": expected iso"));
+  if (a.mode != "iso" && a.mode != "dvr") return fail(Status::Unsupported("--mode " + a.mode + ": expected iso or dvr"));
+  const bool dvr = a.mode == "dvr";
+  if (!vm.count("k")) a.k = dvr ? 55 : 22;
+  if (!dvr && !vm.count("iso")) return fail(Status::InvalidArgument("--iso: required with --mode iso"));
   if (a.k < 0) return fail(Status::InvalidArgument("--k " + std::to_string(a.k) + ": expected >= 0"));
   if (a.threads < 0) return fail(Status::InvalidArgument("--threads: expected >= 0"));
   if (a.store.empty() && a.source.input.empty()) return fail(Status::InvalidArgument("--store or --input: required"));
@@ -177,7 +291,7 @@ int RunRender(const std::vector<std::string>& args, CommandContext& ctx) {
   auto origin = OpenOrigin(a, ctx);
   if (!origin.ok()) return fail(origin.status());
   const VolumeInfo& info = origin->info;
-  if (!(a.iso >= ScalarTypeLowest(info.type) && a.iso <= ScalarTypeMax(info.type))) {
+  if (!dvr && !(a.iso >= ScalarTypeLowest(info.type) && a.iso <= ScalarTypeMax(info.type))) {
     return fail(Status::InvalidArgument("--iso " + FormatFixed(a.iso, 3) + ": outside the " +
                                         std::string(ScalarTypeName(info.type)) + " range [" +
                                         FormatFixed(ScalarTypeLowest(info.type), 0) + ", " +
@@ -208,6 +322,7 @@ int RunRender(const std::vector<std::string>& args, CommandContext& ctx) {
   auto source = render::OpenBlockDirectory(origin->fs, origin->dir, b);
   if (!source.ok()) return fail(source.status());
   render::PagedVolume volume(std::move(source).value(), *budget);
+  if (dvr) return RenderDvr(a, *camera, b, *budget, &volume, ctx);
   const int threads = ResolveThreads(a.threads);
   auto result = render::RenderIsosurface(&volume, *camera, {a.iso, a.k, threads, true});
   if (!result.ok()) return fail(result.status());

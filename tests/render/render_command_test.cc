@@ -99,8 +99,8 @@ TEST_F(RenderCommandTest, RejectsBadArgumentsWithOneLine) {
                "--size big: expected WxH, e.g. 1024x1024");
   expect_error({"--input", input, "--iso", "30", "--view", "far", "--block", "16", "--out", "o.png"},
                "--block 16: expected auto, 4 or 8");
-  expect_error({"--input", input, "--iso", "30", "--view", "far", "--mode", "dvr", "--out", "o.png"},
-               "--mode dvr: expected iso");
+  expect_error({"--input", input, "--iso", "30", "--view", "far", "--mode", "mip", "--out", "o.png"},
+               "--mode mip: expected iso or dvr");
 }
 
 }  // namespace
