@@ -75,8 +75,9 @@ Status WriteRaw(FileSystem* fs, VolumeSource* source, const std::string& path, P
     return fs->SyncDir(ParentDir(path));
   };
   const Status status = write();
-  if (!status.ok() && fs->FileExists(tmp))
-    (void)fs->RemoveFile(tmp);  // best effort: the error is what matters
+  if (!status.ok() && fs->FileExists(tmp)) {
+    (void)fs->RemoveFile(tmp);  // best effort: the error that stopped the write is what matters
+  }
   return status;
 }
 
@@ -86,15 +87,18 @@ int RunSynth(const std::vector<std::string>& args, CommandContext& ctx) {
   po::options_description options(kHelp);
   std::string kind, dims_text, type_text, out, timesteps_text;
   ProceduralSpec spec;
-  options.add_options()("kind", po::value(&kind)->required(), "rmi, sphere, marschner-lobb or noise")(
-      "dims", po::value(&dims_text)->required(), "X,Y,Z (each at least 2)")(
-      "type", po::value(&type_text)->default_value("uint8"), "uint8, uint16, int16 or float32")(
-      "seed", po::value(&spec.seed)->default_value(1), "random seed (rmi, noise)")(
-      "out", po::value(&out)->required(), "output PATH.raw (the header goes to PATH.nhdr)")(
-      "timestep", po::value(&spec.timestep)->default_value(0), "the time step to write")(
-      "timesteps", po::value(&timesteps_text), "A:B: write every step from A to B inclusive")(
-      "total-timesteps", po::value(&spec.timesteps)->default_value(270), "length of the simulated run (rmi)")(
-      "threads", po::value(&spec.threads)->default_value(0), "threads (0 = all cores)");
+  // clang-format off
+  options.add_options()
+      ("kind", po::value(&kind)->required(), "rmi, sphere, marschner-lobb or noise")
+      ("dims", po::value(&dims_text)->required(), "X,Y,Z (each at least 2)")
+      ("type", po::value(&type_text)->default_value("uint8"), "uint8, uint16, int16 or float32")
+      ("seed", po::value(&spec.seed)->default_value(1), "random seed (rmi, noise)")
+      ("out", po::value(&out)->required(), "output PATH.raw (the header goes to PATH.nhdr)")
+      ("timestep", po::value(&spec.timestep)->default_value(0), "the time step to write")
+      ("timesteps", po::value(&timesteps_text), "A:B: write every step from A to B inclusive")
+      ("total-timesteps", po::value(&spec.timesteps)->default_value(270), "length of the simulated run (rmi)")
+      ("threads", po::value(&spec.threads)->default_value(0), "threads (0 = all cores)");
+  // clang-format on
   po::variables_map vm;
   bool help = false;
   if (!ParseCommandLine("synth", options, args, ctx, &vm, &help)) return 2;

@@ -56,13 +56,15 @@ class ValueNoiseRows {
   // REQUIRES: dx > 0, n >= 1.
   ValueNoiseRows(double x0, double dx, int64_t n);
 
-  // Adds weight · noise(x0 + i·dx, y, z) to out[i] for i = 0 .. n − 1. `corners` is scratch space
-  // the caller may reuse between calls.
-  void AddRow(uint64_t seed, double y, double z, float weight, float* out, std::vector<float>* corners) const;
+  // Adds weight · noise(x0 + i·dx, y, z) to out[i] for i in [begin, end) (REQUIRES:
+  // 0 <= begin < end <= n). `corners` is scratch space the caller may reuse between calls.
+  void AddRow(uint64_t seed, double y, double z, float weight, int64_t begin, int64_t end, float* out,
+              std::vector<float>* corners) const;
 
  private:
   int64_t first_cell_;               // lattice x index of the cell holding voxel 0
   std::vector<int64_t> cell_begin_;  // first voxel of cell first_cell_ + c; one extra entry = n
+  std::vector<uint32_t> cell_;       // cell of each voxel, relative to first_cell_
   std::vector<float> fade_;          // Fade(fractional lattice x) per voxel
 };
 

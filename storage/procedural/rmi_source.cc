@@ -8,8 +8,9 @@
 //                         finer than 2 voxels per cell are left out; the lattice drifts in z with τ;
 //   field                 s = (ζ − H + A n) / δ with A = 0.3 L, δ = max(0.15 L, 1.5 voxels);
 //                         u = Fade(clamp((1 − s) / 2, 0, 1)): 1 (heavy) for s ≤ −1, 0 (light) for s ≥ 1.
-// Rows of a slice that lie entirely beyond the reach A + δ of their interface row are filled
-// with the pure fluid without evaluating noise, which keeps large volumes cheap.
+// Voxels beyond the reach A + δ of the interface (|ζ − H| ≥ A + δ) are pure fluid: whole rows
+// of them are filled without looking at H, and noise is evaluated only on the runs of voxels
+// within reach, which keeps large volumes cheap.
 #include <algorithm>
 #include <cmath>
 #include <optional>
@@ -77,17 +78,26 @@ class RmiSource final : public FieldSource {
       std::fill(row, row + nx, all_heavy ? 1.0f : 0.0f);
       return;
     }
-    std::vector<float> noise(static_cast<size_t>(nx), 0.0f), corners;
-    for (const Octave& o : octaves_) {
-      if (o.weight == 0) continue;
-      o.rows->AddRow(o.seed, o.offset_y + static_cast<double>(y) * o.cells_per_voxel,
-                     o.offset_z + static_cast<double>(z) * o.cells_per_voxel, o.weight, noise.data(),
-                     &corners);
-    }
     const float* h = interface_.Row(y);
-    for (int64_t x = 0; x < nx; ++x) {
-      const float s = (zeta - h[x] + displacement_ * noise[x]) * inv_delta_;
-      row[x] = Fade(std::clamp(0.5f - 0.5f * s, 0.0f, 1.0f));
+    std::vector<float> noise(static_cast<size_t>(nx), 0.0f), corners;
+    for (int64_t x = 0; x < nx;) {
+      if (std::abs(zeta - h[x]) >= reach_) {  // beyond the reach of the noise: pure fluid
+        row[x] = zeta < h[x] ? 1.0f : 0.0f;
+        ++x;
+        continue;
+      }
+      int64_t end = x + 1;
+      while (end < nx && std::abs(zeta - h[end]) < reach_) ++end;
+      for (const Octave& o : octaves_) {
+        if (o.weight == 0) continue;
+        o.rows->AddRow(o.seed, o.offset_y + static_cast<double>(y) * o.cells_per_voxel,
+                       o.offset_z + static_cast<double>(z) * o.cells_per_voxel, o.weight, x, end,
+                       noise.data(), &corners);
+      }
+      for (; x < end; ++x) {
+        const float s = (zeta - h[x] + displacement_ * noise[x]) * inv_delta_;
+        row[x] = Fade(std::clamp(0.5f - 0.5f * s, 0.0f, 1.0f));
+      }
     }
   }
 

@@ -33,23 +33,37 @@ TEST(ValueNoiseRowsTest, MatchesDirectTrilinearEvaluation) {
   const int64_t n = 100;
   const ValueNoiseRows rows(x0, dx, n);
   std::vector<float> out(n, 0.5f), corners;
-  rows.AddRow(42, 5.3, -2.6, 0.75f, out.data(), &corners);
+  rows.AddRow(42, 5.3, -2.6, 0.75f, 0, n, out.data(), &corners);
   for (int64_t i = 0; i < n; ++i) {
     EXPECT_NEAR(out[i], 0.5 + 0.75 * DirectNoise(42, x0 + i * dx, 5.3, -2.6), 1e-5) << "i " << i;
+  }
+}
+
+TEST(ValueNoiseRowsTest, SubRangeTouchesOnlyItsVoxelsAndMatchesTheFullRow) {
+  const ValueNoiseRows rows(0.4, 0.3, 60);
+  std::vector<float> full(60, 0.0f), part(60, 0.0f), corners;
+  rows.AddRow(5, 1.5, 2.5, 1.0f, 0, 60, full.data(), &corners);
+  rows.AddRow(5, 1.5, 2.5, 1.0f, 17, 29, part.data(), &corners);
+  for (int64_t i = 0; i < 60; ++i) {
+    if (i >= 17 && i < 29) {
+      EXPECT_EQ(part[i], full[i]) << "i " << i;
+    } else {
+      EXPECT_EQ(part[i], 0.0f) << "i " << i;
+    }
   }
 }
 
 TEST(ValueNoiseRowsTest, InterpolatesLatticeValuesExactlyAtLatticePoints) {
   const ValueNoiseRows rows(2.0, 1.0, 5);
   std::vector<float> out(5, 0.0f), corners;
-  rows.AddRow(9, 3.0, 4.0, 1.0f, out.data(), &corners);
+  rows.AddRow(9, 3.0, 4.0, 1.0f, 0, 5, out.data(), &corners);
   for (int64_t i = 0; i < 5; ++i) EXPECT_NEAR(out[i], LatticeValue(9, 2 + i, 3, 4), 1e-6);
 }
 
 TEST(ValueNoiseRowsTest, StaysInsideUnitInterval) {
   const ValueNoiseRows rows(0.1, 0.37, 1000);
   std::vector<float> out(1000, 0.0f), corners;
-  rows.AddRow(1, 0.5, 0.5, 1.0f, out.data(), &corners);
+  rows.AddRow(1, 0.5, 0.5, 1.0f, 0, 1000, out.data(), &corners);
   for (float v : out) {
     EXPECT_GE(v, -1.0f);
     EXPECT_LE(v, 1.0f);
