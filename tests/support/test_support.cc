@@ -20,13 +20,14 @@ ScratchDir::~ScratchDir() {
 
 std::optional<std::string> SharedDataDir() {
   const char* dir = std::getenv("VOXSTORE_SHARED_DATA");
-  if (dir == nullptr || !std::filesystem::exists(std::string(dir) + "/INDEX.md")) return std::nullopt;
+  if (dir == nullptr) dir = VOXSTORE_DEFAULT_SHARED_DATA;
+  if (!std::filesystem::exists(std::string(dir) + "/INDEX.md")) return std::nullopt;
   return std::string(dir);
 }
 
 std::string VoxstoreBinary() {
   const char* bin = std::getenv("VOXSTORE_BINARY");
-  return bin ? bin : "voxstore";
+  return bin ? bin : VOXSTORE_DEFAULT_BINARY;
 }
 
 int RunCommand(const std::string& command, std::string* output) {

@@ -20,11 +20,12 @@ class ScratchDir {
   std::string path_;
 };
 
-// The folder of real volumes (../shared/data), or nullopt when it is not there. Tests that need it
+// The folder of real volumes ($VOXSTORE_SHARED_DATA, by default ../shared/data beside the
+// checkout), or nullopt when it is not there. Tests that need it
 // call GTEST_SKIP() with a message when this is empty.
 std::optional<std::string> SharedDataDir();
 
-// Path of the built `voxstore` binary (for tests that run it as a process).
+// Path of the built `voxstore` binary ($VOXSTORE_BINARY, by default the one this build made).
 std::string VoxstoreBinary();
 
 // Runs a shell command; returns its exit status and captures stdout+stderr into *output.

@@ -61,6 +61,17 @@ TEST(IngestKillTest, KeepsPublishedStepsWhenIngestIsKilled) {
   };
   const std::string published = bricks_of(0);
   ASSERT_FALSE(published.empty());
+  // What step 0 holds once a replacement with `b` is published (a kill may land after the publish).
+  const std::string other_store = dir.File("other");
+  ASSERT_EQ(testing::RunCommand(bin + " ingest --input " + b + " --store " + other_store, &out), 0) << out;
+  std::string replaced;
+  {
+    auto catalog = Catalog::Open(DefaultFileSystem(), other_store);
+    ASSERT_TRUE(catalog.ok());
+    auto bytes = ReadFileToString(DefaultFileSystem(), JoinPath(catalog->StepPath(*catalog->Find(0)), index::kBricksFileName));
+    ASSERT_TRUE(bytes.ok());
+    replaced = *bytes;
+  }
 
   // Kill a replacing ingest of step 0 and an ingest of step 1 at increasing delays.
   int killed = 0;
@@ -68,6 +79,7 @@ TEST(IngestKillTest, KeepsPublishedStepsWhenIngestIsKilled) {
     for (int64_t t : {0, 1}) {
       const pid_t pid = Spawn({bin, "ingest", "--input", b, "--store", store, "--timestep", std::to_string(t),
                                "--memory-budget", "64M"});
+      ASSERT_GT(pid, 0) << "fork failed";
       std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
       killed += kill(pid, SIGKILL) == 0;
       int status = 0;
@@ -79,11 +91,11 @@ TEST(IngestKillTest, KeepsPublishedStepsWhenIngestIsKilled) {
         ASSERT_TRUE(step.ok()) << "after kill at " << delay_ms << " ms: " << step.status().message();
         EXPECT_TRUE(step->bricks->VerifyAll().ok());
       }
-      const bool finished = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-      if (t == 1 || !finished) {
-        EXPECT_EQ(bricks_of(0), published) << "after kill at " << delay_ms << " ms";
-      }
-      if (t == 0 && finished) {  // the replacement completed: restore the original for the next round
+      // Step 0 is either the original or, when a replacement got as far as publishing, all of it.
+      const std::string now = bricks_of(0);
+      const bool original = now == published;
+      EXPECT_TRUE(original || (t == 0 && now == replaced)) << "step 0 changed after a kill at " << delay_ms << " ms";
+      if (!original) {  // the replacement was published: restore the original for the next round
         ASSERT_EQ(testing::RunCommand(bin + " ingest --input " + a + " --store " + store + " --timestep 0", &out), 0);
       }
     }
