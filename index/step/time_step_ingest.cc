@@ -43,6 +43,19 @@ uint64_t IngestFixedMemoryBytes(const VolumeInfo& info, int metacell_size) {
 
 namespace {
 
+// Reports a pass that counts slices (the block writers) in bytes, like the metacell passes.
+class SliceBytesProgress final : public Progress {
+ public:
+  SliceBytesProgress(Progress* base, uint64_t slice_bytes) : base_(base), slice_bytes_(slice_bytes) {}
+  void Start(uint64_t slices) override { base_->Start(slices * slice_bytes_); }
+  void Advance(uint64_t slices) override { base_->Advance(slices * slice_bytes_); }
+  bool Cancelled() const override { return base_->Cancelled(); }
+
+ private:
+  Progress* base_;
+  uint64_t slice_bytes_;
+};
+
 struct FirstPass {
   std::vector<MetacellInterval> intervals;  // of the stored (non-constant) metacells, in id order
   std::vector<char> records;                // their records, same order; empty when they did not fit
@@ -221,9 +234,10 @@ Result<IngestResult> IngestTimeStep(FileSystem* fs, const std::string& store_dir
 
   uint64_t block_bytes = 0;
   if (options.blocks) {
+    SliceBytesProgress block_progress(progress, static_cast<uint64_t>(info.SliceBytes()));
     for (int b : {4, 8}) {
       VOXSTORE_ASSIGN_OR_RETURN(BlockFileSummary blocks,
-                                BlockFileWriter::Write(fs, JoinPath(step.path, BlockFileName(b)), source, b, progress));
+                                BlockFileWriter::Write(fs, JoinPath(step.path, BlockFileName(b)), source, b, &block_progress));
       block_bytes += blocks.file_bytes;
     }
   }
