@@ -1,24 +1,20 @@
 #include "render/dvr_renderer.h"
 
 #include <atomic>
-#include <chrono>
 #include <cmath>
 #include <memory>
 #include <optional>
+#include <span>
 
 #include "render/block_discrimination.h"
 #include "render/block_lists.h"
 #include "render/dvr_tracer.h"
-#include "render/thread_team.h"
-#include "render/tile_schedule.h"
+#include "render/frame_driver.h"
 #include "render/transfer_function_preintegration.h"
 #include "storage/base/parallel.h"
 
 namespace voxstore::render {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 Status CheckOptions(const DvrVolume& volume, const TransferFunction& tf, const DvrRenderOptions& o) {
   if (!(o.step > 0) || !std::isfinite(o.step)) return Status::InvalidArgument("step: expected a number > 0");
@@ -55,18 +51,25 @@ class DvrRenderer {
     DvrFrame frame{&tf_, preintegrated_ ? &*preintegrated_ : nullptr, &discrimination_, options.step, options.ert,
                    options.shading};
     tracer_ = std::make_unique<DvrTracer>(volume.values, tf.uses_gradient() ? volume.gradient : nullptr, frame);
-    stats_.per_thread.resize(static_cast<size_t>(threads));
   }
 
   Result<DvrRenderResult> Run() {
-    const auto start = Clock::now();
-    VOXSTORE_RETURN_IF_ERROR(options_.k == 0 ? RunBaseline() : RunHybrid());
-    stats_.total_seconds = Since(start);
-    for (const DvrThreadWork& w : stats_.per_thread) {
-      stats_.rays += w.rays;
-      stats_.traversal_steps += w.traversal_steps;
-      stats_.composition_steps += w.composition_steps;
+    FrameSpec spec{image_.width, image_.height, threads_, options_.k, TileWeightRule::kListSizes,
+                   [&](BlockLists* lists) {
+                     return GenerateBlockLists(
+                         *volume_.values, rays_,
+                         [&](uint32_t n) { return tracer_->ClassifyBonoNode(n) != BlockClass::kTransparent; },
+                         threads_, lists);
+                   },
+                   volume_.values->grid().total(), {}};
+    if (options_.prefetch) {
+      if (tf_.uses_gradient()) spec.prefetch.push_back(&volume_.gradient->cache());
+      spec.prefetch.push_back(&volume_.values->cache());
     }
+    VOXSTORE_RETURN_IF_ERROR(RunFrame(spec, &stats_, [this](int i, int j, const BlockLists* lists, DvrThreadWork* w) {
+      return CastPixel(i, j, lists, w);
+    }));
+    for (const DvrThreadWork& w : stats_.per_thread) stats_.composition_steps += w.composition_steps;
     stats_.rays_without_hit = stats_.rays - visible_.load();
     stats_.resumed_rays = resumed_.load();
     stats_.early_terminated = terminated_.load();
@@ -75,73 +78,6 @@ class DvrRenderer {
   }
 
  private:
-  Status RunBaseline() {
-    const auto start = Clock::now();
-    const int w = image_.width, h = image_.height;
-    const int tx = (w + kTileSize - 1) / kTileSize, ty = (h + kTileSize - 1) / kTileSize;
-    std::atomic<int> next{0};
-    stats_.tile_groups = int64_t{tx} * ty;
-    Status s = team_.Run(threads_, [&](int t) -> Status {
-      const auto thread_start = Clock::now();
-      DvrThreadWork& work = stats_.per_thread[t];
-      for (int tile; !team_.failed() && (tile = next.fetch_add(1)) < tx * ty;) {
-        const int x0 = tile % tx * kTileSize, y0 = tile / tx * kTileSize;
-        for (int j = y0; j < std::min(y0 + kTileSize, h); ++j)
-          for (int i = x0; i < std::min(x0 + kTileSize, w); ++i) VOXSTORE_RETURN_IF_ERROR(CastPixel(i, j, nullptr, &work));
-      }
-      work.phase2_seconds = Since(thread_start);
-      return Status::Ok();
-    });
-    stats_.phase2_seconds = Since(start);
-    return s;
-  }
-
-  Status RunHybrid() {
-    auto start = Clock::now();
-    BlockLists lists(image_.width, image_.height, options_.k);
-    const auto phase1 = GenerateBlockLists(
-        *volume_.values, rays_, [&](uint32_t n) { return tracer_->ClassifyBonoNode(n) != BlockClass::kTransparent; },
-        threads_, &lists);
-    for (int t = 0; t < threads_; ++t) {
-      stats_.per_thread[t].phase1_seconds = phase1[t].seconds;
-      stats_.per_thread[t].phase1_nodes = phase1[t].nodes_visited;
-      stats_.lists_full += phase1[t].lists_full;
-    }
-    const std::vector<Tile> tiles = ZOrderTiles(image_.width, image_.height);
-    std::vector<int64_t> weights(tiles.size(), 0);
-    for (size_t n = 0; n < tiles.size(); ++n) weights[n] = TileWeight(lists, tiles[n], TileWeightRule::kListSizes);
-    const std::vector<TileGroup> groups = GroupTilesByWeight(weights, threads_);
-    stats_.tile_groups = static_cast<int64_t>(groups.size());
-    if (options_.prefetch) {
-      std::vector<uint32_t> order = ListedBlocksInOrder(lists, tiles, volume_.values->grid().total());
-      if (tf_.uses_gradient()) volume_.gradient->cache().Prefetch(order);
-      volume_.values->cache().Prefetch(std::move(order));
-    }
-    stats_.phase1_seconds = Since(start);
-
-    start = Clock::now();
-    std::atomic<size_t> next{0};
-    Status s = team_.Run(threads_, [&](int t) -> Status {
-      const auto thread_start = Clock::now();
-      DvrThreadWork& work = stats_.per_thread[t];
-      for (size_t g; !team_.failed() && (g = next.fetch_add(1)) < groups.size();) {
-        for (int n = groups[g].first; n < groups[g].last; ++n) {
-          if (weights[n] == 0) continue;
-          const Tile& tile = tiles[n];
-          for (int j = tile.y0; j < std::min(tile.y0 + kTileSize, image_.height); ++j)
-            for (int i = tile.x0; i < std::min(tile.x0 + kTileSize, image_.width); ++i) {
-              if (lists.List(lists.Group(i, j)).empty()) continue;
-              VOXSTORE_RETURN_IF_ERROR(CastPixel(i, j, &lists, &work));
-            }
-        }
-      }
-      work.phase2_seconds = Since(thread_start);
-      return Status::Ok();
-    });
-    stats_.phase2_seconds = Since(start);
-    return s;
-  }
-
   // Composites pixel (i, j)'s ray: through its group's list when `lists` is given, then (full list,
   // or no lists) through the BONO tree.
   Status CastPixel(int i, int j, const BlockLists* lists, DvrThreadWork* work) {
@@ -192,7 +128,6 @@ class DvrRenderer {
   std::unique_ptr<DvrTracer> tracer_;
   Image image_;
   DvrRenderStats stats_;
-  ThreadTeam team_;
   std::atomic<int64_t> visible_{0}, resumed_{0}, terminated_{0}, beyond_{0};
 };
 

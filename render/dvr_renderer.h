@@ -15,9 +15,9 @@
 #pragma once
 
 #include <cstdint>
-#include <vector>
 
 #include "render/camera.h"
+#include "render/frame_stats.h"
 #include "render/image.h"
 #include "render/paged_volume.h"
 #include "render/transfer_function.h"
@@ -44,29 +44,16 @@ struct DvrVolume {
   PagedVolume* gradient = nullptr;
 };
 
-struct DvrThreadWork {
-  int64_t rays = 0;
-  int64_t traversal_steps = 0;
+struct DvrThreadWork : FrameThreadWork {
   int64_t composition_steps = 0;
-  int64_t phase1_nodes = 0;
-  double phase1_seconds = 0;
-  double phase2_seconds = 0;
 };
 
-struct DvrRenderStats {
-  double phase1_seconds = 0;
-  double phase2_seconds = 0;
-  double total_seconds = 0;
-  int64_t rays = 0;                        // rays cast (hybrid: pixels with a non-empty list)
-  int64_t rays_without_hit = 0;            // cast rays that composited nothing visible (α > 0)
-  int64_t resumed_rays = 0;                // rays continued through the BONO tree after a full list
+// rays_without_hit: cast rays that composited nothing visible (α > 0); traversal_steps: nodes
+// visited to leap empty space (Table 6.3).
+struct DvrRenderStats : FrameStats<DvrThreadWork> {
   int64_t early_terminated = 0;            // rays stopped at A >= ert
-  int64_t traversal_steps = 0;             // nodes visited to leap empty space (Table 6.3)
   int64_t composition_steps = 0;           // samples composited (Table 6.3 "CP")
   int64_t composition_steps_beyond_k = 0;  // of those, composited after a full list (Table 6.2)
-  int64_t lists_full = 0;
-  int64_t tile_groups = 0;
-  std::vector<DvrThreadWork> per_thread;
   // Empty space leap efficiency (Table 6.3): composition / (composition + traversal) steps.
   double EslEfficiency() const {
     const int64_t all = composition_steps + traversal_steps;

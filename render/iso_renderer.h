@@ -13,9 +13,9 @@
 #pragma once
 
 #include <cstdint>
-#include <vector>
 
 #include "render/camera.h"
+#include "render/frame_stats.h"
 #include "render/image.h"
 #include "render/paged_volume.h"
 
@@ -28,27 +28,13 @@ struct IsoRenderOptions {
   bool prefetch = true;  // page the listed blocks in ahead of Phase II
 };
 
-struct RenderThreadWork {
-  int64_t rays = 0;
-  int64_t traversal_steps = 0;
+struct RenderThreadWork : FrameThreadWork {
   int64_t intersections = 0;
-  int64_t phase1_nodes = 0;
-  double phase1_seconds = 0;
-  double phase2_seconds = 0;
 };
 
-struct IsoRenderStats {
-  double phase1_seconds = 0;
-  double phase2_seconds = 0;
-  double total_seconds = 0;
-  int64_t rays = 0;              // rays cast (hybrid: pixels with a non-empty list)
-  int64_t rays_without_hit = 0;  // cast rays that found no surface
-  int64_t resumed_rays = 0;      // rays that went on with a BONO traversal after a full list
-  int64_t traversal_steps = 0;   // BONO and octree nodes visited in Phase II
-  int64_t intersections = 0;     // exact ray–cell intersections
-  int64_t lists_full = 0;        // lists that reached k
-  int64_t tile_groups = 0;       // Phase II jobs
-  std::vector<RenderThreadWork> per_thread;
+// rays_without_hit: cast rays that found no surface.
+struct IsoRenderStats : FrameStats<RenderThreadWork> {
+  int64_t intersections = 0;  // exact ray–cell intersections
 };
 
 struct IsoRenderResult {
