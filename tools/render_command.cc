@@ -1,6 +1,7 @@
 // voxstore render: isosurface ray casting (--mode iso) or direct volume rendering with a 1D/2D
 // transfer function (--mode dvr) of a stored time step (or of an input volume) into a PNG or
 // OpenEXR image, with the renderer's statistics on --stats / --json (DESIGN.md).
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <ostream>
 
@@ -90,21 +91,23 @@ Result<render::Camera> MakeCamera(const RenderArgs& a, const Dims& dims, Command
   return camera;
 }
 
-nlohmann::json StatsJson(const RenderArgs& a, const render::Camera& camera, int b, int threads,
-                         const render::IsoRenderStats& s, const render::PagedVolume& volume) {
+// What both modes report: the frame, its times and counters, per-thread work (with the mode's own
+// per-thread counter `counter`), the block cache and the BONO tree.
+template <typename ThreadWork>
+nlohmann::json FrameStatsJson(const RenderArgs& a, const render::Camera& camera, int b, int threads,
+                              const render::FrameStats<ThreadWork>& s, const char* counter,
+                              int64_t ThreadWork::*counter_field, const render::PagedVolume& volume) {
   nlohmann::json per_thread = nlohmann::json::array();
-  for (const auto& w : s.per_thread) {
+  for (const ThreadWork& w : s.per_thread) {
     per_thread.push_back({{"rays", w.rays},
                           {"traversal_steps", w.traversal_steps},
-                          {"intersections", w.intersections},
+                          {counter, w.*counter_field},
                           {"phase1_nodes", w.phase1_nodes},
                           {"phase1_seconds", w.phase1_seconds},
                           {"phase2_seconds", w.phase2_seconds}});
   }
   const auto cache = const_cast<render::PagedVolume&>(volume).cache().stats();
-  return {{"mode", "iso"},
-          {"iso", a.iso},
-          {"width", camera.width},
+  return {{"width", camera.width},
           {"height", camera.height},
           {"k", a.k},
           {"block_size", b},
@@ -114,8 +117,6 @@ nlohmann::json StatsJson(const RenderArgs& a, const render::Camera& camera, int 
           {"rays_without_hit", s.rays_without_hit},
           {"resumed_rays", s.resumed_rays},
           {"traversal_steps", s.traversal_steps},
-          {"intersections", s.intersections},
-          {"composition_steps", 0},
           {"lists_full", s.lists_full},
           {"tile_groups", s.tile_groups},
           {"bono_bytes", volume.bono().SerializedBytes()},
@@ -124,83 +125,92 @@ nlohmann::json StatsJson(const RenderArgs& a, const render::Camera& camera, int 
           {"per_thread", per_thread}};
 }
 
-void PrintStats(const nlohmann::json& j, std::ostream& out) {
-  out << "render iso " << j["width"] << "x" << j["height"] << ", k=" << j["k"] << ", blocks of " << j["block_size"]
-      << "^3, " << j["threads"] << " thread(s)\n"
-      << "  phase I " << FormatSeconds(j["seconds"]["phase1"]) << ", phase II " << FormatSeconds(j["seconds"]["phase2"])
-      << ", total " << FormatSeconds(j["seconds"]["total"]) << "\n"
-      << "  rays " << j["rays"] << " (" << j["rays_without_hit"] << " without hit, " << j["resumed_rays"]
-      << " resumed after a full list), traversal steps " << j["traversal_steps"] << ", intersections "
-      << j["intersections"] << ", lists full " << j["lists_full"] << "\n"
-      << "  cache: " << j["cache"]["misses"] << " misses, " << j["cache"]["hits"] << " hits, "
-      << j["cache"]["prefetched"] << " prefetched, " << FormatBytes(j["cache"]["bytes_read"]) << " read\n";
-  for (size_t t = 0; t < j["per_thread"].size(); ++t) {
-    const auto& w = j["per_thread"][t];
-    out << "  thread " << t << ": rays " << w["rays"] << ", traversal " << w["traversal_steps"] << ", intersections "
-        << w["intersections"] << ", phase I " << FormatSeconds(w["phase1_seconds"]) << ", phase II "
-        << FormatSeconds(w["phase2_seconds"]) << "\n";
-  }
+nlohmann::json StatsJson(const RenderArgs& a, const render::Camera& camera, int b, int threads,
+                         const render::IsoRenderStats& s, const render::PagedVolume& volume) {
+  nlohmann::json j =
+      FrameStatsJson(a, camera, b, threads, s, "intersections", &render::RenderThreadWork::intersections, volume);
+  j.update({{"mode", "iso"}, {"iso", a.iso}, {"intersections", s.intersections}, {"composition_steps", 0}});
+  return j;
 }
 
 nlohmann::json DvrStatsJson(const RenderArgs& a, const render::Camera& camera, int b, int threads,
                             const render::DvrRenderStats& s, const render::PagedVolume& volume) {
-  nlohmann::json per_thread = nlohmann::json::array();
-  for (const auto& w : s.per_thread) {
-    per_thread.push_back({{"rays", w.rays},
-                          {"traversal_steps", w.traversal_steps},
-                          {"composition_steps", w.composition_steps},
-                          {"phase1_nodes", w.phase1_nodes},
-                          {"phase1_seconds", w.phase1_seconds},
-                          {"phase2_seconds", w.phase2_seconds}});
-  }
-  const auto cache = const_cast<render::PagedVolume&>(volume).cache().stats();
-  return {{"mode", "dvr"},
-          {"tf", a.tf},
-          {"step", a.step},
-          {"ert", a.ert},
-          {"epsilon", a.epsilon},
-          {"preintegrate", a.preintegrate},
-          {"shading", a.shading},
-          {"width", camera.width},
-          {"height", camera.height},
-          {"k", a.k},
-          {"block_size", b},
-          {"threads", threads},
-          {"seconds", {{"phase1", s.phase1_seconds}, {"phase2", s.phase2_seconds}, {"total", s.total_seconds}}},
-          {"rays", s.rays},
-          {"rays_without_hit", s.rays_without_hit},
-          {"resumed_rays", s.resumed_rays},
-          {"early_terminated", s.early_terminated},
-          {"traversal_steps", s.traversal_steps},
-          {"composition_steps", s.composition_steps},
-          {"composition_steps_beyond_k", s.composition_steps_beyond_k},
-          {"esl_efficiency", s.EslEfficiency()},
-          {"lists_full", s.lists_full},
-          {"tile_groups", s.tile_groups},
-          {"bono_bytes", volume.bono().SerializedBytes()},
-          {"cache", {{"hits", cache.hits}, {"misses", cache.misses}, {"prefetched", cache.prefetched},
-                     {"evictions", cache.evictions}, {"bytes_read", cache.bytes_read}}},
-          {"per_thread", per_thread}};
+  nlohmann::json j =
+      FrameStatsJson(a, camera, b, threads, s, "composition_steps", &render::DvrThreadWork::composition_steps, volume);
+  j.update({{"mode", "dvr"},
+            {"tf", a.tf},
+            {"step", a.step},
+            {"ert", a.ert},
+            {"epsilon", a.epsilon},
+            {"preintegrate", a.preintegrate},
+            {"shading", a.shading},
+            {"early_terminated", s.early_terminated},
+            {"composition_steps", s.composition_steps},
+            {"composition_steps_beyond_k", s.composition_steps_beyond_k},
+            {"esl_efficiency", s.EslEfficiency()}});
+  return j;
 }
 
-void PrintDvrStats(const nlohmann::json& j, std::ostream& out) {
-  out << "render dvr " << j["width"] << "x" << j["height"] << ", k=" << j["k"] << ", blocks of " << j["block_size"]
-      << "^3, " << j["threads"] << " thread(s), step " << j["step"] << ", ert " << j["ert"] << "\n"
-      << "  phase I " << FormatSeconds(j["seconds"]["phase1"]) << ", phase II " << FormatSeconds(j["seconds"]["phase2"])
-      << ", total " << FormatSeconds(j["seconds"]["total"]) << "\n"
-      << "  rays " << j["rays"] << " (" << j["rays_without_hit"] << " without contribution, " << j["resumed_rays"]
-      << " resumed after a full list, " << j["early_terminated"] << " terminated early)\n"
-      << "  composition steps " << j["composition_steps"] << " (" << j["composition_steps_beyond_k"]
-      << " beyond the lists), traversal steps " << j["traversal_steps"] << ", ESL efficiency "
-      << FormatFixed(100.0 * j["esl_efficiency"].get<double>(), 1) << "%, lists full " << j["lists_full"] << "\n"
-      << "  cache: " << j["cache"]["misses"] << " misses, " << j["cache"]["hits"] << " hits, "
+// "render MODE WxH, k=K, blocks of B^3, T thread(s)" (the caller ends the line).
+void PrintHeader(const nlohmann::json& j, std::ostream& out) {
+  out << "render " << j["mode"].get<std::string>() << " " << j["width"] << "x" << j["height"] << ", k=" << j["k"]
+      << ", blocks of " << j["block_size"] << "^3, " << j["threads"] << " thread(s)";
+}
+
+void PrintTimes(const nlohmann::json& j, std::ostream& out) {
+  out << "  phase I " << FormatSeconds(j["seconds"]["phase1"]) << ", phase II " << FormatSeconds(j["seconds"]["phase2"])
+      << ", total " << FormatSeconds(j["seconds"]["total"]) << "\n";
+}
+
+// The cache line, then a line per thread: its rays, `counters` (the mode's own), its phase times.
+void PrintCacheAndThreads(const nlohmann::json& j, std::ostream& out,
+                          const std::function<void(const nlohmann::json& w, std::ostream& out)>& counters) {
+  out << "  cache: " << j["cache"]["misses"] << " misses, " << j["cache"]["hits"] << " hits, "
       << j["cache"]["prefetched"] << " prefetched, " << FormatBytes(j["cache"]["bytes_read"]) << " read\n";
   for (size_t t = 0; t < j["per_thread"].size(); ++t) {
     const auto& w = j["per_thread"][t];
-    out << "  thread " << t << ": rays " << w["rays"] << ", composition " << w["composition_steps"] << ", traversal "
-        << w["traversal_steps"] << ", phase I " << FormatSeconds(w["phase1_seconds"]) << ", phase II "
-        << FormatSeconds(w["phase2_seconds"]) << "\n";
+    out << "  thread " << t << ": rays " << w["rays"];
+    counters(w, out);
+    out << ", phase I " << FormatSeconds(w["phase1_seconds"]) << ", phase II " << FormatSeconds(w["phase2_seconds"])
+        << "\n";
   }
+}
+
+void PrintStats(const nlohmann::json& j, std::ostream& out) {
+  PrintHeader(j, out);
+  out << "\n";
+  PrintTimes(j, out);
+  out << "  rays " << j["rays"] << " (" << j["rays_without_hit"] << " without hit, " << j["resumed_rays"]
+      << " resumed after a full list), traversal steps " << j["traversal_steps"] << ", intersections "
+      << j["intersections"] << ", lists full " << j["lists_full"] << "\n";
+  PrintCacheAndThreads(j, out, [](const nlohmann::json& w, std::ostream& o) {
+    o << ", traversal " << w["traversal_steps"] << ", intersections " << w["intersections"];
+  });
+}
+
+void PrintDvrStats(const nlohmann::json& j, std::ostream& out) {
+  PrintHeader(j, out);
+  out << ", step " << j["step"] << ", ert " << j["ert"] << "\n";
+  PrintTimes(j, out);
+  out << "  rays " << j["rays"] << " (" << j["rays_without_hit"] << " without contribution, " << j["resumed_rays"]
+      << " resumed after a full list, " << j["early_terminated"] << " terminated early)\n"
+      << "  composition steps " << j["composition_steps"] << " (" << j["composition_steps_beyond_k"]
+      << " beyond the lists), traversal steps " << j["traversal_steps"] << ", ESL efficiency "
+      << FormatFixed(100.0 * j["esl_efficiency"].get<double>(), 1) << "%, lists full " << j["lists_full"] << "\n";
+  PrintCacheAndThreads(j, out, [](const nlohmann::json& w, std::ostream& o) {
+    o << ", composition " << w["composition_steps"] << ", traversal " << w["traversal_steps"];
+  });
+}
+
+// Writes the image, then the statistics as --json / --stats ask; returns the exit status.
+int WriteAndReport(const RenderArgs& a, const render::Image& image, const std::function<nlohmann::json()>& stats_json,
+                   void (*print)(const nlohmann::json&, std::ostream&), CommandContext& ctx) {
+  Status written = render::WriteImage(ctx.fs, a.out, image);
+  if (!written.ok()) return ReportError("render", written, ctx);
+  const nlohmann::json j = stats_json();
+  if (a.json) ctx.out << j.dump() << "\n";
+  if (a.stats && !a.json) print(j, ctx.out);
+  return 0;
 }
 
 // --tf FILE or --tf preset:NAME.
@@ -235,12 +245,9 @@ int RenderDvr(RenderArgs& a, const render::Camera& camera, int b, size_t budget,
   options.shading = a.shading;
   auto result = render::RenderVolumeDvr({volume, gradient.get()}, camera, *tf, options);
   if (!result.ok()) return fail(result.status());
-  Status written = render::WriteImage(ctx.fs, a.out, result->image);
-  if (!written.ok()) return fail(written);
-  const nlohmann::json j = DvrStatsJson(a, camera, b, threads, result->stats, *volume);
-  if (a.json) ctx.out << j.dump() << "\n";
-  if (a.stats && !a.json) PrintDvrStats(j, ctx.out);
-  return 0;
+  return WriteAndReport(
+      a, result->image, [&] { return DvrStatsJson(a, camera, b, threads, result->stats, *volume); }, PrintDvrStats,
+      ctx);
 }
 
 }  // namespace
@@ -326,12 +333,8 @@ int RunRender(const std::vector<std::string>& args, CommandContext& ctx) {
   const int threads = ResolveThreads(a.threads);
   auto result = render::RenderIsosurface(&volume, *camera, {a.iso, a.k, threads, true});
   if (!result.ok()) return fail(result.status());
-  Status written = render::WriteImage(ctx.fs, a.out, result->image);
-  if (!written.ok()) return fail(written);
-  const nlohmann::json j = StatsJson(a, *camera, b, threads, result->stats, volume);
-  if (a.json) ctx.out << j.dump() << "\n";
-  if (a.stats && !a.json) PrintStats(j, ctx.out);
-  return 0;
+  return WriteAndReport(
+      a, result->image, [&] { return StatsJson(a, *camera, b, threads, result->stats, volume); }, PrintStats, ctx);
 }
 
 }  // namespace voxstore::tools
