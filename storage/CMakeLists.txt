@@ -2,6 +2,7 @@
 # Each sub-folder adds its sources to this one target with target_sources().
 voxstore_library(voxstore_storage
   base/checksum.cc
+  base/cube_grid.cc
   base/endian.cc
   base/parallel.cc
   base/progress.cc

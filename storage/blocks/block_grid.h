@@ -11,11 +11,7 @@
 // Thread safety: plain value type.
 #pragma once
 
-#include <algorithm>
-#include <array>
-#include <cstddef>
-#include <cstdint>
-
+#include "storage/base/cube_grid.h"
 #include "storage/base/status.h"
 #include "storage/base/volume_info.h"
 
@@ -24,50 +20,17 @@ namespace voxstore {
 // Block sizes a block file may use.
 inline bool IsValidBlockSize(int b) { return b == 4 || b == 8; }
 
-class BlockGrid {
+class BlockGrid : public CubeGrid {
  public:
-  BlockGrid() = default;
-  BlockGrid(Dims dims, int b) : dims_(dims), b_(b) {}
+  BlockGrid() : CubeGrid(Dims{}, 8) {}
+  BlockGrid(Dims dims, int b) : CubeGrid(dims, b) {}
 
-  const Dims& dims() const { return dims_; }
-  int b() const { return b_; }
-  // Blocks per axis: ceil((n - 1) / b).
-  Dims counts() const { return {Ceil(dims_.x - 1), Ceil(dims_.y - 1), Ceil(dims_.z - 1)}; }
-  int64_t total() const { return counts().Voxels(); }
-
-  uint32_t Id(int64_t i, int64_t j, int64_t k) const {
-    const Dims g = counts();
-    return static_cast<uint32_t>(i + g.x * (j + g.y * k));
-  }
-  std::array<int64_t, 3> Coords(uint32_t id) const {
-    const Dims g = counts();
-    return {id % g.x, (id / g.x) % g.y, id / (g.x * g.y)};
-  }
-  // First vertex (voxel coordinates) of block `id`.
-  std::array<int64_t, 3> Origin(uint32_t id) const {
-    auto c = Coords(id);
-    return {c[0] * b_, c[1] * b_, c[2] * b_};
-  }
-  // Number of real cells of block `id` along each axis (b, or fewer at the +faces).
-  std::array<int, 3> CellExtent(uint32_t id) const {
-    auto o = Origin(id);
-    return {Extent(o[0], dims_.x), Extent(o[1], dims_.y), Extent(o[2], dims_.z)};
-  }
-
-  // Vertices per block side and per block.
-  int side() const { return b_ + 1; }
-  size_t ValueCount() const { return static_cast<size_t>(side()) * side() * side(); }
+  int b() const { return cube_size(); }
+  // dims(), counts(), total(), Id(), Coords(), Origin(), CellExtent(), side() (vertices per block
+  // side) and ValueCount() (vertices per block) come from CubeGrid.
 
   // Checks dims (each >= 2), b (4 or 8) and that IDs fit in 32 bits.
   static Status Validate(Dims dims, int b);
-
- private:
-  int64_t Ceil(int64_t cells) const { return (cells + b_ - 1) / b_; }
-  int Extent(int64_t origin, int64_t n) const {
-    return static_cast<int>(std::min<int64_t>(b_, n - 1 - origin));
-  }
-  Dims dims_;
-  int b_ = 8;
 };
 
 }  // namespace voxstore

@@ -14,11 +14,10 @@
 // Thread safety: plain value type.
 #pragma once
 
-#include <algorithm>
-#include <array>
 #include <cstddef>
 #include <cstdint>
 
+#include "storage/base/cube_grid.h"
 #include "storage/base/scalar_type.h"
 #include "storage/base/status.h"
 #include "storage/base/volume_info.h"
@@ -28,38 +27,15 @@ namespace voxstore {
 // Metacell sizes a store may use.
 inline bool IsValidMetacellSize(int m) { return m == 4 || m == 8 || m == 16; }
 
-class MetacellGrid {
+class MetacellGrid : public CubeGrid {
  public:
-  MetacellGrid(Dims dims, int m) : dims_(dims), m_(m) {}
+  MetacellGrid(Dims dims, int m) : CubeGrid(dims, m) {}
 
-  const Dims& dims() const { return dims_; }
-  int m() const { return m_; }
-  // Metacells per axis: ceil((n - 1) / m).
-  Dims counts() const { return {Ceil(dims_.x - 1), Ceil(dims_.y - 1), Ceil(dims_.z - 1)}; }
-  int64_t total() const { return counts().Voxels(); }
+  int m() const { return cube_size(); }
+  // dims(), counts(), total(), Id(), Coords(), Origin(), CellExtent(), side() (vertices per record
+  // side) and ValueCount() (vertices per record) come from CubeGrid.
 
-  uint32_t Id(int64_t a, int64_t b, int64_t c) const {
-    const Dims g = counts();
-    return static_cast<uint32_t>(a + g.x * (b + g.y * c));
-  }
-  std::array<int64_t, 3> Coords(uint32_t id) const {
-    const Dims g = counts();
-    return {id % g.x, (id / g.x) % g.y, id / (g.x * g.y)};
-  }
-  // First vertex (voxel coordinates) of metacell `id`.
-  std::array<int64_t, 3> Origin(uint32_t id) const {
-    auto c = Coords(id);
-    return {c[0] * m_, c[1] * m_, c[2] * m_};
-  }
-  // Number of real cells of metacell `id` along each axis (m, or fewer at the +faces).
-  std::array<int, 3> CellExtent(uint32_t id) const {
-    auto o = Origin(id);
-    return {Extent(o[0], dims_.x), Extent(o[1], dims_.y), Extent(o[2], dims_.z)};
-  }
-
-  // Vertices per record side, and bytes of one record for samples of `type`.
-  int side() const { return m_ + 1; }
-  size_t ValueCount() const { return static_cast<size_t>(side()) * side() * side(); }
+  // Bytes of one record for samples of `type`.
   size_t RecordBytes(ScalarType type) const { return kHeaderIdBytes + (2 + ValueCount()) * ScalarSize(type); }
 
   // Byte offsets inside a record.
@@ -70,14 +46,6 @@ class MetacellGrid {
 
   // Checks dims (each >= 2), m (4, 8, 16) and that IDs fit in 32 bits.
   static Status Validate(Dims dims, int m);
-
- private:
-  int64_t Ceil(int64_t cells) const { return (cells + m_ - 1) / m_; }
-  int Extent(int64_t origin, int64_t n) const {
-    return static_cast<int>(std::min<int64_t>(m_, n - 1 - origin));
-  }
-  Dims dims_;
-  int m_;
 };
 
 // A metacell's span-space interval; endpoints are sample values widened to double (exact for
