@@ -62,6 +62,9 @@ int RunDemo(const std::vector<std::string>& args, CommandContext& ctx) {
   tour.push_back({"render", "--store", store, "--timestep", std::to_string(steps - 1), "--mode", "iso", "--iso", "128",
                   "--view", "far", "--phi", "60", "--theta", "30", "--size", "512x512", "--out",
                   JoinPath(dir, "rmi_iso128.png"), "--stats"});
+  tour.push_back({"render", "--store", store, "--timestep", std::to_string(steps - 1), "--mode", "dvr", "--tf",
+                  "preset:rmi", "--view", "far", "--phi", "60", "--theta", "30", "--size", "512x512", "--out",
+                  JoinPath(dir, "rmi_dvr.png"), "--stats"});
   for (const auto& step : tour) {
     if (const int rc = Step(step, ctx); rc != 0) return rc;
   }
