@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "storage/testing_file_system.h"
 #include "tests/storage/sources/source_test_util.h"
 #include "tests/support/test_support.h"
 
@@ -109,9 +110,16 @@ TEST(RawSourceTest, ReadsThroughThePosixFileSystem) {
   }
 }
 
+// Bytes the reads through `fs` asked for so far.
+uint64_t BytesRead(const RecordingFileSystem& fs) {
+  uint64_t total = 0;
+  for (const ReadRecord& r : fs.reads()) total += r.length;
+  return total;
+}
+
 TEST(RawSourceTest, StreamsSlabsInsteadOfLoadingTheVolume) {
   auto base = NewMemoryFileSystem();
-  testing::CountingFileSystem fs(base.get());
+  RecordingFileSystem fs(base.get());
   const Dims dims{128, 128, 64};  // 2 MiB of incompressible uint16 samples
   const std::string native = testing::MakeSamples(ScalarType::kUint16, dims);
   testing::WriteFile(&fs, "v_128x128x64_uint16.raw", native);
@@ -122,13 +130,13 @@ TEST(RawSourceTest, StreamsSlabsInsteadOfLoadingTheVolume) {
   auto plain = Open(&fs, "v_128x128x64_uint16.raw");
   ASSERT_TRUE(plain.ok());
   ASSERT_TRUE((*plain)->ReadSlices(3, 1, slice.data()).ok());
-  EXPECT_EQ(fs.bytes_read(), slice_bytes);
+  EXPECT_EQ(BytesRead(fs), slice_bytes);
 
   auto zst = Open(&fs, "v_128x128x64_uint16.raw.zst");
   ASSERT_TRUE(zst.ok());
-  const uint64_t before = fs.bytes_read();
+  const uint64_t before = BytesRead(fs);
   ASSERT_TRUE((*zst)->ReadSlices(0, 1, slice.data()).ok());
-  EXPECT_LT(fs.bytes_read() - before, native.size() / 4);
+  EXPECT_LT(BytesRead(fs) - before, native.size() / 4);
   EXPECT_EQ(slice, native.substr(0, slice_bytes));
 }
 

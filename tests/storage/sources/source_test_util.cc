@@ -32,23 +32,6 @@ std::string Deflate(const std::string& data, int window_bits) {
   return out;
 }
 
-class CountingReadableFile final : public ReadableFile {
- public:
-  CountingReadableFile(std::unique_ptr<ReadableFile> base, std::atomic<uint64_t>* counter)
-      : base_(std::move(base)), counter_(counter) {}
-  Result<size_t> ReadAt(uint64_t offset, void* buf, size_t n) const override {
-    Result<size_t> got = base_->ReadAt(offset, buf, n);
-    if (got.ok()) *counter_ += *got;
-    return got;
-  }
-  uint64_t Size() const override { return base_->Size(); }
-  const std::string& path() const override { return base_->path(); }
-
- private:
-  std::unique_ptr<ReadableFile> base_;
-  std::atomic<uint64_t>* counter_;
-};
-
 }  // namespace
 
 std::string MakeSamples(ScalarType type, const Dims& dims, uint64_t seed) {
@@ -127,12 +110,6 @@ void WriteFile(FileSystem* fs, const std::string& path, const std::string& data)
     }
   }
   return ::testing::AssertionSuccess();
-}
-
-Result<std::unique_ptr<ReadableFile>> CountingFileSystem::NewReadableFile(const std::string& path,
-                                                                          const FileOptions& options) {
-  VOXSTORE_ASSIGN_OR_RETURN(std::unique_ptr<ReadableFile> file, base_->NewReadableFile(path, options));
-  return std::unique_ptr<ReadableFile>(new CountingReadableFile(std::move(file), &bytes_read_));
 }
 
 ::testing::AssertionResult FailsWith(const Status& status, const std::vector<std::string>& words) {

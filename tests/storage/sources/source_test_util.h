@@ -5,7 +5,6 @@
 
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -37,35 +36,6 @@ void WriteFile(FileSystem* fs, const std::string& path, const std::string& data)
 // Reads the whole volume slab by slab in several slab sizes, in increasing, decreasing and shuffled
 // z order, and compares every byte with `expected` (native samples).
 ::testing::AssertionResult ReadsVolume(VolumeSource* source, const std::string& expected);
-
-// Forwards to another FileSystem, counting the bytes returned by ReadableFile::ReadAt.
-class CountingFileSystem final : public FileSystem {
- public:
-  explicit CountingFileSystem(FileSystem* base) : base_(base) {}
-  uint64_t bytes_read() const { return bytes_read_; }
-
-  Result<std::unique_ptr<ReadableFile>> NewReadableFile(const std::string& path,
-                                                        const FileOptions& options) override;
-  Result<std::unique_ptr<WritableFile>> NewWritableFile(const std::string& path,
-                                                        const FileOptions& options) override {
-    return base_->NewWritableFile(path, options);
-  }
-  bool FileExists(const std::string& path) override { return base_->FileExists(path); }
-  bool IsDirectory(const std::string& path) override { return base_->IsDirectory(path); }
-  Result<uint64_t> GetFileSize(const std::string& path) override { return base_->GetFileSize(path); }
-  Status RenameFile(const std::string& from, const std::string& to) override {
-    return base_->RenameFile(from, to);
-  }
-  Status RemoveFile(const std::string& path) override { return base_->RemoveFile(path); }
-  Status CreateDirs(const std::string& path) override { return base_->CreateDirs(path); }
-  Status RemoveDir(const std::string& path) override { return base_->RemoveDir(path); }
-  Result<std::vector<std::string>> ListDir(const std::string& path) override { return base_->ListDir(path); }
-  Status SyncDir(const std::string& path) override { return base_->SyncDir(path); }
-
- private:
-  FileSystem* base_;
-  std::atomic<uint64_t> bytes_read_{0};
-};
 
 // True when `status` failed and its one-line message contains every one of `words`.
 ::testing::AssertionResult FailsWith(const Status& status, const std::vector<std::string>& words);
