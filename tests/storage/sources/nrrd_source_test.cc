@@ -10,11 +10,7 @@ namespace {
 using testing::FailsWith;
 using testing::ReadsVolume;
 
-Result<std::unique_ptr<VolumeSource>> Open(FileSystem* fs, const std::string& path) {
-  SourceSpec spec;
-  spec.path = path;
-  return OpenVolumeSource(fs, spec);
-}
+using testing::Open;
 
 std::string NrrdTypeName(ScalarType type) {
   switch (type) {

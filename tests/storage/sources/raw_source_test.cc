@@ -22,12 +22,7 @@ std::string Identity(const std::string& s) { return s; }
 const Variant kVariants[] = {
     {".raw", Identity}, {".raw.zst", testing::ZstdCompress}, {".raw.gz", testing::GzipCompress}};
 
-Result<std::unique_ptr<VolumeSource>> Open(FileSystem* fs, const std::string& path, RawLayout layout = {}) {
-  SourceSpec spec;
-  spec.path = path;
-  spec.raw = layout;
-  return OpenVolumeSource(fs, spec);
-}
+using testing::Open;
 
 TEST(RawFileNameTest, ParsesDimsAndTypeFromTheConvention) {
   auto bonsai = ParseRawFileName("data/bonsai/bonsai_256x256x256_uint8.raw.zst");

@@ -112,6 +112,13 @@ void WriteFile(FileSystem* fs, const std::string& path, const std::string& data)
   return ::testing::AssertionSuccess();
 }
 
+Result<std::unique_ptr<VolumeSource>> Open(FileSystem* fs, const std::string& path, const RawLayout& layout) {
+  SourceSpec spec;
+  spec.path = path;
+  spec.raw = layout;
+  return OpenVolumeSource(fs, spec);
+}
+
 ::testing::AssertionResult FailsWith(const Status& status, const std::vector<std::string>& words) {
   if (status.ok()) return ::testing::AssertionFailure() << "succeeded, expected an error";
   if (status.message().find('\n') != std::string::npos) {

@@ -37,6 +37,9 @@ void WriteFile(FileSystem* fs, const std::string& path, const std::string& data)
 // z order, and compares every byte with `expected` (native samples).
 ::testing::AssertionResult ReadsVolume(VolumeSource* source, const std::string& expected);
 
+// OpenVolumeSource for a file path, with `layout` for headerless data.
+Result<std::unique_ptr<VolumeSource>> Open(FileSystem* fs, const std::string& path, const RawLayout& layout = {});
+
 // True when `status` failed and its one-line message contains every one of `words`.
 ::testing::AssertionResult FailsWith(const Status& status, const std::vector<std::string>& words);
 
