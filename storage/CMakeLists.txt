@@ -2,8 +2,10 @@
 # Each sub-folder adds its sources to this one target with target_sources().
 voxstore_library(voxstore_storage
   base/checksum.cc
+  base/communicator.cc
   base/cube_grid.cc
   base/endian.cc
+  base/in_process_communicator.cc
   base/parallel.cc
   base/progress.cc
   base/scalar_type.cc
