@@ -8,3 +8,4 @@ voxstore_library(voxstore_index
 target_link_libraries(voxstore_index PUBLIC voxstore_storage)
 add_subdirectory(spatial)
 add_subdirectory(step)
+add_subdirectory(partition)

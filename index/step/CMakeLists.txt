@@ -1,5 +1,7 @@
 # Time steps of a store: the ingest pipeline (write side) and OpenTimeStep (read side).
 target_sources(voxstore_index PRIVATE
+  partitioned_ingest.cc
+  partitioned_reader.cc
   time_step_ingest.cc
   time_step_reader.cc
 )

@@ -56,14 +56,10 @@ class SliceBytesProgress final : public Progress {
   uint64_t slice_bytes_;
 };
 
-struct FirstPass {
-  std::vector<MetacellInterval> intervals;  // of the stored (non-constant) metacells, in id order
-  std::vector<char> records;                // their records, same order; empty when they did not fit
-  bool records_fit = true;
-};
+}  // namespace
 
-Status RunFirstPass(VolumeSource* source, const MetacellGrid& grid, ScalarType type, uint64_t record_budget,
-                    int threads, Progress* progress, FirstPass* out) {
+Status ReadStoredMetacells(VolumeSource* source, const MetacellGrid& grid, ScalarType type, uint64_t record_budget,
+                           int threads, Progress* progress, IngestRecords* out) {
   const size_t rb = grid.RecordBytes(type);
   return ForEachMetacellLayer(
       source, grid, progress,
@@ -85,9 +81,8 @@ Status RunFirstPass(VolumeSource* source, const MetacellGrid& grid, ScalarType t
       MetacellEncodeOptions{.threads = threads});
 }
 
-// Appends records to the brick file in the tree's record order (in-memory path).
 Status WriteInRecordOrder(const std::vector<char>& records, uint64_t total_metacells,
-                          const std::vector<uint32_t>& order, size_t rb, BrickFileWriter* writer) {
+                          const std::vector<uint32_t>& order, size_t rb, const PositionedRecordSink& sink) {
   std::vector<uint32_t> slot_of(total_metacells, kNoPosition);
   for (size_t slot = 0; slot * rb < records.size(); ++slot) {
     slot_of[RecordId(records.data() + slot * rb)] = static_cast<uint32_t>(slot);
@@ -95,22 +90,22 @@ Status WriteInRecordOrder(const std::vector<char>& records, uint64_t total_metac
   constexpr size_t kStagingRecords = 4096;
   std::vector<char> staging;
   staging.reserve(kStagingRecords * rb);
+  uint64_t first = 0;
   for (uint32_t id : order) {
     const char* r = records.data() + static_cast<size_t>(slot_of[id]) * rb;
     staging.insert(staging.end(), r, r + rb);
     if (staging.size() == kStagingRecords * rb) {
-      VOXSTORE_RETURN_IF_ERROR(writer->Append(staging.data(), kStagingRecords));
+      VOXSTORE_RETURN_IF_ERROR(sink(first, staging.data(), kStagingRecords));
+      first += kStagingRecords;
       staging.clear();
     }
   }
-  return writer->Append(staging.data(), staging.size() / rb);
+  return staging.empty() ? Status::Ok() : sink(first, staging.data(), staging.size() / rb);
 }
 
-// The external path: distribute records into bucket files by final position, then permute each
-// bucket in memory and append it. Bucket files live in the step directory and are removed.
 Status WriteExternally(FileSystem* fs, VolumeSource* source, const MetacellGrid& grid, ScalarType type,
                        const std::vector<uint32_t>& order, uint64_t record_budget, const std::string& dir,
-                       int threads, Progress* progress, BrickFileWriter* writer, uint64_t* bucket_count) {
+                       int threads, Progress* progress, const PositionedRecordSink& sink, uint64_t* bucket_count) {
   const size_t rb = grid.RecordBytes(type);
   std::vector<uint32_t> position_of(static_cast<size_t>(grid.total()), kNoPosition);
   for (size_t p = 0; p < order.size(); ++p) position_of[order[p]] = static_cast<uint32_t>(p);
@@ -135,7 +130,7 @@ Status WriteExternally(FileSystem* fs, VolumeSource* source, const MetacellGrid&
         for (size_t i = 0; i < count; ++i) {
           const char* r = records + i * rb;
           const uint32_t pos = position_of[RecordId(r)];
-          if (pos == kNoPosition) continue;  // constant metacell
+          if (pos == kNoPosition) continue;  // constant metacell, or not in `order`
           StoreLE<uint32_t>(pos_bytes, pos);
           WritableFile* f = files[pos / per_bucket].get();
           VOXSTORE_RETURN_IF_ERROR(f->Append(pos_bytes, sizeof pos_bytes));
@@ -167,12 +162,56 @@ Status WriteExternally(FileSystem* fs, VolumeSource* source, const MetacellGrid&
     }
     file.reset();
     VOXSTORE_RETURN_IF_ERROR(fs->RemoveFile(bucket_path(b)));
-    VOXSTORE_RETURN_IF_ERROR(writer->Append(placed.data(), n));
+    VOXSTORE_RETURN_IF_ERROR(sink(first, placed.data(), n));
   }
   return Status::Ok();
 }
 
-}  // namespace
+BrickFileOptions StepBrickFileOptions(const IngestOptions& options, size_t record_bytes) {
+  BrickFileOptions brick_options;
+  // Small chunks keep a query's over-read low (a brick prefix costs at least one chunk); compressed
+  // chunks are larger so zstd has context.
+  const size_t chunk_bytes = options.compression == Compression::kNone ? kUncompressedChunkBytes : kCompressedChunkBytes;
+  brick_options.records_per_chunk = static_cast<uint32_t>(std::max<size_t>(1, chunk_bytes / record_bytes));
+  brick_options.compression = options.compression;
+  brick_options.zstd_level = options.zstd_level;
+  return brick_options;
+}
+
+Result<TimeStepEntry> FinishStepFiles(FileSystem* fs, const StepWriter& step, const CompactIntervalTree& tree,
+                                      uint64_t standard_index_bytes, const BrickFileSummary& bricks,
+                                      VolumeSource* source, const IngestOptions& options, Progress* progress) {
+  const std::string index_bytes = tree.Serialize();
+  VOXSTORE_RETURN_IF_ERROR(WriteBlobFile(fs, JoinPath(step.path, kIndexFileName), kIndexBlobKind, index_bytes));
+
+  uint64_t block_bytes = 0;
+  if (options.blocks) {
+    SliceBytesProgress block_progress(progress, static_cast<uint64_t>(source->info().SliceBytes()));
+    for (int b : {4, 8}) {
+      VOXSTORE_ASSIGN_OR_RETURN(BlockFileSummary blocks,
+                                BlockFileWriter::Write(fs, JoinPath(step.path, BlockFileName(b)), source, b, &block_progress));
+      block_bytes += blocks.file_bytes;
+    }
+  }
+
+  const CompactIntervalTreeStats tree_stats = tree.stats();
+  TimeStepEntry entry;
+  entry.timestep = step.timestep;
+  entry.directory = step.directory;
+  entry.stats.metacells = tree_stats.records;
+  entry.stats.distinct_intervals = tree_stats.distinct_intervals;
+  entry.stats.distinct_endpoints = tree_stats.distinct_endpoints;
+  entry.stats.index_bytes = index_bytes.size();
+  entry.stats.standard_index_bytes = standard_index_bytes;
+  entry.stats.data_bytes = bricks.file_bytes;
+  entry.stats.raw_bytes = bricks.raw_bytes;
+  entry.stats.record_bytes = MetacellGrid(source->info().dims, options.metacell_size).RecordBytes(source->info().type);
+  entry.stats.extra["tree_nodes"] = static_cast<double>(tree_stats.nodes);
+  entry.stats.extra["bricks"] = static_cast<double>(tree_stats.entries);
+  entry.stats.extra["chunks"] = static_cast<double>(bricks.chunks);
+  if (options.blocks) entry.stats.extra["block_file_bytes"] = static_cast<double>(block_bytes);
+  return entry;
+}
 
 Result<IngestResult> IngestTimeStep(FileSystem* fs, const std::string& store_dir, int64_t timestep,
                                     VolumeSource* source, const IngestOptions& options, Progress* progress) {
@@ -201,62 +240,30 @@ Result<IngestResult> IngestTimeStep(FileSystem* fs, const std::string& store_dir
 
   IngestResult result;
   result.input_bytes = static_cast<uint64_t>(info.TotalBytes());
-  FirstPass pass;
-  VOXSTORE_RETURN_IF_ERROR(RunFirstPass(source, grid, type, record_budget, options.threads, progress, &pass));
+  IngestRecords pass;
+  VOXSTORE_RETURN_IF_ERROR(ReadStoredMetacells(source, grid, type, record_budget, options.threads, progress, &pass));
   result.external = !pass.records_fit;
 
   const auto standard = ModelStandardIntervalTree(pass.intervals, type);
   const CompactIntervalTree tree = CompactIntervalTree::Build(std::move(pass.intervals), type);
-  const CompactIntervalTreeStats tree_stats = tree.stats();
 
-  BrickFileOptions brick_options;
-  // Small chunks keep a query's over-read low (a brick prefix costs at least one chunk); compressed
-  // chunks are larger so zstd has context.
-  const size_t chunk_bytes = options.compression == Compression::kNone ? kUncompressedChunkBytes : kCompressedChunkBytes;
-  brick_options.records_per_chunk = static_cast<uint32_t>(std::max<size_t>(1, chunk_bytes / rb));
-  brick_options.compression = options.compression;
-  brick_options.zstd_level = options.zstd_level;
   const std::string bricks_path = JoinPath(step.path, kBricksFileName);
-  VOXSTORE_ASSIGN_OR_RETURN(auto writer,
-                            BrickFileWriter::Create(fs, bricks_path, static_cast<uint32_t>(rb), brick_options));
+  VOXSTORE_ASSIGN_OR_RETURN(auto writer, BrickFileWriter::Create(fs, bricks_path, static_cast<uint32_t>(rb),
+                                                                 StepBrickFileOptions(options, rb)));
+  const PositionedRecordSink append = [&](uint64_t, const char* records, uint64_t n) {
+    return writer->Append(records, n);
+  };
   if (result.external) {
     VOXSTORE_RETURN_IF_ERROR(WriteExternally(fs, source, grid, type, tree.RecordOrder(), record_budget, step.path,
-                                             options.threads, progress, writer.get(), &result.buckets));
+                                             options.threads, progress, append, &result.buckets));
   } else {
     VOXSTORE_RETURN_IF_ERROR(
-        WriteInRecordOrder(pass.records, static_cast<uint64_t>(grid.total()), tree.RecordOrder(), rb, writer.get()));
+        WriteInRecordOrder(pass.records, static_cast<uint64_t>(grid.total()), tree.RecordOrder(), rb, append));
     std::vector<char>().swap(pass.records);
   }
   VOXSTORE_ASSIGN_OR_RETURN(BrickFileSummary bricks, writer->Finish());
-
-  const std::string index_bytes = tree.Serialize();
-  VOXSTORE_RETURN_IF_ERROR(WriteBlobFile(fs, JoinPath(step.path, kIndexFileName), kIndexBlobKind, index_bytes));
-
-  uint64_t block_bytes = 0;
-  if (options.blocks) {
-    SliceBytesProgress block_progress(progress, static_cast<uint64_t>(info.SliceBytes()));
-    for (int b : {4, 8}) {
-      VOXSTORE_ASSIGN_OR_RETURN(BlockFileSummary blocks,
-                                BlockFileWriter::Write(fs, JoinPath(step.path, BlockFileName(b)), source, b, &block_progress));
-      block_bytes += blocks.file_bytes;
-    }
-  }
-
-  TimeStepEntry entry;
-  entry.timestep = timestep;
-  entry.directory = step.directory;
-  entry.stats.metacells = tree_stats.records;
-  entry.stats.distinct_intervals = tree_stats.distinct_intervals;
-  entry.stats.distinct_endpoints = tree_stats.distinct_endpoints;
-  entry.stats.index_bytes = index_bytes.size();
-  entry.stats.standard_index_bytes = standard.bytes;
-  entry.stats.data_bytes = bricks.file_bytes;
-  entry.stats.raw_bytes = bricks.raw_bytes;
-  entry.stats.record_bytes = rb;
-  entry.stats.extra["tree_nodes"] = static_cast<double>(tree_stats.nodes);
-  entry.stats.extra["bricks"] = static_cast<double>(tree_stats.entries);
-  entry.stats.extra["chunks"] = static_cast<double>(bricks.chunks);
-  if (options.blocks) entry.stats.extra["block_file_bytes"] = static_cast<double>(block_bytes);
+  VOXSTORE_ASSIGN_OR_RETURN(TimeStepEntry entry,
+                            FinishStepFiles(fs, step, tree, standard.bytes, bricks, source, options, progress));
   VOXSTORE_RETURN_IF_ERROR(catalog.PublishStep(entry));
 
   result.entry = entry;

@@ -16,12 +16,16 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
+#include <vector>
 
+#include "index/compact_interval_tree.h"
 #include "storage/base/progress.h"
 #include "storage/base/status.h"
 #include "storage/file_system.h"
 #include "storage/store/brick_file_writer.h"
+#include "storage/metacell/metacell_grid.h"
 #include "storage/store/catalog.h"
 #include "storage/volume_source.h"
 
@@ -59,5 +63,36 @@ inline constexpr uint64_t kMinIngestRecordBytes = 64u << 10;
 // existing store must match them: one-line error otherwise).
 Result<IngestResult> IngestTimeStep(FileSystem* fs, const std::string& store_dir, int64_t timestep,
                                     VolumeSource* source, const IngestOptions& options, Progress* progress);
+
+// --- The stages of IngestTimeStep, shared with the partitioned ingest (index/step/partitioned_ingest.h).
+
+// The stored (non-constant) metacells of one pass over a source.
+struct IngestRecords {
+  std::vector<MetacellInterval> intervals;  // in id order
+  std::vector<char> records;                // their records, same order; empty when they did not fit
+  bool records_fit = true;                  // false: the records exceeded record_budget (external path)
+};
+// The first pass: every stored metacell's interval, and its record while they fit in record_budget.
+Status ReadStoredMetacells(VolumeSource* source, const MetacellGrid& grid, ScalarType type, uint64_t record_budget,
+                           int threads, Progress* progress, IngestRecords* out);
+
+// Receives records in final order: `n` records for positions [first, first + n) of `order`, in
+// increasing position.
+using PositionedRecordSink = std::function<Status(uint64_t first, const char* records, uint64_t n)>;
+// In-memory path: hands the records of the ids in `order` (a subset of those in `records`) to `sink`.
+Status WriteInRecordOrder(const std::vector<char>& records, uint64_t total_metacells,
+                          const std::vector<uint32_t>& order, size_t record_bytes, const PositionedRecordSink& sink);
+// External path: a second pass over `source` distributes the records of the ids in `order` into bucket
+// files in `dir` by final position; each bucket is then permuted in memory, handed to `sink` and removed.
+Status WriteExternally(FileSystem* fs, VolumeSource* source, const MetacellGrid& grid, ScalarType type,
+                       const std::vector<uint32_t>& order, uint64_t record_budget, const std::string& dir,
+                       int threads, Progress* progress, const PositionedRecordSink& sink, uint64_t* bucket_count);
+// The brick file layout of a step (chunk size, compression).
+BrickFileOptions StepBrickFileOptions(const IngestOptions& options, size_t record_bytes);
+// Writes the step's index blob and (with options.blocks) its block files into step.path, and returns
+// the entry to publish.
+Result<TimeStepEntry> FinishStepFiles(FileSystem* fs, const StepWriter& step, const CompactIntervalTree& tree,
+                                      uint64_t standard_index_bytes, const BrickFileSummary& bricks,
+                                      VolumeSource* source, const IngestOptions& options, Progress* progress);
 
 }  // namespace voxstore::index

@@ -4,3 +4,4 @@ voxstore_test(span_space_partition_test span_space_partition_test.cc voxstore_in
 voxstore_test(standard_interval_tree_model_test standard_interval_tree_model_test.cc voxstore_index)
 add_subdirectory(spatial)
 add_subdirectory(step)
+add_subdirectory(partition)
