@@ -5,6 +5,7 @@
 #include <memory>
 #include <optional>
 #include <span>
+#include <vector>
 
 #include "render/block_discrimination.h"
 #include "render/block_lists.h"
@@ -66,6 +67,7 @@ class DvrRenderer {
       if (tf_.uses_gradient()) spec.prefetch.push_back(&volume_.gradient->cache());
       spec.prefetch.push_back(&volume_.values->cache());
     }
+    memos_.assign(static_cast<size_t>(threads_), DvrBlockMemo());
     VOXSTORE_RETURN_IF_ERROR(RunFrame(spec, &stats_, [this](int i, int j, const BlockLists* lists, DvrThreadWork* w) {
       return CastPixel(i, j, lists, w);
     }));
@@ -82,6 +84,7 @@ class DvrRenderer {
   // or no lists) through the BONO tree.
   Status CastPixel(int i, int j, const BlockLists* lists, DvrThreadWork* work) {
     const Ray ray(rays_.camera().eye, rays_.Direction(i, j));
+    DvrBlockMemo* memo = &memos_[static_cast<size_t>(work - stats_.per_thread.data())];  // this thread's
     DvrRayState state;
     DvrRayWork ray_work;
     std::span<const uint32_t> listed;
@@ -92,13 +95,13 @@ class DvrRenderer {
       for (uint32_t id : listed) {
         if (state.done) break;
         if (!tracer_->MeetsBlock(ray, id, &ray_work)) continue;
-        VOXSTORE_RETURN_IF_ERROR(tracer_->TraceBlock(ray, id, &state, &ray_work));
+        VOXSTORE_RETURN_IF_ERROR(tracer_->TraceBlock(ray, id, memo, &state, &ray_work));
       }
       resume = !state.done && lists->Full(g);
     }
     if (resume) {
       const int64_t before = ray_work.composition_steps;
-      VOXSTORE_RETURN_IF_ERROR(tracer_->TraceVolume(ray, listed, &state, &ray_work));
+      VOXSTORE_RETURN_IF_ERROR(tracer_->TraceVolume(ray, listed, memo, &state, &ray_work));
       if (lists) {
         resumed_.fetch_add(1, std::memory_order_relaxed);
         beyond_.fetch_add(ray_work.composition_steps - before, std::memory_order_relaxed);
@@ -126,6 +129,7 @@ class DvrRenderer {
   BlockDiscrimination discrimination_;
   std::optional<PreintegratedTransferFunction> preintegrated_;
   std::unique_ptr<DvrTracer> tracer_;
+  std::vector<DvrBlockMemo> memos_;  // one per thread (RunFrame's per_thread order)
   Image image_;
   DvrRenderStats stats_;
   std::atomic<int64_t> visible_{0}, resumed_{0}, terminated_{0}, beyond_{0};

@@ -25,12 +25,6 @@ bool RayMeetsBox(const Ray& ray, const Vec3& lo, const Vec3& hi) {
 
 }  // namespace
 
-struct DvrTracer::Blocks {
-  std::shared_ptr<const CachedBlock> values, gradient;  // gradient: null for 1D transfer functions
-  std::array<int64_t, 3> origin;
-  std::array<int, 3> cells;
-};
-
 BlockClass DvrTracer::ClassifyBonoNode(uint32_t node) const {
   return frame_.discrimination->Classify(values_->bono().nodes()[node].range,
                                          gradient_ ? gradient_->bono().nodes()[node].range : kZeroRange);
@@ -44,57 +38,58 @@ bool DvrTracer::MeetsBlock(const Ray& ray, uint32_t id, DvrRayWork* work) const 
   return RayMeetsBox(ray, lo, lo + Vec3{double(cells[0]), double(cells[1]), double(cells[2])});
 }
 
-Status DvrTracer::TraceBlock(const Ray& ray, uint32_t id, DvrRayState* state, DvrRayWork* work) const {
-  Blocks blocks;
-  VOXSTORE_ASSIGN_OR_RETURN(blocks.values, values_->cache().Get(id));
+Result<const DvrBlockMemo::Slot*> DvrTracer::Lookup(uint32_t id, DvrBlockMemo* memo) const {
+  DvrBlockMemo::Slot& slot = memo->slots_[DvrBlockMemo::SlotOf(id)];
+  if (slot.id == id) return &slot;
+  slot.id = std::numeric_limits<uint32_t>::max();  // stays invalid if a read fails
+  VOXSTORE_ASSIGN_OR_RETURN(slot.values, values_->cache().Get(id));
+  slot.gradient.reset();
   if (gradient_) {
-    VOXSTORE_ASSIGN_OR_RETURN(blocks.gradient, gradient_->cache().Get(id));
+    VOXSTORE_ASSIGN_OR_RETURN(slot.gradient, gradient_->cache().Get(id));
   }
-  blocks.origin = values_->grid().Origin(id);
-  blocks.cells = values_->grid().CellExtent(id);
-  WalkOctree(ray, blocks, 0, 0, 0, 0, state, work);
+  const index::BlockOctree& octree = slot.values->octree;
+  const int leaf = octree.leaf_level(), n = 1 << leaf;
+  slot.visible_leaves = 0;
+  for (int z = 0; z < n; ++z)
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x) {
+        const BlockClass cls = frame_.discrimination->Classify(
+            octree.node(leaf, x, y, z), slot.gradient ? slot.gradient->octree.node(leaf, x, y, z) : kZeroRange);
+        if (cls != BlockClass::kTransparent) slot.visible_leaves |= uint64_t{1} << (x + n * (y + n * z));
+      }
+  slot.id = id;
+  return &slot;
+}
+
+Status DvrTracer::TraceBlock(const Ray& ray, uint32_t id, DvrBlockMemo* memo, DvrRayState* state,
+                             DvrRayWork* work) const {
+  VOXSTORE_ASSIGN_OR_RETURN(const DvrBlockMemo::Slot* slot, Lookup(id, memo));
+  if (slot->visible_leaves == 0) return Status::Ok();
+  const BlockGrid& grid = values_->grid();
+  const Vec3 lo = ToVec(grid.Origin(id));
+  const auto cells = grid.CellExtent(id);
+  double t0, t1;
+  if (!RayBox(ray, lo, lo + Vec3{double(cells[0]), double(cells[1]), double(cells[2])}, &t0, &t1) || t1 < 0) {
+    return Status::Ok();
+  }
+  CompositeSpan(ray, *slot, std::max(t0, 0.0), t1, state, work);
   return Status::Ok();
 }
 
-void DvrTracer::WalkOctree(const Ray& ray, const Blocks& blocks, int level, int x, int y, int z,
-                           DvrRayState* state, DvrRayWork* work) const {
-  ++work->traversal_steps;
-  const BlockClass cls = frame_.discrimination->Classify(
-      blocks.values->octree.node(level, x, y, z),
-      blocks.gradient ? blocks.gradient->octree.node(level, x, y, z) : kZeroRange);
-  if (cls == BlockClass::kTransparent) return;
-  const int s = values_->grid().b() >> level;
-  const int lo[3] = {x * s, y * s, z * s};
-  const int hi[3] = {std::min(lo[0] + s, blocks.cells[0]), std::min(lo[1] + s, blocks.cells[1]),
-                     std::min(lo[2] + s, blocks.cells[2])};
-  const Vec3 o = ToVec(blocks.origin);
-  double t0, t1;
-  if (!RayBox(ray, o + Vec3{double(lo[0]), double(lo[1]), double(lo[2])},
-              o + Vec3{double(hi[0]), double(hi[1]), double(hi[2])}, &t0, &t1) ||
-      t1 < 0) {
-    return;
-  }
-  if (cls == BlockClass::kDiffuse || level == blocks.values->octree.leaf_level()) {
-    CompositeSpan(ray, blocks, lo, hi, std::max(t0, 0.0), t1, state, work);
-    return;
-  }
-  for (int i = 0; i < 8 && !state->done; ++i) {
-    const int c = i ^ ray.sign_mask;
-    WalkOctree(ray, blocks, level + 1, 2 * x + (c & 1), 2 * y + ((c >> 1) & 1), 2 * z + (c >> 2), state, work);
-  }
-}
-
-void DvrTracer::CompositeSpan(const Ray& ray, const Blocks& blocks, const int lo[3], const int hi[3], double t0,
-                              double t1, DvrRayState* state, DvrRayWork* work) const {
+void DvrTracer::CompositeSpan(const Ray& ray, const DvrBlockMemo::Slot& slot, double t0, double t1,
+                              DvrRayState* state, DvrRayWork* work) const {
   const double step = frame_.step;
   // The first sample index with i·Δt >= t0, exactly as the products compare.
   int64_t i = static_cast<int64_t>(std::ceil(t0 / step));
   while (static_cast<double>(i) * step < t0) ++i;
   while (i > 0 && static_cast<double>(i - 1) * step >= t0) --i;
-  const int side = values_->grid().side();
-  const float* vals = blocks.values->values.data();
-  const float* grads = blocks.gradient ? blocks.gradient->values.data() : nullptr;
-  const Vec3 o = ToVec(blocks.origin);
+  const BlockGrid& grid = values_->grid();
+  const int side = grid.side();
+  const int leaves = grid.b() / 2;  // octree leaves (2 × 2 × 2 cells) per axis
+  const auto cells = grid.CellExtent(slot.id);
+  const float* vals = slot.values->values.data();
+  const float* grads = slot.gradient ? slot.gradient->values.data() : nullptr;
+  const Vec3 o = ToVec(grid.Origin(slot.id));
   for (; !state->done; ++i) {
     const double t = static_cast<double>(i) * step;
     if (!(t < t1)) break;
@@ -102,9 +97,10 @@ void DvrTracer::CompositeSpan(const Ray& ray, const Blocks& blocks, const int lo
     int c[3];
     double w[3];
     for (int a = 0; a < 3; ++a) {
-      c[a] = std::clamp(static_cast<int>(std::floor(local[a])), lo[a], hi[a] - 1);
+      c[a] = std::clamp(static_cast<int>(std::floor(local[a])), 0, cells[a] - 1);
       w[a] = std::clamp(local[a] - c[a], 0.0, 1.0);
     }
+    if (!((slot.visible_leaves >> ((c[0] >> 1) + leaves * ((c[1] >> 1) + leaves * (c[2] >> 1)))) & 1)) continue;
     CellCorners cell;
     double v = 0, g = 0;
     for (int k = 0; k < 8; ++k) {
@@ -121,7 +117,7 @@ void DvrTracer::CompositeSpan(const Ray& ray, const Blocks& blocks, const int lo
     } else {
       const TfSample s = frame_.tf->Evaluate(v, g);
       rgb[0] = s.r, rgb[1] = s.g, rgb[2] = s.b;
-      alpha = 1 - std::exp(-static_cast<double>(s.opacity) * step);
+      alpha = s.opacity > 0 ? 1 - std::exp(-static_cast<double>(s.opacity) * step) : 0.0;
     }
     state->last_index = i;
     state->last_value = v;
@@ -142,14 +138,15 @@ void DvrTracer::CompositeSpan(const Ray& ray, const Blocks& blocks, const int lo
 }
 
 Status DvrTracer::TraceBonoNode(const Ray& ray, uint32_t index, const std::array<int64_t, 3>& origin,
-                                std::span<const uint32_t> skip, DvrRayState* state, DvrRayWork* work) const {
+                                std::span<const uint32_t> skip, DvrBlockMemo* memo, DvrRayState* state,
+                                DvrRayWork* work) const {
   if (ClassifyBonoNode(index) == BlockClass::kTransparent) return Status::Ok();
   const index::BonoTree& bono = values_->bono();
   const index::BonoTree::Node& node = bono.nodes()[index];
   if (node.leaf()) {
     if (std::find(skip.begin(), skip.end(), node.first) != skip.end()) return Status::Ok();
     if (!MeetsBlock(ray, node.first, work)) return Status::Ok();
-    return TraceBlock(ray, node.first, state, work);
+    return TraceBlock(ray, node.first, memo, state, work);
   }
   ++work->traversal_steps;
   const BlockGrid& grid = values_->grid();
@@ -163,15 +160,15 @@ Status DvrTracer::TraceBonoNode(const Ray& ray, uint32_t index, const std::array
     const int c = i ^ ray.sign_mask;
     if (!((node.child_mask >> c) & 1)) continue;
     VOXSTORE_RETURN_IF_ERROR(TraceBonoNode(ray, bono.Child(node, c), index::BonoTree::ChildOrigin(origin, node.level, c),
-                                           skip, state, work));
+                                           skip, memo, state, work));
   }
   return Status::Ok();
 }
 
-Status DvrTracer::TraceVolume(const Ray& ray, std::span<const uint32_t> skip, DvrRayState* state,
-                              DvrRayWork* work) const {
+Status DvrTracer::TraceVolume(const Ray& ray, std::span<const uint32_t> skip, DvrBlockMemo* memo,
+                              DvrRayState* state, DvrRayWork* work) const {
   if (state->done) return Status::Ok();
-  return TraceBonoNode(ray, 0, {0, 0, 0}, skip, state, work);
+  return TraceBonoNode(ray, 0, {0, 0, 0}, skip, memo, state, work);
 }
 
 }  // namespace voxstore::render

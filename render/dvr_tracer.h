@@ -3,22 +3,25 @@
 //
 // Sampling follows DESIGN.md ("DVR sampling"): sample i sits at t = i·Δt from the eye; α =
 // 1 − exp(−opacity·Δt); front-to-back C += (1 − A)·α·rgb, A += (1 − A)·α (eqs. 2.2–2.3); a ray
-// stops once A >= ert. A node (BONO node, block, octree node) owns the samples with t in
-// [t_enter, t_exit) of its exact box, so nodes that tile space own disjoint samples and skipping a
-// node never moves a sample. Transparent nodes (block_discrimination.h) are skipped, diffuse ones
-// and octree leaves are sampled; a sample is the trilinear interpolant of its cell's values (and
-// of its vertex gradient magnitudes), which is the same from either block at a shared face.
+// stops once A >= ert. A block owns the samples with t in [t_enter, t_exit) of its exact box, so
+// blocks, which tile space, own disjoint samples and skipping a block never moves a sample.
+// Transparent BONO nodes and blocks (block_discrimination.h) are skipped; inside a block, the
+// samples that fall in a transparent leaf of its min/max octree (2 × 2 × 2 cells) are skipped too,
+// through a per-block mask of the visible leaves. A sample is the trilinear interpolant of its
+// cell's values (and of its vertex gradient magnitudes), which is the same from either block at
+// a shared face.
 // With --preintegrate the sample's segment [t_(i−1), t_i] is pre-integrated when sample i − 1 was
 // also composited (else the point model is used). With --shading the colour is scaled by
 // ambient + diffuse·|n·d| (headlight) with n the gradient of the trilinear interpolant.
 // Committed once per frame; thread-safe: the Trace* methods may run concurrently on distinct
-// ray states.
+// ray states and distinct DvrBlockMemo objects (one per thread).
 #pragma once
 
 #include <cstdint>
 #include <limits>
 #include <memory>
 #include <span>
+#include <vector>
 
 #include "render/block_discrimination.h"
 #include "render/iso_tracer.h"
@@ -49,8 +52,30 @@ struct DvrRayState {
 };
 
 struct DvrRayWork {
-  int64_t traversal_steps = 0;    // BONO, list-block and octree nodes visited
+  int64_t traversal_steps = 0;    // BONO nodes and blocks visited
   int64_t composition_steps = 0;  // samples evaluated and composited
+};
+
+// One thread's memo of the blocks it traced last (direct-mapped by a hash of the id), each with the mask
+// of its visible octree leaves under the frame's transfer function: the next ray through the same
+// block skips the block cache's lock and the leaves' classification. It keeps up to kSlots blocks
+// alive beyond the cache's budget. Used by one thread at a time, with one DvrTracer.
+class DvrBlockMemo {
+ public:
+  static constexpr int kSlotBits = 10;
+  static constexpr size_t kSlots = size_t{1} << kSlotBits;
+  DvrBlockMemo() : slots_(kSlots) {}
+
+ private:
+  friend class DvrTracer;
+  // Fibonacci hashing: ids of a block column or row (id strides of nx, nx·ny) spread over the slots.
+  static size_t SlotOf(uint32_t id) { return (id * uint32_t{2654435769u}) >> (32 - kSlotBits); }
+  struct Slot {
+    uint32_t id = std::numeric_limits<uint32_t>::max();
+    std::shared_ptr<const CachedBlock> values, gradient;  // gradient: null for 1D transfer functions
+    uint64_t visible_leaves = 0;                          // bit l: octree leaf l is not transparent
+  };
+  std::vector<Slot> slots_;
 };
 
 class DvrTracer {
@@ -63,20 +88,21 @@ class DvrTracer {
   BlockClass ClassifyBonoNode(uint32_t node) const;
   // Whether the ray (t >= 0) meets block `id`'s box; counts one traversal step.
   bool MeetsBlock(const Ray& ray, uint32_t id, DvrRayWork* work) const;
-  // Composites the samples of block `id` into *state (walking its octrees).
-  Status TraceBlock(const Ray& ray, uint32_t id, DvrRayState* state, DvrRayWork* work) const;
+  // Composites the samples of block `id` in its visible octree leaves into *state.
+  Status TraceBlock(const Ray& ray, uint32_t id, DvrBlockMemo* memo, DvrRayState* state, DvrRayWork* work) const;
   // Composites every non-transparent block front to back, skipping those in `skip`.
-  Status TraceVolume(const Ray& ray, std::span<const uint32_t> skip, DvrRayState* state, DvrRayWork* work) const;
+  Status TraceVolume(const Ray& ray, std::span<const uint32_t> skip, DvrBlockMemo* memo, DvrRayState* state,
+                     DvrRayWork* work) const;
 
  private:
-  struct Blocks;  // the value block and, with gradients, the magnitude block
-  void WalkOctree(const Ray& ray, const Blocks& blocks, int level, int x, int y, int z, DvrRayState* state,
-                  DvrRayWork* work) const;
-  // Samples with t in [t0, t1) inside the cells [lo, hi) (block-local) of the blocks.
-  void CompositeSpan(const Ray& ray, const Blocks& blocks, const int lo[3], const int hi[3], double t0, double t1,
-                     DvrRayState* state, DvrRayWork* work) const;
+  // Block `id`'s memo slot, filled from the caches (and its leaves classified) on a miss.
+  Result<const DvrBlockMemo::Slot*> Lookup(uint32_t id, DvrBlockMemo* memo) const;
+  // Samples with t in [t0, t1) of the block in `slot` whose cells lie in visible leaves.
+  void CompositeSpan(const Ray& ray, const DvrBlockMemo::Slot& slot, double t0, double t1, DvrRayState* state,
+                     DvrRayWork* work) const;
   Status TraceBonoNode(const Ray& ray, uint32_t node, const std::array<int64_t, 3>& origin,
-                       std::span<const uint32_t> skip, DvrRayState* state, DvrRayWork* work) const;
+                       std::span<const uint32_t> skip, DvrBlockMemo* memo, DvrRayState* state,
+                       DvrRayWork* work) const;
 
   PagedVolume* values_;
   PagedVolume* gradient_;
