@@ -97,19 +97,40 @@ Status IsosurfaceExtractor<T>::Add(const char* records, size_t count) {
       const size_t first = static_cast<size_t>(b * per_batch);
       const size_t last = std::min(count, first + static_cast<size_t>(per_batch));
       Status s = progress->Cancelled() ? Status::Cancelled("isosurface extraction cancelled") : Status::Ok();
-      MetacellTriangulator<T> triangulator(grid_, iso_, options_.normals);
-      for (size_t r = first; s.ok() && r < last; ++r) s = triangulator.Add(records + r * record_bytes);
+      std::unique_ptr<MetacellTriangulator<T>> triangulator = TakeTriangulator();
+      for (size_t r = first; s.ok() && r < last; ++r) s = triangulator->Add(records + r * record_bytes);
+      BatchMesh batch = triangulator->TakeBatch();
+      ReturnTriangulator(std::move(triangulator));
       if (!s.ok()) {
         sequencer.Abort(s);
         return s;
       }
-      VOXSTORE_RETURN_IF_ERROR(sequencer.Submit(b, triangulator.TakeBatch()));
+      VOXSTORE_RETURN_IF_ERROR(sequencer.Submit(b, std::move(batch)));
       progress->Advance(last - first);
     }
     return Status::Ok();
   });
   UpdateStats(SecondsSince(start));
   return status;
+}
+
+template <typename T>
+std::unique_ptr<MetacellTriangulator<T>> IsosurfaceExtractor<T>::TakeTriangulator() {
+  {
+    std::lock_guard<std::mutex> lock(idle_mu_);
+    if (!idle_.empty()) {
+      std::unique_ptr<MetacellTriangulator<T>> triangulator = std::move(idle_.back());
+      idle_.pop_back();
+      return triangulator;
+    }
+  }
+  return std::make_unique<MetacellTriangulator<T>>(grid_, iso_, options_.normals);
+}
+
+template <typename T>
+void IsosurfaceExtractor<T>::ReturnTriangulator(std::unique_ptr<MetacellTriangulator<T>> triangulator) {
+  std::lock_guard<std::mutex> lock(idle_mu_);
+  idle_.push_back(std::move(triangulator));
 }
 
 template <typename T>

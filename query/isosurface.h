@@ -20,9 +20,13 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
+#include <mutex>
+#include <vector>
 
 #include "query/mesh_merger.h"
 #include "query/mesh_sink.h"
+#include "query/metacell_triangulator.h"
 #include "storage/base/progress.h"
 #include "storage/base/status.h"
 #include "storage/metacell/metacell_grid.h"
@@ -60,6 +64,8 @@ class IsosurfaceExtractor {
 
  private:
   Status Validate() const;
+  std::unique_ptr<MetacellTriangulator<T>> TakeTriangulator();
+  void ReturnTriangulator(std::unique_ptr<MetacellTriangulator<T>> triangulator);
   void UpdateStats(double seconds);
 
   MetacellGrid grid_;
@@ -67,6 +73,9 @@ class IsosurfaceExtractor {
   IsosurfaceOptions options_;
   MeshSink* sink_;
   MeshMerger merger_;
+  // Triangulators between batches, reused so that their buffers are allocated once per thread.
+  std::mutex idle_mu_;
+  std::vector<std::unique_ptr<MetacellTriangulator<T>>> idle_;
   IsosurfaceStats stats_;
   double finish_seconds_ = 0;  // time in sink_->Finish()
 };

@@ -49,6 +49,20 @@ class BatchQueue {
     producer_done_ = true;
     not_empty_.notify_all();
   }
+  // Gives a consumed batch's buffer back for the reader to refill (spares it fresh pages).
+  void Recycle(std::vector<char> buffer) {
+    std::lock_guard<std::mutex> lock(mu_);
+    buffer.clear();
+    if (spares_.size() < capacity_ + 1) spares_.push_back(std::move(buffer));
+  }
+  // A recycled buffer, or an empty one.
+  std::vector<char> Spare() {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (spares_.empty()) return {};
+    std::vector<char> buffer = std::move(spares_.back());
+    spares_.pop_back();
+    return buffer;
+  }
   void ConsumerGone() {
     std::lock_guard<std::mutex> lock(mu_);
     consumer_gone_ = true;
@@ -60,6 +74,7 @@ class BatchQueue {
   std::mutex mu_;
   std::condition_variable not_full_, not_empty_;
   std::deque<std::vector<char>> batches_;
+  std::vector<std::vector<char>> spares_;
   bool producer_done_ = false, consumer_gone_ = false;
 };
 
@@ -84,7 +99,7 @@ Status ReadActiveRecords(const index::TimeStep& step, double iso, const QueryOpt
       n -= take;
       if (batch.size() == batch_records * rb) {
         if (!queue->Push(std::move(batch))) return stopped;
-        batch = std::vector<char>();
+        batch = queue->Spare();
         batch.reserve(batch_records * rb);
       }
     }
@@ -117,7 +132,10 @@ Status Triangulate(const index::TimeStep& step, double iso, const QueryOptions& 
   const size_t rb = step.bricks->record_bytes();
   std::vector<char> batch;
   Status status;
-  while (status.ok() && queue->Pop(&batch)) status = extractor.Add(batch.data(), batch.size() / rb);
+  while (status.ok() && queue->Pop(&batch)) {
+    status = extractor.Add(batch.data(), batch.size() / rb);
+    queue->Recycle(std::move(batch));
+  }
   queue->ConsumerGone();
   if (status.ok() && read_status->ok()) status = extractor.Finish();
   *out = extractor.stats();
@@ -159,7 +177,7 @@ Status RunIsosurfaceQuery(const index::TimeStep& step, double iso, const QueryOp
     });
   } else {
     std::vector<char> discarded;
-    while (queue.Pop(&discarded)) {}
+    while (queue.Pop(&discarded)) queue.Recycle(std::move(discarded));
   }
   reader.join();
   // A read failure is the root cause when both failed (the consumer then just stopped).

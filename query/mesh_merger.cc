@@ -1,5 +1,6 @@
 #include "query/mesh_merger.h"
 
+#include <algorithm>
 #include <chrono>
 #include <string>
 
@@ -9,33 +10,41 @@ Status MeshMerger::Merge(const BatchMesh& batch) {
   const size_t count = batch.vertex_count();
   remap_.assign(count, -1);
   for (const BatchMesh::SharedVertex& shared : batch.shared) {
-    auto it = open_.find(shared.edge);
-    if (it == open_.end()) continue;
-    remap_[shared.vertex] = it->second.index;
-    if (it->second.remaining <= shared.sightings) {
-      open_.erase(it);
+    OpenVertex* open = open_.Find(shared.edge);
+    if (open == nullptr) continue;
+    remap_[shared.vertex] = open->index;
+    if (open->remaining <= shared.sightings) {
+      open_.Erase(shared.edge);
     } else {
-      it->second.remaining -= shared.sightings;
+      open->remaining -= shared.sightings;
     }
   }
-  positions_.clear();
-  normals_.clear();
   const bool normals = !batch.normals.empty();
   const int64_t first_new = static_cast<int64_t>(vertices_);
+  size_t fresh = count;  // batch vertices that are new to the mesh
+  for (size_t v = 0; v < count; ++v) fresh -= remap_[v] >= 0;
+  if (vertices_ + fresh > kMaxVertices) {
+    return Status::Unsupported("isosurface: more than " + std::to_string(kMaxVertices) + " vertices");
+  }
+  positions_.resize(3 * fresh);
+  normals_.resize(normals ? 3 * fresh : 0);
+  float* position = positions_.data();
+  float* normal = normals_.data();
   for (size_t v = 0; v < count; ++v) {
     if (remap_[v] >= 0) continue;
-    if (vertices_ >= kMaxVertices) {
-      return Status::Unsupported("isosurface: more than " + std::to_string(kMaxVertices) + " vertices");
-    }
     remap_[v] = static_cast<int64_t>(vertices_++);
-    positions_.insert(positions_.end(), batch.positions.begin() + 3 * v, batch.positions.begin() + 3 * v + 3);
-    if (normals) normals_.insert(normals_.end(), batch.normals.begin() + 3 * v, batch.normals.begin() + 3 * v + 3);
+    std::copy_n(batch.positions.data() + 3 * v, 3, position);
+    position += 3;
+    if (normals) {
+      std::copy_n(batch.normals.data() + 3 * v, 3, normal);
+      normal += 3;
+    }
   }
   for (const BatchMesh::SharedVertex& shared : batch.shared) {  // new here: wait for the others
     const int64_t index = remap_[shared.vertex];
     if (index >= first_new && shared.sightings < shared.sharers) {
-      open_.emplace(shared.edge, OpenVertex{static_cast<uint32_t>(index),
-                                            static_cast<uint32_t>(shared.sharers - shared.sightings)});
+      open_.Insert(shared.edge, OpenVertex{static_cast<uint32_t>(index),
+                                           static_cast<uint32_t>(shared.sharers - shared.sightings)});
     }
   }
   triangles_out_.resize(batch.triangles.size());

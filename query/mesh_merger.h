@@ -4,7 +4,7 @@
 // produced is mapped to that batch's number through a hash map keyed by its global edge id.
 //
 // Memory: the map holds the shared vertices that not every metacell containing their edge has
-// produced yet. An intersected edge makes every cell around it active, so when the records of all
+// produced yet (a flat hash map, query/edge_map.h). An intersected edge makes every cell around it active, so when the records of all
 // active metacells are merged, an entry leaves the map as soon as its last metacell is merged:
 // the map holds O(face vertices) and, for spatially coherent input, much less. Merging only some
 // of the active records stays correct but leaves entries behind.
@@ -13,9 +13,9 @@
 #pragma once
 
 #include <cstdint>
-#include <unordered_map>
 #include <vector>
 
+#include "query/edge_map.h"
 #include "query/mesh_sink.h"
 #include "query/metacell_triangulator.h"
 #include "storage/base/status.h"
@@ -47,7 +47,7 @@ class MeshMerger {
     uint32_t remaining;  // metacells that have not produced it yet
   };
   MeshSink* sink_;
-  std::unordered_map<uint64_t, OpenVertex> open_;
+  EdgeMap<OpenVertex> open_;
   std::vector<int64_t> remap_;  // batch vertex → global number, or −1 while new
   std::vector<float> positions_, normals_;
   std::vector<uint32_t> triangles_out_;

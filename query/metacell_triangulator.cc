@@ -1,27 +1,44 @@
 #include "query/metacell_triangulator.h"
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
+#include <limits>
 #include <string>
+#include <type_traits>
 
 #include "storage/metacell/metacell_record.h"
 
 namespace voxstore::query {
 
+namespace {
+
+// Swaps the two bits of a corner pair: vertex rows at y + 1 hold corners 3, 2 (x, x + 1) and
+// 7, 6, in the opposite order of corners 0, 1 and 4, 5 in the rows at y.
+constexpr std::array<uint32_t, 4> kSwapPair = {0, 2, 1, 3};
+
+uint32_t LowBits(int n) { return (uint32_t{1} << n) - 1; }
+
+}  // namespace
+
 template <typename T>
 MetacellTriangulator<T>::MetacellTriangulator(const MetacellGrid& grid, double iso, bool normals)
-    : grid_(grid), iso_(iso), normals_(normals), side_(grid.side()), table_(GetMarchingCubesTable()) {
+    : grid_(grid),
+      iso_(iso),
+      normals_(normals),
+      side_(grid.side()),
+      dims_({grid.dims().x, grid.dims().y, grid.dims().z}),
+      table_(GetMarchingCubesTable()) {
   const uint32_t s = static_cast<uint32_t>(side_);
   stride_ = {1, s, s * s};
-  for (int c = 0; c < 8; ++c) {
-    corner_offset_[c] = kCubeCorners[c][0] * stride_[0] + kCubeCorners[c][1] * stride_[1] +
-                        kCubeCorners[c][2] * stride_[2];
-  }
   for (int e = 0; e < 12; ++e) {
-    edge_slot_offset_[e] = 3 * corner_offset_[kCubeEdges[e][0]] + static_cast<uint32_t>(kCubeEdgeAxis[e]);
+    const auto& corner = kCubeCorners[kCubeEdges[e][0]];
+    const uint32_t offset = corner[0] * stride_[0] + corner[1] * stride_[1] + corner[2] * stride_[2];
+    edge_slot_offset_[e] = 3 * offset + static_cast<uint32_t>(kCubeEdgeAxis[e]);
   }
   values_.resize(grid.ValueCount());
-  inside_.resize(grid.ValueCount());
-  slot_vertex_.assign(3 * grid.ValueCount(), -1);
+  row_inside_.resize(s * s);
+  slot_vertex_.resize(3 * grid.ValueCount());
 }
 
 template <typename T>
@@ -33,12 +50,17 @@ Status MetacellTriangulator<T>::Add(const char* record) {
   }
   origin_ = grid_.Origin(id);
   extent_ = grid_.CellExtent(id);
+  const int64_t m = grid_.m();
+  for (int b = 0; b < 3; ++b) {
+    for (int l = 0; l <= extent_[b]; ++l) {
+      const int64_t g = origin_[b] + l;
+      on_plane_[b][l] = g % m == 0 && g > 0 && g < dims_[b] - 1;
+    }
+  }
   LoadRecord(record);
   ClassifyCells();
   EmitVertices();
   EmitTriangles();
-  for (uint32_t slot : used_slots_) slot_vertex_[slot] = -1;
-  used_slots_.clear();
   ++batch_.metacells;
   batch_.active_cells += static_cast<int64_t>(active_.size());
   return Status::Ok();
@@ -48,45 +70,84 @@ template <typename T>
 BatchMesh MetacellTriangulator<T>::TakeBatch() {
   BatchMesh batch = std::move(batch_);
   batch_ = BatchMesh();
-  shared_index_.clear();
+  // The next batch is likely of similar size: spare its buffers the regrowth.
+  batch_.positions.reserve(batch.positions.size());
+  batch_.normals.reserve(batch.normals.size());
+  batch_.triangles.reserve(batch.triangles.size());
+  batch_.shared.reserve(batch.shared.size());
+  shared_index_.Clear();
   return batch;
 }
 
-// Stage 1: the record's samples and their inside flags (value >= λ).
+// Stage 1: the record's samples and, per x-row of real vertices, the bit mask of inside flags
+// (value >= λ; for integer samples, value >= ⌈λ⌉, compared in the sample type).
 template <typename T>
 void MetacellTriangulator<T>::LoadRecord(const char* record) {
   RecordValues<T>(record, values_.size(), values_.data());
-  for (size_t i = 0; i < values_.size(); ++i) inside_[i] = static_cast<double>(values_[i]) >= iso_;
+  auto fill = [&](auto threshold) {
+    for (int k = 0; k <= extent_[2]; ++k) {
+      for (int j = 0; j <= extent_[1]; ++j) {
+        const T* row = values_.data() + stride_[1] * j + stride_[2] * k;
+        uint32_t mask = 0;
+        for (int i = 0; i <= extent_[0]; ++i) mask |= static_cast<uint32_t>(row[i] >= threshold) << i;
+        row_inside_[j + side_ * k] = mask;
+      }
+    }
+  };
+  if constexpr (std::is_integral_v<T>) {
+    const double ceiling = std::ceil(iso_);
+    if (ceiling > static_cast<double>(std::numeric_limits<T>::max())) {
+      std::fill(row_inside_.begin(), row_inside_.end(), 0u);
+    } else {
+      fill(static_cast<T>(std::max(ceiling, static_cast<double>(std::numeric_limits<T>::lowest()))));
+    }
+  } else {
+    fill(iso_);
+  }
 }
 
-// Stage 2: the cube case of every real cell; keeps the active ones (case neither 0 nor 255).
+// Stage 2: the cube case of every real cell of a row whose bounding vertex rows are not all
+// inside or all outside; keeps the active ones (case neither 0 nor 255).
 template <typename T>
 void MetacellTriangulator<T>::ClassifyCells() {
   active_.clear();
+  const uint32_t full = LowBits(extent_[0] + 1);
   for (int k = 0; k < extent_[2]; ++k) {
     for (int j = 0; j < extent_[1]; ++j) {
+      const uint32_t* r = row_inside_.data() + j + side_ * k;
+      const uint32_t r00 = r[0], r10 = r[1], r01 = r[side_], r11 = r[side_ + 1];
+      if ((r00 | r10 | r01 | r11) == 0 || (r00 & r10 & r01 & r11) == full) continue;
       const uint32_t row = stride_[1] * static_cast<uint32_t>(j) + stride_[2] * static_cast<uint32_t>(k);
       for (int i = 0; i < extent_[0]; ++i) {
-        const uint32_t v = row + static_cast<uint32_t>(i);
-        int cube_case = 0;
-        for (int c = 0; c < 8; ++c) cube_case |= inside_[v + corner_offset_[c]] << c;
-        if (cube_case != 0 && cube_case != 255) active_.push_back({v, static_cast<uint8_t>(cube_case)});
+        const uint32_t cube_case = ((r00 >> i) & 3) | kSwapPair[(r10 >> i) & 3] << 2 | ((r01 >> i) & 3) << 4 |
+                                   kSwapPair[(r11 >> i) & 3] << 6;
+        if (cube_case != 0 && cube_case != 255) {
+          active_.push_back({row + static_cast<uint32_t>(i), static_cast<uint8_t>(cube_case)});
+        }
       }
     }
   }
 }
 
-// Stage 3: one vertex per intersected edge of the active cells.
+// Stage 3: one vertex per intersected edge between real vertices (every such edge belongs to a
+// real cell of the record, which is then active): the set bits of the row XORs.
 template <typename T>
 void MetacellTriangulator<T>::EmitVertices() {
-  for (const ActiveCell& cell : active_) {
-    const CubeCase& cube = table_[cell.cube_case];
-    for (int t = 0; t < cube.count; ++t) {
-      for (uint8_t e : cube.triangles[t]) {
-        const uint32_t slot = 3 * cell.vertex + edge_slot_offset_[e];
-        if (slot_vertex_[slot] >= 0) continue;
-        slot_vertex_[slot] = static_cast<int32_t>(EmitVertex(slot));
-        used_slots_.push_back(slot);
+  const std::array<int, 3>& ex = extent_;
+  const uint32_t full = LowBits(ex[0] + 1);
+  for (int axis = 0; axis < 3; ++axis) {
+    const int rows_y = ex[1] + (axis == 1 ? 0 : 1), rows_z = ex[2] + (axis == 2 ? 0 : 1);
+    const int neighbour = axis == 1 ? 1 : side_;  // row offset of the upper end (y, z edges)
+    for (int k = 0; k < rows_z; ++k) {
+      for (int j = 0; j < rows_y; ++j) {
+        const uint32_t r = row_inside_[j + side_ * k];
+        uint32_t crossed = axis == 0 ? (r ^ (r >> 1)) & LowBits(ex[0]) : (r ^ row_inside_[j + side_ * k + neighbour]) & full;
+        const uint32_t row = stride_[1] * static_cast<uint32_t>(j) + stride_[2] * static_cast<uint32_t>(k);
+        for (; crossed != 0; crossed &= crossed - 1) {
+          const int i = std::countr_zero(crossed);
+          const int planes = (axis != 0 && on_plane_[0][i]) + (axis != 1 && on_plane_[1][j]) + (axis != 2 && on_plane_[2][k]);
+          EmitVertex(row + static_cast<uint32_t>(i), axis, i, j, k, planes);
+        }
       }
     }
   }
@@ -97,49 +158,34 @@ template <typename T>
 void MetacellTriangulator<T>::EmitTriangles() {
   for (const ActiveCell& cell : active_) {
     const CubeCase& cube = table_[cell.cube_case];
+    const uint32_t base = 3 * cell.vertex;
     for (int t = 0; t < cube.count; ++t) {
-      for (uint8_t e : cube.triangles[t]) {
-        batch_.triangles.push_back(static_cast<uint32_t>(slot_vertex_[3 * cell.vertex + edge_slot_offset_[e]]));
-      }
+      for (uint8_t e : cube.triangles[t]) batch_.triangles.push_back(slot_vertex_[base + edge_slot_offset_[e]]);
     }
   }
 }
 
 template <typename T>
-std::array<int, 3> MetacellTriangulator<T>::LocalCoords(uint32_t vertex) const {
-  const int s = side_;
-  const int v = static_cast<int>(vertex);
-  return {v % s, (v / s) % s, v / (s * s)};
-}
-
-// Returns the batch vertex of local edge `slot`, creating it (and its shared entry) as needed.
-template <typename T>
-uint32_t MetacellTriangulator<T>::EmitVertex(uint32_t slot) {
-  const uint32_t lower = slot / 3;
-  const int axis = static_cast<int>(slot % 3);
-  const std::array<int, 3> local = LocalCoords(lower);
-  const Dims& dims = grid_.dims();
-  const std::array<int64_t, 3> n = {dims.x, dims.y, dims.z};
+void MetacellTriangulator<T>::EmitVertex(uint32_t lower, int axis, int i, int j, int k, int planes) {
+  const std::array<int, 3> local = {i, j, k};
   std::array<int64_t, 3> global;
-  int shared_planes = 0;
-  for (int b = 0; b < 3; ++b) {
-    global[b] = origin_[b] + local[b];
-    if (b != axis && global[b] % grid_.m() == 0 && global[b] > 0 && global[b] < n[b] - 1) ++shared_planes;
-  }
-  const uint64_t edge = 3 * static_cast<uint64_t>(global[0] + n[0] * (global[1] + n[1] * global[2])) +
-                        static_cast<uint64_t>(axis);
-  if (shared_planes > 0) {
-    auto [it, inserted] = shared_index_.try_emplace(edge, static_cast<uint32_t>(batch_.shared.size()));
+  for (int b = 0; b < 3; ++b) global[b] = origin_[b] + local[b];
+  uint32_t& slot = slot_vertex_[3 * lower + static_cast<uint32_t>(axis)];
+  if (planes > 0) {
+    const uint64_t edge =
+        3 * static_cast<uint64_t>(global[0] + dims_[0] * (global[1] + dims_[1] * global[2])) + static_cast<uint64_t>(axis);
+    auto [index, inserted] = shared_index_.Insert(edge, static_cast<uint32_t>(batch_.shared.size()));
     if (!inserted) {
-      BatchMesh::SharedVertex& shared = batch_.shared[it->second];
+      BatchMesh::SharedVertex& shared = batch_.shared[*index];
       ++shared.sightings;
-      return shared.vertex;
+      slot = shared.vertex;
+      return;
     }
-    batch_.shared.push_back({edge, static_cast<uint32_t>(batch_.vertex_count()),
-                             static_cast<uint8_t>(1 << shared_planes), 1});
+    batch_.shared.push_back({edge, static_cast<uint32_t>(batch_.vertex_count()), static_cast<uint8_t>(1 << planes), 1});
   }
   const uint32_t upper = lower + stride_[axis];
   const double t = EdgeCrossing(static_cast<double>(values_[lower]), static_cast<double>(values_[upper]), iso_);
+  slot = static_cast<uint32_t>(batch_.vertex_count());
   for (int b = 0; b < 3; ++b) {
     batch_.positions.push_back(static_cast<float>(static_cast<double>(global[b]) + (b == axis ? t : 0.0)));
   }
@@ -152,7 +198,6 @@ uint32_t MetacellTriangulator<T>::EmitVertex(uint32_t slot) {
     const double length = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
     for (int b = 0; b < 3; ++b) batch_.normals.push_back(length > 0 ? static_cast<float>(-g[b] / length) : 0.0f);
   }
-  return static_cast<uint32_t>(batch_.vertex_count() - 1);
 }
 
 // Central differences where both neighbours are real vertices of the record, else one-sided.

@@ -9,8 +9,13 @@
 // multiple of m strictly inside the volume) can belong to several metacells; such a vertex is
 // "shared" and carries its edge id (and how many metacells contain it, 2 or 4) so the merger can
 // deduplicate it. Every other vertex is numbered locally, without any lookup. Within a batch the
-// shared vertices are deduplicated through a hash map keyed by edge id, so memory is
-// O(vertices of the batch) here and O(face vertices) in the merger.
+// shared vertices are deduplicated through a flat hash map keyed by edge id (query/edge_map.h),
+// so memory is O(vertices of the batch) here and O(face vertices) in the merger.
+// Stages, flying-edges style: the inside flags of each x-row of vertices are packed into a bit
+// mask; intersected edges are the set bits of row XORs (x: a row against itself shifted, y and z:
+// against the neighbouring row), so vertices are made per intersected edge without visiting the
+// others, and cell rows whose four bounding vertex rows are all inside or all outside are skipped.
+// Vertices of a record are numbered x-edges first, then y, then z, each in row order.
 // Positions: linear interpolation on the edge in voxel space (EdgeCrossing in
 // query/marching_cubes.h). Normals (optional): −gradient, normalised, interpolated along the edge
 // from the gradients at its two vertices; gradients are central differences, one-sided where the
@@ -24,9 +29,9 @@
 
 #include <array>
 #include <cstdint>
-#include <unordered_map>
 #include <vector>
 
+#include "query/edge_map.h"
 #include "query/marching_cubes.h"
 #include "storage/base/status.h"
 #include "storage/metacell/metacell_grid.h"
@@ -75,30 +80,33 @@ class MetacellTriangulator {
   void ClassifyCells();
   void EmitVertices();
   void EmitTriangles();
-  uint32_t EmitVertex(uint32_t slot);
+  // Creates the vertex of the intersected edge from local vertex `lower` (coordinates i, j, k)
+  // along `axis`, lying on `planes` planes between metacells, and records it in slot_vertex_.
+  void EmitVertex(uint32_t lower, int axis, int i, int j, int k, int planes);
   std::array<double, 3> Gradient(uint32_t vertex, const std::array<int, 3>& local) const;
-  std::array<int, 3> LocalCoords(uint32_t vertex) const;
 
   MetacellGrid grid_;
   double iso_;
   bool normals_;
   int side_;
-  std::array<uint32_t, 3> stride_;            // local index step along x, y, z
-  std::array<uint32_t, 8> corner_offset_;     // local index of corner c relative to the cell
+  std::array<int64_t, 3> dims_;
+  std::array<uint32_t, 3> stride_;             // local index step along x, y, z
   std::array<uint32_t, 12> edge_slot_offset_;  // slot of edge e relative to 3 × the cell's index
   const MarchingCubesTable& table_;
 
   // The metacell being triangulated.
   std::array<int64_t, 3> origin_{};
   std::array<int, 3> extent_{};
+  std::array<std::array<uint8_t, 17>, 3> on_plane_{};  // [axis][local]: lies on a plane between metacells
   std::vector<T> values_;
-  std::vector<uint8_t> inside_;
+  std::vector<uint32_t> row_inside_;  // bit i of row j + side·k: vertex (i, j, k) is inside
   std::vector<ActiveCell> active_;
-  std::vector<int32_t> slot_vertex_;  // batch vertex of local edge slot 3·vertex + axis, or −1
-  std::vector<uint32_t> used_slots_;  // slots to reset before the next metacell
+  // Batch vertex of local edge slot 3·vertex + axis; valid for the intersected edges of the
+  // current metacell (EmitVertices writes all of them before EmitTriangles reads any).
+  std::vector<uint32_t> slot_vertex_;
 
   BatchMesh batch_;
-  std::unordered_map<uint64_t, uint32_t> shared_index_;  // edge id → index into batch_.shared
+  EdgeMap<uint32_t> shared_index_;  // edge id → index into batch_.shared
 };
 
 extern template class MetacellTriangulator<uint8_t>;

@@ -4,6 +4,7 @@ add_library(voxstore_query_test_support STATIC mesh_checks.cc reference_marching
 target_link_libraries(voxstore_query_test_support PUBLIC voxstore_query voxstore_test_support GTest::gtest)
 
 voxstore_test(marching_cubes_test marching_cubes_test.cc voxstore_query)
+voxstore_test(edge_map_test edge_map_test.cc voxstore_query)
 voxstore_test(metacell_triangulator_test metacell_triangulator_test.cc voxstore_query_test_support)
 voxstore_test(isosurface_test isosurface_test.cc voxstore_query_test_support)
 voxstore_test(ply_writer_test ply_writer_test.cc voxstore_query_test_support)
