@@ -23,3 +23,5 @@ voxstore_library(voxstore_render
 )
 target_link_libraries(voxstore_render PUBLIC voxstore_index voxstore_storage
   PRIVATE PNG::PNG OpenEXR::OpenEXR nlohmann_json::nlohmann_json)
+add_subdirectory(raster)
+add_subdirectory(composite)

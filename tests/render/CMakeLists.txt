@@ -11,3 +11,5 @@ voxstore_test(dvr_transfer_function_test dvr_transfer_function_test.cc voxstore_
 voxstore_test(dvr_block_discrimination_test dvr_block_discrimination_test.cc voxstore_render)
 voxstore_test(dvr_gradient_test dvr_gradient_test.cc voxstore_render)
 voxstore_test(dvr_command_test dvr_command_test.cc voxstore_tools voxstore_render)
+add_subdirectory(raster)
+add_subdirectory(composite)

@@ -1,0 +1,2 @@
+# Tests of render/raster/.
+voxstore_test(rasterizer_test rasterizer_test.cc voxstore_render)
