@@ -1,5 +1,6 @@
 # voxstore_query (DESIGN.md): may link only voxstore_index voxstore_storage.
 voxstore_library(voxstore_query
+  distributed_query.cc
   isosurface.cc
   isosurface_query.cc
   marching_cubes.cc
