@@ -18,6 +18,8 @@ voxstore_library(voxstore_tools
 )
 target_link_libraries(voxstore_tools PUBLIC voxstore_query voxstore_render voxstore_index voxstore_storage Boost::program_options
   PRIVATE nlohmann_json::nlohmann_json)
+add_subdirectory(cluster)
+target_link_libraries(voxstore_tools PUBLIC voxstore_cluster)
 
 add_executable(voxstore main.cc)
 target_link_libraries(voxstore PRIVATE voxstore_tools)

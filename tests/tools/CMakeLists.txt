@@ -2,3 +2,4 @@
 voxstore_test(synth_command_test synth_command_test.cc voxstore_tools)
 voxstore_test(ingest_kill_test ingest_kill_test.cc voxstore_index)
 voxstore_test(concurrent_query_test concurrent_query_test.cc voxstore_storage)
+add_subdirectory(cluster)

@@ -13,33 +13,12 @@ namespace voxstore::render {
 namespace {
 
 using namespace std::chrono_literals;
-using testing::AddRandomTriangles;
-using testing::AddSphere;
-using testing::LookAt;
+using testing::CompositeScene;
 using testing::TestMesh;
 
-TestMesh Scene() {
-  TestMesh mesh;
-  AddSphere(&mesh, {0, 0, 0}, 6, 16, 32);
-  AddSphere(&mesh, {3, 1, 2}, 4, 12, 24);
-  AddRandomTriangles(&mesh, 200, -9, 9, 17);
-  // In front of the rest, a crease on the camera's centre column: equal depths in different shades.
-  const uint32_t top = mesh.AddVertex(0, 12, 4), bottom = mesh.AddVertex(0, 12, -4);
-  mesh.AddTriangle(top, bottom, mesh.AddVertex(-6, 14, 0));
-  mesh.AddTriangle(top, bottom, mesh.AddVertex(-5, 10, 3));
-  return mesh;
-}
-
-// Rasterizes the triangles t with t % size == rank (or all for rank < 0).
 Image RasterizeShare(const Camera& camera, const TestMesh& mesh, int rank, int size) {
-  std::vector<uint32_t> mine;
-  for (size_t t = 0; t < mesh.triangles(); ++t) {
-    if (rank < 0 || static_cast<int>((t * 7 + 3) % size) == rank) {
-      mine.insert(mine.end(), mesh.indices.begin() + 3 * t, mesh.indices.begin() + 3 * t + 3);
-    }
-  }
   Rasterizer rasterizer(camera);
-  EXPECT_TRUE(rasterizer.AddTriangles(mesh.positions, mine).ok());
+  EXPECT_TRUE(rasterizer.AddTriangles(mesh.positions, testing::ShareOfTriangles(mesh, rank, size)).ok());
   return rasterizer.TakeImage();
 }
 
@@ -53,10 +32,10 @@ void RunRanks(int size, std::chrono::milliseconds timeout, Body body) {
 }
 
 TEST(BinarySwapTest, CompositeOfPerRankFramesEqualsTheSingleProcessFrame) {
-  const TestMesh mesh = Scene();
+  const TestMesh mesh = CompositeScene();
   // An odd pixel count, so the swapped halves are uneven.
-  const Camera camera = LookAt({0, 30, 0}, {0, 0, 0}, {0, 0, 1}, 45, 75, 61);
-  const Image reference = RasterizeShare(camera, mesh, -1, 1);
+  const Camera camera = testing::CompositeSceneCamera(75, 61);
+  const Image reference = RasterizeShare(camera, mesh, 0, 1);
   for (int size = 1; size <= 8; ++size) {
     std::vector<Result<Image>> results(size, Status::IOError("not run"));
     std::vector<CompositeStats> stats(size);

@@ -66,4 +66,32 @@ inline Camera LookAt(const Vec3& eye, const Vec3& center, const Vec3& up, double
   return camera;
 }
 
+// Two intersecting spheres, random triangles, and in front of them a crease on the centre column
+// of CompositeSceneCamera (when its width is odd): equal depths in different shades.
+inline TestMesh CompositeScene() {
+  TestMesh mesh;
+  AddSphere(&mesh, {0, 0, 0}, 6, 16, 32);
+  AddSphere(&mesh, {3, 1, 2}, 4, 12, 24);
+  AddRandomTriangles(&mesh, 200, -9, 9, 17);
+  const uint32_t top = mesh.AddVertex(0, 12, 4), bottom = mesh.AddVertex(0, 12, -4);
+  mesh.AddTriangle(top, bottom, mesh.AddVertex(-6, 14, 0));
+  mesh.AddTriangle(top, bottom, mesh.AddVertex(-5, 10, 3));
+  return mesh;
+}
+
+inline Camera CompositeSceneCamera(int width, int height) {
+  return LookAt({0, 30, 0}, {0, 0, 0}, {0, 0, 1}, 45, width, height);
+}
+
+// The indices of the triangles that rank `rank` of `size` draws: a scattered share.
+inline std::vector<uint32_t> ShareOfTriangles(const TestMesh& mesh, int rank, int size) {
+  std::vector<uint32_t> mine;
+  for (size_t t = 0; t < mesh.triangles(); ++t) {
+    if (static_cast<int>((t * 7 + 3) % size) == rank) {
+      mine.insert(mine.end(), mesh.indices.begin() + 3 * t, mesh.indices.begin() + 3 * t + 3);
+    }
+  }
+  return mine;
+}
+
 }  // namespace voxstore::render::testing
