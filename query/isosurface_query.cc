@@ -107,14 +107,11 @@ Status ReadActiveRecords(const index::TimeStep& step, double iso, const QueryOpt
   };
   const ScalarType type = step.type;
   auto below_iso = [&](const char* record) { return RecordInterval(record, type).vmin < iso; };
-  for (const index::BrickRange& r : ranges) {
-    if (r.prefix_only) {
-      VOXSTORE_ASSIGN_OR_RETURN(uint64_t n, step.bricks->ReadRecordsWhile(r.first_record, r.record_count, below_iso, sink));
-      (void)n;
-    } else {
-      VOXSTORE_RETURN_IF_ERROR(step.bricks->ReadRecords(r.first_record, r.record_count, sink));
-    }
-  }
+  std::vector<RecordRange> reads;
+  reads.reserve(ranges.size());
+  for (const index::BrickRange& r : ranges) reads.push_back({r.first_record, r.record_count, r.prefix_only});
+  // One pipelined read over all ranges: requests stay in flight across range boundaries.
+  VOXSTORE_RETURN_IF_ERROR(step.bricks->ReadRanges(reads, below_iso, sink).status());
   if (!batch.empty() && !queue->Push(std::move(batch))) return stopped;
   stats->retrieval_seconds = SecondsSince(start);
   return Status::Ok();

@@ -2,8 +2,9 @@
 // tree, read the active bricks and brick prefixes with long sequential reads, and triangulate the
 // active metacells as they arrive.
 //
-// A reader thread issues the reads (BrickFileReader: whole ranges for case 1, prefixes cut at the
-// first record with vmin >= λ for case 2) and hands batches of records through a bounded queue to
+// A reader thread issues the reads (one BrickFileReader::ReadRanges over all ranges, several
+// requests in flight: whole ranges for case 1, prefixes cut at the first record with vmin >= λ
+// for case 2) and hands batches of records through a bounded queue to
 // the calling thread, which feeds them to an IsosurfaceExtractor that spreads the triangulation
 // over all cores. Reads thus overlap with triangulation, and memory stays at queue_batches ×
 // batch_bytes plus the extractor's own (query/isosurface.h).

@@ -3,7 +3,10 @@
 #include <zstd.h>
 
 #include <algorithm>
+#include <condition_variable>
+#include <deque>
 #include <limits>
+#include <thread>
 
 #include "storage/base/aligned_buffer.h"
 #include "storage/base/checksum.h"
@@ -137,90 +140,246 @@ Status BrickFileReader::CheckRange(uint64_t first, uint64_t count) const {
   return Status::Ok();
 }
 
-Status BrickFileReader::ForEachChunk(ChunkSpan span, Plan plan, const ChunkFn& fn) const {
-  AlignedBuffer io;
-  std::vector<char> raw_buffer;
-  std::unique_ptr<ZSTD_DCtx, DCtxFree> dctx;
-  if (compression() == Compression::kZstd) {
-    raw_buffer.resize(size_t{records_per_chunk()} * record_bytes());
-    dctx.reset(ZSTD_createDCtx());
+// One read request: the stored bytes of chunks [first, end) of one range of a ReadRanges call.
+struct BrickFileReader::Request {
+  size_t range = 0;
+  uint64_t first = 0, end = 0;
+  uint64_t grow = 1;  // chunks of this request when it continues a prefix
+  uint64_t byte_start = 0, byte_end = 0;  // the file bytes it asks for
+  AlignedBuffer buffer;
+  Status status;
+  const char* data = nullptr;  // the bytes of chunk `first` onwards, once done
+  uint64_t requested = 0;
+  bool done = false;
+};
+
+// Runs read requests on a few threads so that several are in flight; shared by every caller of
+// one reader. A request is done when `done` is set under the lock.
+class BrickFileReader::IoThreads {
+ public:
+  IoThreads(const ReadableFile* file, int threads) : file_(file) {
+    for (int i = 0; i < threads; ++i) threads_.emplace_back([this] { Serve(); });
   }
-  uint64_t grow = 1;  // chunks in the next request under Plan::kGrow
-  for (uint64_t c = span.first; c < span.end;) {
-    const uint64_t limit = plan == Plan::kGrow ? grow : std::numeric_limits<uint64_t>::max();
-    const uint64_t start = chunks_[c].offset;
-    uint64_t e = c + 1;
-    while (e < span.end && e - c < limit &&
-           chunks_[e].offset + chunks_[e].stored_bytes - start <= options_.max_request_bytes) {
+  ~IoThreads() {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      stop_ = true;
+    }
+    work_.notify_all();
+    for (std::thread& t : threads_) t.join();
+  }
+  void Submit(Request* request) {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      queue_.push_back(request);
+    }
+    work_.notify_one();
+  }
+  void Wait(Request* request) {
+    std::unique_lock<std::mutex> lock(mu_);
+    done_.wait(lock, [&] { return request->done; });
+  }
+
+ private:
+  void Serve();
+
+  const ReadableFile* file_;
+  std::mutex mu_;
+  std::condition_variable work_, done_;
+  std::deque<Request*> queue_;
+  bool stop_ = false;
+  std::vector<std::thread> threads_;
+};
+
+void BrickFileReader::IoThreads::Serve() {
+  std::unique_lock<std::mutex> lock(mu_);
+  for (;;) {
+    work_.wait(lock, [&] { return stop_ || !queue_.empty(); });
+    if (queue_.empty()) return;
+    Request* r = queue_.front();
+    queue_.pop_front();
+    lock.unlock();
+    Result<const char*> got = ReadSpan(*file_, r->byte_start, r->byte_end, &r->buffer, &r->requested);
+    lock.lock();
+    r->status = got.status();
+    r->data = got.ok() ? *got : nullptr;
+    r->done = true;
+    done_.notify_all();
+  }
+}
+
+// The requests of one ReadRanges call, issued in file order into a window of at most
+// requests_in_flight, consumed from its front.
+class BrickFileReader::Pipeline {
+ public:
+  Pipeline(const BrickFileReader& reader, std::span<const RecordRange> ranges, const RecordPredicate& predicate,
+           const RecordSink& sink)
+      : reader_(reader), ranges_(ranges), predicate_(predicate), sink_(sink), io_(reader.io_threads()) {
+    if (reader.compression() == Compression::kZstd) {
+      raw_buffer_.resize(size_t{reader.records_per_chunk()} * reader.record_bytes());
+      dctx_.reset(ZSTD_createDCtx());
+    }
+  }
+  // Requests still in flight own buffers the I/O threads write into: wait for them.
+  ~Pipeline() {
+    for (const std::unique_ptr<Request>& r : window_) Wait(r.get());
+  }
+
+  Result<uint64_t> Run() {
+    Refill();
+    while (!window_.empty()) {
+      std::unique_ptr<Request> r = std::move(window_.front());
+      window_.pop_front();
+      Wait(r.get());
+      reader_.bytes_read_.fetch_add(r->requested, std::memory_order_relaxed);
+      VOXSTORE_RETURN_IF_ERROR(r->status);
+      VOXSTORE_ASSIGN_OR_RETURN(const bool go_on, Consume(*r));
+      const RecordRange& range = ranges_[r->range];
+      const uint64_t range_end = reader_.ChunkRange(range.first, range.count).end;
+      if (range.prefix && go_on && r->end < range_end) {  // the prefix goes on: its next request first
+        window_.push_front(NewRequest(r->range, r->end, range_end, 2 * r->grow));
+      }
+      Refill();
+    }
+    return taken_;
+  }
+
+ private:
+  void Wait(Request* r) {
+    if (io_ != nullptr) io_->Wait(r);
+  }
+  // A request for chunks from `first` (at most `limit` of them, coalesced up to
+  // max_request_bytes), issued at once.
+  std::unique_ptr<Request> NewRequest(size_t range, uint64_t first, uint64_t end, uint64_t limit) {
+    const std::vector<ChunkEntry>& chunks = reader_.chunks_;
+    auto r = std::make_unique<Request>();
+    r->range = range;
+    r->first = first;
+    r->grow = limit;
+    const uint64_t start = chunks[first].offset;
+    uint64_t e = first + 1;
+    while (e < end && e - first < limit &&
+           chunks[e].offset + chunks[e].stored_bytes - start <= reader_.options_.max_request_bytes) {
       ++e;
     }
-    uint64_t requested = 0;
-    Result<const char*> data =
-        ReadSpan(*file_, start, chunks_[e - 1].offset + chunks_[e - 1].stored_bytes, &io, &requested);
-    bytes_read_.fetch_add(requested, std::memory_order_relaxed);
-    requests_.fetch_add(1, std::memory_order_relaxed);
-    if (!data.ok()) return data.status();
-    for (uint64_t k = c; k < e; ++k) {
-      const ChunkEntry& chunk = chunks_[k];
-      const char* stored = *data + (chunk.offset - start);
-      chunks_read_.fetch_add(1, std::memory_order_relaxed);
+    r->end = e;
+    r->byte_start = start;
+    r->byte_end = chunks[e - 1].offset + chunks[e - 1].stored_bytes;
+    reader_.requests_.fetch_add(1, std::memory_order_relaxed);
+    if (io_ == nullptr) {
+      Result<const char*> got = ReadSpan(*reader_.file_, r->byte_start, r->byte_end, &r->buffer, &r->requested);
+      r->status = got.status();
+      r->data = got.ok() ? *got : nullptr;
+      r->done = true;
+    } else {
+      io_->Submit(r.get());
+    }
+    return r;
+  }
+  // Issues the next requests in file order while the window has room: every request of a whole
+  // range, the first (one-chunk) request of a prefix.
+  void Refill() {
+    const size_t depth = io_ == nullptr ? 1 : static_cast<size_t>(reader_.options_.requests_in_flight);
+    while (window_.size() < depth && next_range_ < ranges_.size()) {
+      const RecordRange& range = ranges_[next_range_];
+      const ChunkSpan span = reader_.ChunkRange(range.first, range.count);
+      if (span.size() == 0) {
+        ++next_range_;
+        continue;
+      }
+      const uint64_t first = std::max(span.first, next_chunk_);
+      auto r = NewRequest(next_range_, first, span.end, range.prefix ? 1 : std::numeric_limits<uint64_t>::max());
+      if (range.prefix || r->end == span.end) {
+        ++next_range_;
+        next_chunk_ = 0;
+      } else {
+        next_chunk_ = r->end;
+      }
+      window_.push_back(std::move(r));
+    }
+  }
+  // Checks (and decompresses) the request's chunks and hands their records of the range to the
+  // sink; false when a prefix ended inside it.
+  Result<bool> Consume(Request& r) {
+    const RecordRange& range = ranges_[r.range];
+    const uint64_t range_end = range.first + range.count;
+    const uint64_t per_chunk = reader_.records_per_chunk();
+    const size_t rb = reader_.record_bytes();
+    const uint64_t start = reader_.chunks_[r.first].offset;
+    for (uint64_t k = r.first; k < r.end; ++k) {
+      const ChunkEntry& chunk = reader_.chunks_[k];
+      const char* stored = r.data + (chunk.offset - start);
+      reader_.chunks_read_.fetch_add(1, std::memory_order_relaxed);
       if (Checksum64(stored, chunk.stored_bytes) != chunk.checksum) {
-        return Status::Corruption(path() + ": chunk " + std::to_string(k) + " checksum mismatch");
+        return Status::Corruption(reader_.path() + ": chunk " + std::to_string(k) + " checksum mismatch");
       }
       const char* raw = stored;
-      if (dctx != nullptr) {
-        const size_t n = ZSTD_decompressDCtx(dctx.get(), raw_buffer.data(), chunk.raw_bytes, stored, chunk.stored_bytes);
+      if (dctx_ != nullptr) {
+        const size_t n = ZSTD_decompressDCtx(dctx_.get(), raw_buffer_.data(), chunk.raw_bytes, stored, chunk.stored_bytes);
         if (ZSTD_isError(n) || n != chunk.raw_bytes) {
-          return Status::Corruption(path() + ": chunk " + std::to_string(k) + " does not decompress to its " +
+          return Status::Corruption(reader_.path() + ": chunk " + std::to_string(k) + " does not decompress to its " +
                                     std::to_string(chunk.raw_bytes) + " bytes");
         }
-        raw = raw_buffer.data();
+        raw = raw_buffer_.data();
       }
-      VOXSTORE_ASSIGN_OR_RETURN(bool go_on, fn(k, raw));
-      if (!go_on) return Status::Ok();
+      const uint64_t base = k * per_chunk;
+      const uint64_t lo = std::max(range.first, base);
+      const uint64_t hi = std::min(range_end, base + per_chunk);
+      uint64_t j = hi;
+      if (range.prefix) {
+        for (j = lo; j < hi && predicate_(raw + (j - base) * rb);) ++j;
+      }
+      if (j > lo) VOXSTORE_RETURN_IF_ERROR(sink_(raw + (lo - base) * rb, j - lo));
+      taken_ += j - lo;
+      if (j < hi) return false;
     }
-    c = e;
-    grow *= 2;
+    return true;
   }
-  return Status::Ok();
+
+  const BrickFileReader& reader_;
+  std::span<const RecordRange> ranges_;
+  const RecordPredicate& predicate_;
+  const RecordSink& sink_;
+  IoThreads* io_;
+  std::deque<std::unique_ptr<Request>> window_;
+  size_t next_range_ = 0;
+  uint64_t next_chunk_ = 0;  // next chunk to request of ranges_[next_range_] (0: its first)
+  uint64_t taken_ = 0;
+  std::vector<char> raw_buffer_;
+  std::unique_ptr<ZSTD_DCtx, DCtxFree> dctx_;
+};
+
+BrickFileReader::BrickFileReader(std::unique_ptr<ReadableFile> file, const BrickReaderOptions& options)
+    : file_(std::move(file)), options_(options) {}
+
+BrickFileReader::~BrickFileReader() = default;
+
+BrickFileReader::IoThreads* BrickFileReader::io_threads() const {
+  if (file_->MappedData() != nullptr || options_.requests_in_flight <= 1) return nullptr;
+  std::call_once(io_once_, [&] { io_ = std::make_unique<IoThreads>(file_.get(), options_.requests_in_flight); });
+  return io_.get();
+}
+
+Result<uint64_t> BrickFileReader::ReadRanges(std::span<const RecordRange> ranges, const RecordPredicate& predicate,
+                                             const RecordSink& sink) const {
+  for (const RecordRange& r : ranges) VOXSTORE_RETURN_IF_ERROR(CheckRange(r.first, r.count));
+  Pipeline pipeline(*this, ranges, predicate, sink);
+  return pipeline.Run();
 }
 
 Status BrickFileReader::ReadRecords(uint64_t first, uint64_t count, const RecordSink& sink) const {
-  VOXSTORE_RETURN_IF_ERROR(CheckRange(first, count));
-  const uint64_t end = first + count;
-  const size_t rb = record_bytes();
-  return ForEachChunk(ChunkRange(first, count), Plan::kCoalesce, [&](uint64_t k, const char* raw) -> Result<bool> {
-    const uint64_t base = FirstRecordOf(k);
-    const uint64_t lo = std::max(first, base);
-    const uint64_t hi = std::min(end, base + records_per_chunk());
-    VOXSTORE_RETURN_IF_ERROR(sink(raw + (lo - base) * rb, hi - lo));
-    return true;
-  });
+  const RecordRange range{first, count, false};
+  return ReadRanges({&range, 1}, {}, sink).status();
 }
 
 Result<uint64_t> BrickFileReader::ReadRecordsWhile(uint64_t first, uint64_t max_count,
                                                    const RecordPredicate& predicate, const RecordSink& sink) const {
-  VOXSTORE_RETURN_IF_ERROR(CheckRange(first, max_count));
-  const uint64_t end = first + max_count;
-  const size_t rb = record_bytes();
-  uint64_t taken = 0;
-  const Status status =
-      ForEachChunk(ChunkRange(first, max_count), Plan::kGrow, [&](uint64_t k, const char* raw) -> Result<bool> {
-        const uint64_t base = FirstRecordOf(k);
-        const uint64_t lo = std::max(first, base);
-        const uint64_t hi = std::min(end, base + records_per_chunk());
-        uint64_t j = lo;
-        while (j < hi && predicate(raw + (j - base) * rb)) ++j;
-        if (j > lo) VOXSTORE_RETURN_IF_ERROR(sink(raw + (lo - base) * rb, j - lo));
-        taken += j - lo;
-        return j == hi;
-      });
-  if (!status.ok()) return status;
-  return taken;
+  const RecordRange range{first, max_count, true};
+  return ReadRanges({&range, 1}, predicate, sink);
 }
 
 Status BrickFileReader::VerifyAll() const {
-  return ForEachChunk({0, chunks_.size()}, Plan::kCoalesce, [](uint64_t, const char*) -> Result<bool> { return true; });
+  return ReadRecords(0, record_count(), [](const char*, size_t) { return Status::Ok(); });
 }
 
 BrickReadStats BrickFileReader::stats() const {

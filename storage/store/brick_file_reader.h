@@ -12,15 +12,24 @@
 // the file's alignment and read into AlignedBuffers) or mmap (chunks are checksummed and, when not
 // compressed, handed to the sink straight from the mapping; like any mapping it must not be
 // truncated while open, which published store files never are).
-// Ownership: the reader owns its ReadableFile. Records passed to a sink are valid only during the
-// call. Thread safety: every const method may be called from many threads at once (ReadAt is
-// const, buffers are per call, statistics are atomic).
+// Reads in flight: unless the file is mapped, a reader keeps up to
+// BrickReaderOptions::requests_in_flight requests outstanding (its own I/O threads issue them
+// into per-request aligned buffers; the calling thread checks, decompresses and hands records to
+// the sink strictly in file-request order), within one range and, through ReadRanges(), across
+// ranges. Prefix continuations are not issued speculatively, so bytes read stay what a
+// synchronous read would fetch.
+// Ownership: the reader owns its ReadableFile and its I/O threads (joined by the destructor).
+// Records passed to a sink are valid only during the call. Thread safety: every const method may
+// be called from many threads at once (ReadAt is const, buffers are per call, the I/O threads
+// serve all callers, statistics are atomic).
 #pragma once
 
 #include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <mutex>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -33,6 +42,17 @@ namespace voxstore {
 struct BrickReaderOptions {
   // Largest read request when coalescing adjacent chunks (one chunk larger than this is read alone).
   size_t max_request_bytes = 2 << 20;
+  // Read requests kept in flight (by the reader's own I/O threads, started on first use) when the
+  // file is not mapped; 1 reads synchronously on the calling thread.
+  int requests_in_flight = 8;
+};
+
+// One range of a batched read (BrickFileReader::ReadRanges): records [first, first + count), or,
+// when `prefix`, only those at its front for which the predicate holds.
+struct RecordRange {
+  uint64_t first = 0;
+  uint64_t count = 0;
+  bool prefix = false;
 };
 
 // Cumulative I/O of a reader (all threads), since Open() or ResetStats().
@@ -55,6 +75,8 @@ class BrickFileReader {
   // stops the read and is returned.
   using RecordSink = std::function<Status(const char* records, size_t n)>;
   using RecordPredicate = std::function<bool(const char* record)>;
+
+  ~BrickFileReader();
 
   static Result<std::unique_ptr<BrickFileReader>> Open(FileSystem* fs, const std::string& path,
                                                        const FileOptions& file_options = {},
@@ -82,6 +104,13 @@ class BrickFileReader {
   // beyond the prefix.
   Result<uint64_t> ReadRecordsWhile(uint64_t first, uint64_t max_count, const RecordPredicate& predicate,
                                     const RecordSink& sink) const;
+  // Reads several ranges, handing their records to `sink` range by range, in order, with up to
+  // requests_in_flight requests outstanding across range boundaries (a range's next request after
+  // a prefix continues is issued only once the prefix is seen to continue). `predicate` is used
+  // for the prefix ranges (may be empty when there are none). Returns the records handed over.
+  // On failure the sink has received the records of the requests before the failing one.
+  Result<uint64_t> ReadRanges(std::span<const RecordRange> ranges, const RecordPredicate& predicate,
+                              const RecordSink& sink) const;
   // Reads every chunk, verifying checksums and decompressed sizes.
   Status VerifyAll() const;
 
@@ -89,19 +118,21 @@ class BrickFileReader {
   void ResetStats();
 
  private:
-  enum class Plan { kCoalesce, kGrow };
-  // Called per chunk with its raw records; returns false to stop.
-  using ChunkFn = std::function<Result<bool>(uint64_t chunk, const char* raw)>;
+  class IoThreads;
+  struct Request;
+  class Pipeline;
 
-  BrickFileReader(std::unique_ptr<ReadableFile> file, const BrickReaderOptions& options)
-      : file_(std::move(file)), options_(options) {}
+  BrickFileReader(std::unique_ptr<ReadableFile> file, const BrickReaderOptions& options);
   Status Load();
   Status CheckRange(uint64_t first, uint64_t count) const;
-  Status ForEachChunk(ChunkSpan span, Plan plan, const ChunkFn& fn) const;
   uint64_t FirstRecordOf(uint64_t chunk) const { return chunk * records_per_chunk(); }
+  // The I/O threads, started on first use; null when reads are synchronous.
+  IoThreads* io_threads() const;
 
   std::unique_ptr<ReadableFile> file_;
   BrickReaderOptions options_;
+  mutable std::once_flag io_once_;
+  mutable std::unique_ptr<IoThreads> io_;
   BrickFooter footer_;
   std::vector<ChunkEntry> chunks_;
   mutable std::atomic<uint64_t> bytes_read_{0};

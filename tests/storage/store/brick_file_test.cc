@@ -2,6 +2,7 @@
 // in every read mode, with and without compression; reads are few, long and sequential.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <random>
 #include <thread>
@@ -171,8 +172,10 @@ TEST(BrickFileTest, ZstdShrinksCompressibleRecords) {
   EXPECT_EQ(ReadRange(*reader, 0, 2000), records);
 }
 
-// Offsets of consecutive requests follow each other: one sequential sweep.
-void ExpectSequential(const std::vector<ReadRecord>& reads) {
+// Offsets of consecutive requests follow each other: one sequential sweep. Requests in flight
+// may reach the file system in any order, so they are compared sorted by offset.
+void ExpectSequential(std::vector<ReadRecord> reads) {
+  std::sort(reads.begin(), reads.end(), [](const ReadRecord& a, const ReadRecord& b) { return a.offset < b.offset; });
   for (size_t i = 1; i < reads.size(); ++i) {
     EXPECT_GE(reads[i].offset, reads[i - 1].offset + reads[i - 1].length) << "request " << i;
     EXPECT_LE(reads[i].offset, reads[i - 1].offset + reads[i - 1].length + 4096) << "request " << i;

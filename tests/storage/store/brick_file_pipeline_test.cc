@@ -1,0 +1,218 @@
+// Brick reads with several requests in flight (BrickReaderOptions::requests_in_flight, and
+// ReadRanges across ranges): records arrive in order and equal what was written, bytes read do
+// not grow with the depth (prefix continuations are not speculative), and a failure in the middle
+// of the pipeline names the file (and chunk) after handing over exactly the records before it.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <atomic>
+#include <random>
+
+#include "storage/base/endian.h"
+#include "storage/store/brick_file_reader.h"
+#include "storage/store/brick_file_writer.h"
+#include "storage/testing_file_system.h"
+#include "tests/support/test_support.h"
+
+namespace voxstore {
+namespace {
+
+constexpr uint32_t kRecordBytes = 735;  // 89 records per 64 KiB chunk
+
+// Records whose first 8 bytes hold the index.
+std::string MakeRecords(uint64_t count) {
+  std::string out(count * kRecordBytes, '\0');
+  for (uint64_t i = 0; i < count; ++i) {
+    for (uint32_t j = 8; j < kRecordBytes; ++j) out[i * kRecordBytes + j] = static_cast<char>((i * 31 + j) % 251);
+    StoreLE<uint64_t>(out.data() + i * kRecordBytes, i);
+  }
+  return out;
+}
+
+void Write(FileSystem* fs, const std::string& path, const std::string& records, Compression compression) {
+  BrickFileOptions options;
+  options.compression = compression;
+  auto writer = BrickFileWriter::Create(fs, path, kRecordBytes, options);
+  ASSERT_TRUE(writer.ok()) << writer.status().message();
+  ASSERT_TRUE((*writer)->Append(records.data(), records.size() / kRecordBytes).ok());
+  ASSERT_TRUE((*writer)->Finish().ok());
+}
+
+// A file system whose readable files fail their nth ReadAt (counted over all of them, from 1)
+// with a short read of half the bytes asked for.
+class FailNthReadFileSystem final : public FileSystem {
+ public:
+  explicit FailNthReadFileSystem(FileSystem* base) : base_(base) {}
+  void FailNthRead(uint64_t n) {
+    fail_at_ = n;
+    reads_ = 0;
+  }
+
+  Result<std::unique_ptr<ReadableFile>> NewReadableFile(const std::string& path, const FileOptions& options) override {
+    VOXSTORE_ASSIGN_OR_RETURN(auto file, base_->NewReadableFile(path, options));
+    return std::unique_ptr<ReadableFile>(new File(std::move(file), this));
+  }
+  Result<std::unique_ptr<WritableFile>> NewWritableFile(const std::string& path, const FileOptions& options) override {
+    return base_->NewWritableFile(path, options);
+  }
+  bool FileExists(const std::string& path) override { return base_->FileExists(path); }
+  bool IsDirectory(const std::string& path) override { return base_->IsDirectory(path); }
+  Result<uint64_t> GetFileSize(const std::string& path) override { return base_->GetFileSize(path); }
+  Status RenameFile(const std::string& from, const std::string& to) override { return base_->RenameFile(from, to); }
+  Status RemoveFile(const std::string& path) override { return base_->RemoveFile(path); }
+  Status CreateDirs(const std::string& path) override { return base_->CreateDirs(path); }
+  Status RemoveDir(const std::string& path) override { return base_->RemoveDir(path); }
+  Result<std::vector<std::string>> ListDir(const std::string& path) override { return base_->ListDir(path); }
+  Status SyncDir(const std::string& path) override { return base_->SyncDir(path); }
+
+ private:
+  class File final : public ReadableFile {
+   public:
+    File(std::unique_ptr<ReadableFile> base, FailNthReadFileSystem* fs) : base_(std::move(base)), fs_(fs) {}
+    Result<size_t> ReadAt(uint64_t offset, void* buf, size_t n) const override {
+      const bool fail = ++fs_->reads_ == fs_->fail_at_;
+      return base_->ReadAt(offset, buf, fail ? n / 2 : n);
+    }
+    uint64_t Size() const override { return base_->Size(); }
+    size_t alignment() const override { return base_->alignment(); }
+    const std::string& path() const override { return base_->path(); }
+
+   private:
+    std::unique_ptr<ReadableFile> base_;
+    FailNthReadFileSystem* fs_;
+  };
+  FileSystem* base_;
+  std::atomic<uint64_t> fail_at_{0}, reads_{0};
+};
+
+// Reads `ranges` (prefixes: records whose index is below `stop`), concatenating the records.
+Result<std::string> ReadAll(const BrickFileReader& reader, const std::vector<RecordRange>& ranges, uint64_t stop,
+                            uint64_t* taken) {
+  std::string got;
+  Result<uint64_t> n = reader.ReadRanges(
+      ranges, [&](const char* r) { return LoadLE<uint64_t>(r) < stop; },
+      [&](const char* r, size_t count) {
+        got.append(r, count * kRecordBytes);
+        return Status::Ok();
+      });
+  if (!n.ok()) return n.status();
+  *taken = *n;
+  return got;
+}
+
+TEST(BrickFilePipelineTest, ReadRangesEqualsTheRecordsOfEveryRangeForAnyDepth) {
+  testing::ScratchDir dir;
+  const uint64_t count = 6000;
+  const std::string records = MakeRecords(count);
+  std::mt19937_64 rng(3);
+  for (Compression compression : {Compression::kNone, Compression::kZstd}) {
+    const std::string path = dir.File(compression == Compression::kNone ? "raw" : "zstd");
+    Write(DefaultFileSystem(), path, records, compression);
+    for (int trial = 0; trial < 20; ++trial) {
+      // Increasing, possibly adjacent ranges, some of them prefixes, as a query issues them.
+      std::vector<RecordRange> ranges;
+      const uint64_t stop = rng() % count;
+      for (uint64_t at = rng() % 200; at < count; at += rng() % 400) {
+        const uint64_t n = std::min<uint64_t>(count - at, rng() % 1500);
+        ranges.push_back({at, n, rng() % 3 == 0});
+        at += n;
+      }
+      std::string want;
+      uint64_t want_taken = 0;
+      for (const RecordRange& r : ranges) {
+        const uint64_t n = r.prefix ? std::min(r.count, r.first < stop ? stop - r.first : 0) : r.count;
+        want.append(records, r.first * kRecordBytes, n * kRecordBytes);
+        want_taken += n;
+      }
+      uint64_t sync_bytes = 0;
+      for (int depth : {1, 3, 8}) {
+        for (bool direct : {false, true}) {
+          SCOPED_TRACE("depth " + std::to_string(depth) + (direct ? " direct" : " buffered"));
+          BrickReaderOptions options;
+          options.requests_in_flight = depth;
+          auto reader = BrickFileReader::Open(DefaultFileSystem(), path, FileOptions{.direct_io = direct}, options);
+          ASSERT_TRUE(reader.ok()) << reader.status().message();
+          (*reader)->ResetStats();
+          uint64_t taken = 0;
+          auto got = ReadAll(**reader, ranges, stop, &taken);
+          ASSERT_TRUE(got.ok()) << got.status().message();
+          ASSERT_EQ(*got, want);
+          EXPECT_EQ(taken, want_taken);
+          if (depth == 1 && !direct) sync_bytes = (*reader)->stats().bytes_read;
+          if (!direct) {
+            EXPECT_EQ((*reader)->stats().bytes_read, sync_bytes);  // nothing speculative
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST(BrickFilePipelineTest, AShortReadInTheMiddleNamesTheFileAfterTheRecordsBeforeIt) {
+  auto memory = NewMemoryFileSystem();
+  ASSERT_TRUE(memory->CreateDirs("/s").ok());
+  const std::string records = MakeRecords(8900);  // 100 chunks
+  Write(memory.get(), "/s/bricks", records, Compression::kNone);
+  FailNthReadFileSystem fs(memory.get());
+  BrickReaderOptions options;
+  options.max_request_bytes = 4 * 65536;  // 4 chunks (356 records) per request, 25 requests
+  options.requests_in_flight = 6;
+  auto reader = BrickFileReader::Open(&fs, "/s/bricks", {}, options);
+  ASSERT_TRUE(reader.ok()) << reader.status().message();
+  for (uint64_t n : {1, 2, 7, 25}) {
+    fs.FailNthRead(n);
+    std::string got;
+    Status s = (*reader)->ReadRecords(0, 8900, [&](const char* r, size_t count) {
+      got.append(r, count * kRecordBytes);
+      return Status::Ok();
+    });
+    ASSERT_FALSE(s.ok()) << "read " << n;
+    EXPECT_EQ(s.code(), Status::Code::kIOError);
+    EXPECT_EQ(s.message().rfind("/s/bricks: short read at offset ", 0), 0u) << s.message();
+    EXPECT_EQ(got, records.substr(0, (n - 1) * 356 * kRecordBytes)) << "read " << n;
+  }
+}
+
+TEST(BrickFilePipelineTest, ACorruptChunkInTheMiddleIsNamedAfterTheChunksBeforeIt) {
+  auto memory = NewMemoryFileSystem();
+  ASSERT_TRUE(memory->CreateDirs("/s").ok());
+  const std::string records = MakeRecords(8900);
+  for (Compression compression : {Compression::kNone, Compression::kZstd}) {
+    Write(memory.get(), "/s/bricks", records, compression);
+    auto probe = BrickFileReader::Open(memory.get(), "/s/bricks");
+    ASSERT_TRUE(probe.ok());
+    const ChunkEntry bad = (*probe)->chunks()[57];
+    FaultInjectingFileSystem fs(memory.get());
+    fs.FlipBit("/s/bricks", bad.offset + bad.stored_bytes / 2, 3);
+    BrickReaderOptions options;
+    options.requests_in_flight = 8;
+    auto reader = BrickFileReader::Open(&fs, "/s/bricks", {}, options);
+    ASSERT_TRUE(reader.ok()) << reader.status().message();
+    std::string got;
+    const std::vector<RecordRange> ranges = {{0, 3000, false}, {3000, 5900, false}};
+    Result<uint64_t> n = (*reader)->ReadRanges(ranges, {}, [&](const char* r, size_t count) {
+      got.append(r, count * kRecordBytes);
+      return Status::Ok();
+    });
+    ASSERT_FALSE(n.ok());
+    EXPECT_EQ(n.status().message(), "/s/bricks: chunk 57 checksum mismatch");
+    EXPECT_EQ(got, records.substr(0, 57 * 89 * kRecordBytes));
+  }
+}
+
+TEST(BrickFilePipelineTest, ASinkErrorStopsThePipelineAndIsReturned) {
+  testing::ScratchDir dir;
+  const std::string records = MakeRecords(8900);
+  Write(DefaultFileSystem(), dir.File("bricks"), records, Compression::kNone);
+  auto reader = BrickFileReader::Open(DefaultFileSystem(), dir.File("bricks"), FileOptions{.direct_io = true});
+  ASSERT_TRUE(reader.ok());
+  int calls = 0;
+  Status s = (*reader)->ReadRecords(0, 8900, [&](const char*, size_t) {
+    return ++calls == 40 ? Status::Cancelled("enough") : Status::Ok();
+  });
+  EXPECT_EQ(s.code(), Status::Code::kCancelled);
+  EXPECT_EQ(calls, 40);
+}
+
+}  // namespace
+}  // namespace voxstore
