@@ -2,6 +2,8 @@
 
 #include <chrono>
 #include <cstring>
+#include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -21,15 +23,23 @@ struct PieceHeader {
 };
 constexpr size_t kBytesPerPixel = 5 * sizeof(float);
 
-std::vector<std::byte> PackPixels(const Image& image, uint64_t first, uint64_t last) {
+// A packed message, in a buffer that is written once (not zeroed first).
+struct Packed {
+  std::unique_ptr<std::byte[]> data;
+  size_t size = 0;
+  std::span<const std::byte> bytes() const { return {data.get(), size}; }
+};
+
+Packed PackPixels(const Image& image, uint64_t first, uint64_t last) {
   const PieceHeader header{static_cast<uint32_t>(image.width), static_cast<uint32_t>(image.height), first, last};
   const size_t n = last - first;
-  std::vector<std::byte> bytes(sizeof header + n * kBytesPerPixel);
-  std::byte* out = bytes.data();
+  Packed packed{std::make_unique_for_overwrite<std::byte[]>(sizeof header + n * kBytesPerPixel),
+                sizeof header + n * kBytesPerPixel};
+  std::byte* out = packed.data.get();
   std::memcpy(out, &header, sizeof header);
   std::memcpy(out + sizeof header, image.rgba.data() + 4 * first, n * 4 * sizeof(float));
   std::memcpy(out + sizeof header + n * 4 * sizeof(float), image.depth.data() + first, n * sizeof(float));
-  return bytes;
+  return packed;
 }
 
 // Checks a piece from rank `from` against this frame and the range it must cover.
@@ -60,14 +70,17 @@ Status MergePiece(const std::vector<std::byte>& bytes, Image* image, int from, u
                               std::to_string(last));
   }
   const size_t n = last - first;
-  std::vector<float> rgba(4 * n), depth(n);
-  std::memcpy(rgba.data(), bytes.data() + sizeof h, rgba.size() * sizeof(float));
-  std::memcpy(depth.data(), bytes.data() + sizeof h + rgba.size() * sizeof(float), depth.size() * sizeof(float));
+  const std::byte* rgba_in = bytes.data() + sizeof h;
+  const std::byte* depth_in = rgba_in + 4 * n * sizeof(float);
   for (size_t k = 0; k < n; ++k) {
+    float depth, rgba[4];
+    std::memcpy(&depth, depth_in + k * sizeof(float), sizeof depth);
     const size_t p = first + k;
-    if (FragmentCloser(depth[k], &rgba[4 * k], image->depth[p], &image->rgba[4 * p])) {
-      image->depth[p] = depth[k];
-      std::memcpy(&image->rgba[4 * p], &rgba[4 * k], 4 * sizeof(float));
+    if (depth > image->depth[p]) continue;  // farther: cannot win
+    std::memcpy(rgba, rgba_in + 4 * k * sizeof(float), sizeof rgba);
+    if (FragmentCloser(depth, rgba, image->depth[p], &image->rgba[4 * p])) {
+      image->depth[p] = depth;
+      std::memcpy(&image->rgba[4 * p], rgba, sizeof rgba);
     }
   }
   return Status::Ok();
@@ -92,7 +105,7 @@ class Compositor {
     int swappers = 1;
     while (swappers * 2 <= size) swappers *= 2;
     uint64_t first = 0, last = static_cast<uint64_t>(frame.width) * frame.height;
-    std::vector<std::byte> mine;
+    Packed mine;
     if (rank >= swappers) {
       stats_->folded = true;
       VOXSTORE_RETURN_IF_ERROR(Send(rank - swappers, kFoldTag, PackPixels(frame, first, last)));
@@ -113,22 +126,23 @@ class Compositor {
         VOXSTORE_RETURN_IF_ERROR(MergePiece(bytes, &frame, partner, first, last));
         ++stats_->swap_rounds;
       }
-      mine = PackPixels(frame, first, last);
+      // Rank 0's piece is in its frame already.
+      if (rank != 0) mine = PackPixels(frame, first, last);
     }
     if (rank != 0) {
-      stats_->bytes_sent += mine.size();
-      VOXSTORE_RETURN_IF_ERROR(GatherToRoot(comm_, kGatherTag, mine).status());
+      stats_->bytes_sent += mine.size;
+      VOXSTORE_RETURN_IF_ERROR(GatherToRoot(comm_, kGatherTag, mine.bytes()).status());
       return Image();
     }
-    VOXSTORE_ASSIGN_OR_RETURN(auto pieces, GatherToRoot(comm_, kGatherTag, mine));
+    VOXSTORE_ASSIGN_OR_RETURN(auto pieces, GatherToRoot(comm_, kGatherTag, mine.bytes()));
     for (int from = 1; from < size; ++from) VOXSTORE_RETURN_IF_ERROR(PlacePiece(pieces[from], &frame, from));
     return frame;
   }
 
  private:
-  Status Send(int to, int tag, const std::vector<std::byte>& bytes) {
-    stats_->bytes_sent += bytes.size();
-    return comm_.Send(to, tag, bytes);
+  Status Send(int to, int tag, const Packed& packed) {
+    stats_->bytes_sent += packed.size;
+    return comm_.Send(to, tag, packed.bytes());
   }
 
   Communicator& comm_;
