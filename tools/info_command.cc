@@ -1,7 +1,11 @@
 // voxstore info: the store inspector — grid, steps, Table 4.1's figures per step, and --verify.
+// A partitioned store also shows its partition directories and each partition's metacells per step;
+// --verify then checks every partition (its ingest token and every checksum).
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <ostream>
 
+#include "index/step/partitioned_reader.h"
 #include "index/step/time_step_reader.h"
 #include "storage/store/catalog.h"
 #include "tools/command.h"
@@ -26,8 +30,36 @@ nlohmann::json StepJson(const TimeStepEntry& e) {
                       {"raw_bytes", s.raw_bytes},
                       {"record_bytes", s.record_bytes},
                       {"compression_ratio", s.data_bytes ? static_cast<double>(s.raw_bytes) / s.data_bytes : 1.0}};
-  for (const auto& [k, v] : s.extra) j[k] = v;
+  for (const auto& [k, v] : s.extra) {
+    // Counts and ingest tokens are integers: print them as such.
+    if (std::floor(v) == v && std::fabs(v) < 9007199254740992.0) {
+      j[k] = static_cast<int64_t>(v);
+    } else {
+      j[k] = v;
+    }
+  }
   return j;
+}
+
+// Stored metacells of each partition per listed step (empty vectors for a plain store).
+Result<std::vector<std::vector<uint64_t>>> PartitionMetacells(FileSystem* fs, const index::PartitionedStore& store,
+                                                              const std::vector<TimeStepEntry>& entries) {
+  std::vector<std::vector<uint64_t>> out(entries.size());
+  if (store.partitions() == 1) return out;
+  for (int r = 0; r < store.partitions(); ++r) {
+    VOXSTORE_ASSIGN_OR_RETURN(Catalog part, index::OpenPartitionCatalog(fs, store, r));
+    for (size_t i = 0; i < entries.size(); ++i) {
+      VOXSTORE_RETURN_IF_ERROR(index::CheckPartitionStep(store, r, part, entries[i].timestep));
+      out[i].push_back(part.Find(entries[i].timestep)->stats.metacells);
+    }
+  }
+  return out;
+}
+
+std::string JoinNumbers(const std::vector<uint64_t>& values) {
+  std::string out;
+  for (size_t i = 0; i < values.size(); ++i) out += (i ? ", " : "") + std::to_string(values[i]);
+  return out;
 }
 
 }  // namespace
@@ -47,8 +79,9 @@ int RunInfo(const std::vector<std::string>& args, CommandContext& ctx) {
   if (!ParseCommandLine("info", options, args, ctx, &vm, &help)) return 2;
   if (help) return 0;
 
-  auto catalog = Catalog::Open(ctx.fs, store);
-  if (!catalog.ok()) return ReportError("info", catalog.status(), ctx);
+  auto partitioned = index::OpenPartitionedStore(ctx.fs, store);
+  if (!partitioned.ok()) return ReportError("info", partitioned.status(), ctx);
+  const Catalog* catalog = &partitioned->catalog;
   std::vector<TimeStepEntry> entries;
   for (const auto& e : catalog->entries()) {
     if (only < 0 || e.timestep == only) entries.push_back(e);
@@ -59,11 +92,15 @@ int RunInfo(const std::vector<std::string>& args, CommandContext& ctx) {
   }
   if (verify) {
     for (const auto& e : entries) {
-      auto step = index::OpenTimeStep(ctx.fs, *catalog, e.timestep);
-      Status s = step.ok() ? step->bricks->VerifyAll() : step.status();
-      if (!s.ok()) return ReportError("info", s, ctx);
+      for (int r = 0; r < partitioned->partitions(); ++r) {
+        auto step = index::OpenPartitionTimeStep(ctx.fs, *partitioned, r, e.timestep);
+        Status s = step.ok() ? step->bricks->VerifyAll() : step.status();
+        if (!s.ok()) return ReportError("info", s, ctx);
+      }
     }
   }
+  auto per_partition = PartitionMetacells(ctx.fs, *partitioned, entries);
+  if (!per_partition.ok()) return ReportError("info", per_partition.status(), ctx);
 
   const StoreDescription& d = catalog->description();
   uint64_t index_total = 0;
@@ -81,7 +118,11 @@ int RunInfo(const std::vector<std::string>& args, CommandContext& ctx) {
                         {"all_index_bytes", index_total},
                         {"timesteps", nlohmann::json::array()}};
     if (verify) j["verified"] = true;
-    for (const auto& e : entries) j["timesteps"].push_back(StepJson(e));
+    if (partitioned->partitions() > 1) j["partition_dirs"] = partitioned->layout.dirs;
+    for (size_t i = 0; i < entries.size(); ++i) {
+      j["timesteps"].push_back(StepJson(entries[i]));
+      if (partitioned->partitions() > 1) j["timesteps"].back()["partition_metacells"] = (*per_partition)[i];
+    }
     ctx.out << j.dump() << "\n";
     return 0;
   }
@@ -90,15 +131,25 @@ int RunInfo(const std::vector<std::string>& args, CommandContext& ctx) {
           << ", metacells of " << d.metacell_size << "^3 cells, compression " << CompressionName(d.compression) << ", "
           << catalog->entries().size() << " time step(s) (" << index::DescribeTimesteps(*catalog) << ")\n";
   ctx.out << "catalog " << FormatBytes(catalog_bytes) << " + indexes of all steps " << FormatBytes(index_total) << "\n";
-  for (const auto& e : entries) {
+  if (partitioned->partitions() > 1) {
+    ctx.out << d.partitions << " partitions:";
+    for (int r = 0; r < partitioned->partitions(); ++r) ctx.out << " " << partitioned->layout.PartitionPath(r);
+    ctx.out << "\n";
+  }
+  for (size_t i = 0; i < entries.size(); ++i) {
+    const TimeStepEntry& e = entries[i];
     const TimeStepStats& s = e.stats;
     ctx.out << "  t=" << e.timestep << ": N=" << s.metacells << " metacells, " << s.distinct_intervals
             << " distinct intervals, n=" << s.distinct_endpoints << " endpoints; index " << FormatBytes(s.index_bytes)
             << " (standard interval tree " << FormatBytes(s.standard_index_bytes) << "), data "
             << FormatBytes(s.data_bytes) << " (records " << FormatBytes(s.raw_bytes) << ", ratio "
             << FormatFixed(s.data_bytes ? static_cast<double>(s.raw_bytes) / s.data_bytes : 1.0, 2) << ")\n";
+    if (partitioned->partitions() > 1) ctx.out << "    metacells per partition: " << JoinNumbers((*per_partition)[i]) << "\n";
   }
-  if (verify) ctx.out << "verified: every chunk and index checksum matches\n";
+  if (verify) {
+    ctx.out << "verified: every chunk and index checksum matches"
+            << (partitioned->partitions() > 1 ? " in every partition, and their ingest tokens agree" : "") << "\n";
+  }
   return 0;
 }
 

@@ -1,12 +1,20 @@
 // voxstore query: isosurfaces of (time step, λ) pairs from a store, as PLY meshes or counts,
 // with the statistics of DESIGN.md (--stats, --json). Sweeps over λ and t run in one process
 // (dissertation Tables 4.4 and 4.5).
+//
+// A partitioned store is queried by p ranks (query/distributed_query.h), one per partition: under
+// mpirun the MPI world's ranks, otherwise p threads of this process. Each rank writes its piece
+// `mesh.<r>.ply`; rank 0 then writes `mesh.ply.pieces.json` listing them, or with --gather streams
+// the pieces into one `mesh.ply`. RunRank() is one rank's whole run; MakeRankSink() makes the sink
+// its mesh goes to.
 #include <nlohmann/json.hpp>
 #include <ostream>
+#include <thread>
 
-#include "index/step/time_step_reader.h"
+#include "query/distributed_query.h"
 #include "query/isosurface_query.h"
 #include "query/ply_writer.h"
+#include "storage/base/parallel.h"
 #include "tools/cli_values.h"
 #include "tools/command.h"
 #include "tools/format.h"
@@ -16,6 +24,22 @@ namespace voxstore::tools {
 namespace po = boost::program_options;
 
 namespace {
+
+// Tag of the agreement on the pieces index (the query's range, 100-199; the library uses 100-114).
+constexpr int kTagPiecesIndex = 190;
+// How long a rank thread waits for another (in-process ranks).
+constexpr std::chrono::seconds kRankTimeout{60};
+
+struct QueryPlan {
+  std::string store, out;
+  std::vector<int64_t> steps;
+  std::vector<double> isos;
+  bool count_only = false, stats = false, json = false, drop_cache = false, gather = false;
+  bool distributed = false;  // pieces per rank, rank statistics (a partitioned store or mpirun)
+  FileOptions file_options;
+  query::QueryOptions query_options;
+  bool several() const { return steps.size() * isos.size() > 1; }
+};
 
 Result<FileOptions> ParseIoMode(const std::string& mode) {
   if (mode == "direct") return FileOptions{.direct_io = true};
@@ -33,6 +57,31 @@ std::string MeshPath(const std::string& out, bool several, int64_t t, double iso
   return dot == std::string::npos ? out + suffix : out.substr(0, dot) + suffix + out.substr(dot);
 }
 
+// "mesh.ply" → "mesh.3.ply": rank 3's piece.
+std::string PiecePath(const std::string& mesh, int rank) {
+  const size_t dot = mesh.rfind(".ply");
+  const size_t at = dot == std::string::npos ? mesh.size() : dot;
+  return mesh.substr(0, at) + '.' + std::to_string(rank) + mesh.substr(at);
+}
+
+// Where rank `rank`'s piece of `mesh` goes: its published piece, or a temporary one under --gather.
+std::string RankPiecePath(const QueryPlan& plan, const std::string& mesh, int rank) {
+  if (!plan.distributed) return mesh;
+  return plan.gather ? mesh + "." + std::to_string(rank) + ".piece.tmp" : PiecePath(mesh, rank);
+}
+
+std::string BaseName(const std::string& path) {
+  const size_t slash = path.rfind('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+nlohmann::json SecondsJson(const query::QueryStats& s) {
+  return {{"retrieval", s.retrieval_seconds},
+          {"triangulation", s.triangulation_seconds},
+          {"output", s.output_seconds},
+          {"total", s.total_seconds}};
+}
+
 nlohmann::json StatsJson(int64_t t, double iso, const query::QueryStats& s) {
   return {{"timestep", t},
           {"iso", iso},
@@ -46,11 +95,28 @@ nlohmann::json StatsJson(int64_t t, double iso, const query::QueryStats& s) {
           {"ranges", s.ranges},
           {"triangles_per_second", s.total_seconds > 0 ? s.triangles / s.total_seconds : 0.0},
           {"read_mb_per_second", s.retrieval_seconds > 0 ? s.bytes_read / 1e6 / s.retrieval_seconds : 0.0},
-          {"seconds",
-           {{"retrieval", s.retrieval_seconds},
-            {"triangulation", s.triangulation_seconds},
-            {"output", s.output_seconds},
-            {"total", s.total_seconds}}}};
+          {"seconds", SecondsJson(s)}};
+}
+
+// The DESIGN.md line of a distributed query: the totals plus "ranks" and "balance".
+nlohmann::json DistributedJson(int64_t t, double iso, const query::DistributedQueryResult& r) {
+  nlohmann::json j = StatsJson(t, iso, r.total);
+  j["ranks"] = nlohmann::json::array();
+  for (size_t k = 0; k < r.ranks.size(); ++k) {
+    const query::QueryStats& s = r.ranks[k];
+    j["ranks"].push_back({{"rank", k},
+                          {"active_metacells", s.active_metacells},
+                          {"triangles", s.triangles},
+                          {"vertices", s.vertices},
+                          {"bytes_read", s.bytes_read},
+                          {"seconds", SecondsJson(s)}});
+  }
+  j["balance"] = {{"max_minus_min", r.balance.max_minus_min()},
+                  {"bound", r.balance.bound},
+                  {"metacells", r.balance.metacells},
+                  {"max_active", r.balance.max_active},
+                  {"min_active", r.balance.min_active}};
+  return j;
 }
 
 void PrintStats(std::ostream& os, int64_t t, double iso, const query::QueryStats& s) {
@@ -64,26 +130,147 @@ void PrintStats(std::ostream& os, int64_t t, double iso, const query::QueryStats
      << FormatFixed(s.total_seconds > 0 ? s.triangles / 1e6 / s.total_seconds : 0, 2) << " M triangles/s)\n";
 }
 
+void PrintDistributedStats(std::ostream& os, int64_t t, double iso, const query::DistributedQueryResult& r) {
+  PrintStats(os, t, iso, r.total);
+  for (size_t k = 0; k < r.ranks.size(); ++k) {
+    const query::QueryStats& s = r.ranks[k];
+    os << "  rank " << k << ": " << s.active_metacells << " active metacells, " << s.triangles << " triangles, "
+       << "retrieval " << FormatSeconds(s.retrieval_seconds) << ", triangulation "
+       << FormatSeconds(s.triangulation_seconds) << ", total " << FormatSeconds(s.total_seconds) << "\n";
+  }
+  os << "  balance: max - min active metacells " << r.balance.max_minus_min() << " (bound 2*sqrt(N/p) = "
+     << FormatFixed(r.balance.bound, 1) << " for N = " << r.balance.metacells << ", p = " << r.ranks.size() << ")\n";
+}
+
+// The sink rank `rank`'s mesh of (t, λ) goes to: a counter, the mesh file, stdout, or its piece.
+Result<std::unique_ptr<query::MeshSink>> MakeRankSink(const QueryPlan& plan, CommandContext& ctx, int rank,
+                                                      const std::string& mesh) {
+  if (plan.count_only) return std::unique_ptr<query::MeshSink>(std::make_unique<query::CountingMeshSink>());
+  if (plan.out == "-") {
+    VOXSTORE_ASSIGN_OR_RETURN(auto writer, query::PlyWriter::ToStream(ctx.fs, plan.store, &ctx.out,
+                                                                      plan.query_options.normals));
+    return std::unique_ptr<query::MeshSink>(std::move(writer));
+  }
+  VOXSTORE_ASSIGN_OR_RETURN(auto writer, query::PlyWriter::ToFile(ctx.fs, RankPiecePath(plan, mesh, rank),
+                                                                  plan.query_options.normals));
+  return std::unique_ptr<query::MeshSink>(std::move(writer));
+}
+
+// Rank 0 writes `mesh.pieces.json` once every piece is complete; every rank learns the outcome.
+Status WritePiecesIndex(Communicator& comm, CommandContext& ctx, const std::string& mesh,
+                        int64_t t, double iso, const query::DistributedQueryResult& r) {
+  Status mine;
+  if (comm.rank() == 0) {
+    nlohmann::json j = {{"mesh", BaseName(mesh)}, {"timestep", t}, {"iso", iso}, {"ranks", comm.size()},
+                        {"triangles", r.total.triangles}, {"vertices", r.total.vertices},
+                        {"pieces", nlohmann::json::array()}};
+    for (size_t k = 0; k < r.ranks.size(); ++k) {
+      j["pieces"].push_back({{"rank", k}, {"path", BaseName(PiecePath(mesh, static_cast<int>(k)))},
+                             {"triangles", r.ranks[k].triangles}, {"vertices", r.ranks[k].vertices}});
+    }
+    mine = WriteFileAtomically(ctx.fs, mesh + ".pieces.json", j.dump(2) + "\n");
+  }
+  return AgreeOnStatus(comm, kTagPiecesIndex, mine);
+}
+
+// Gathers the ranks' temporary pieces into `mesh` on rank 0.
+Status GatherMesh(const QueryPlan& plan, Communicator& comm, CommandContext& ctx, const std::string& mesh) {
+  std::unique_ptr<query::PlyWriter> gathered;
+  Status opened;
+  if (comm.rank() == 0) {
+    auto writer = query::PlyWriter::ToFile(ctx.fs, mesh, plan.query_options.normals);
+    opened = writer.status();
+    if (writer.ok()) gathered = std::move(*writer);
+  }
+  VOXSTORE_RETURN_IF_ERROR(AgreeOnStatus(comm, kTagPiecesIndex, opened));
+  return query::GatherPieces(comm, ctx.fs, RankPiecePath(plan, mesh, comm.rank()), gathered.get());
+}
+
+// One (t, λ) on this rank: its mesh into its sink, then the pieces index or the gather.
+Status RunOneQuery(const QueryPlan& plan, Communicator& comm, CommandContext& ctx, const index::TimeStep& step,
+                   int64_t t, double iso, query::DistributedQueryResult* result) {
+  const std::string mesh = MeshPath(plan.out, plan.several(), t, iso);
+  auto sink = MakeRankSink(plan, ctx, comm.rank(), mesh);
+  VOXSTORE_RETURN_IF_ERROR(AgreeOnStatus(comm, kTagPiecesIndex, sink.status()));
+  if (plan.drop_cache) step.bricks->DropCache();
+  const std::string piece = RankPiecePath(plan, mesh, comm.rank());
+  Status s = query::RunDistributedQuery(comm, step, iso, plan.query_options, sink->get(), result);
+  if (s.ok() && plan.distributed && !plan.count_only) {
+    s = plan.gather ? GatherMesh(plan, comm, ctx, mesh) : WritePiecesIndex(comm, ctx, mesh, t, iso, *result);
+  }
+  // A failed run leaves no piece, and a gather leaves only the gathered mesh.
+  if (plan.distributed && !plan.count_only && (!s.ok() || plan.gather)) (void)ctx.fs->RemoveFile(piece);
+  return s;
+}
+
+void Report(const QueryPlan& plan, std::ostream& os, int ranks, int64_t t, double iso,
+            const query::DistributedQueryResult& r) {
+  const query::QueryStats& s = plan.distributed ? r.total : r.local;
+  const std::string mesh = MeshPath(plan.out, plan.several(), t, iso);
+  if (plan.json) {
+    os << (plan.distributed ? DistributedJson(t, iso, r) : StatsJson(t, iso, s)).dump() << "\n";
+  } else if (plan.stats) {
+    plan.distributed ? PrintDistributedStats(os, t, iso, r) : PrintStats(os, t, iso, s);
+  } else {
+    os << "t=" << t << " iso=" << iso << ": " << s.triangles << " triangles, " << s.vertices << " vertices";
+    if (!plan.count_only) {
+      os << " -> " << (!plan.distributed ? mesh
+                       : plan.gather      ? mesh + " (gathered from " + std::to_string(ranks) + " ranks)"
+                                          : mesh + ".pieces.json (" + std::to_string(ranks) + " pieces)");
+    }
+    os << "\n";
+  }
+}
+
+// One rank's whole run: every (t, λ) of the plan. Rank 0 prints the report.
+Status RunRank(const QueryPlan& plan, Communicator& comm, CommandContext& ctx) {
+  std::ostream& report = plan.out == "-" ? ctx.err : ctx.out;  // keep stdout clean for the mesh
+  for (int64_t t : plan.steps) {
+    VOXSTORE_ASSIGN_OR_RETURN(index::TimeStep step,
+                              query::OpenRankTimeStep(comm, ctx.fs, plan.store, t, plan.file_options));
+    for (double iso : plan.isos) {
+      query::DistributedQueryResult result;
+      VOXSTORE_RETURN_IF_ERROR(RunOneQuery(plan, comm, ctx, step, t, iso, &result));
+      if (comm.rank() == 0) Report(plan, report, comm.size(), t, iso, result);
+    }
+  }
+  return Status::Ok();
+}
+
+// Runs `ranks` ranks as threads of this process; the statuses agree, so the first is returned.
+Status RunRanksInProcess(const QueryPlan& plan, int ranks, CommandContext& ctx) {
+  auto comms = MakeInProcessCommunicators(ranks, kRankTimeout);
+  std::vector<Status> statuses(static_cast<size_t>(ranks));
+  std::vector<std::thread> threads;
+  for (int r = 0; r < ranks; ++r) {
+    threads.emplace_back([&, r] { statuses[static_cast<size_t>(r)] = RunRank(plan, *comms[static_cast<size_t>(r)], ctx); });
+  }
+  for (auto& t : threads) t.join();
+  return statuses[0];
+}
+
 }  // namespace
 
 int RunQuery(const std::vector<std::string>& args, CommandContext& ctx) {
   po::options_description options("query options");
-  std::string store, timesteps, isos, out, io, budget;
-  bool count_only = false, stats_flag = false, json = false, drop_cache = false;
-  query::QueryOptions query_options;
+  std::string timesteps, isos, io, budget;
+  QueryPlan plan;
   options.add_options()
-      ("store", po::value(&store)->required(), "store directory")
+      ("store", po::value(&plan.store)->required(), "store directory")
       ("timestep", po::value(&timesteps)->default_value("0"), "time step T or range A:B")
       ("iso", po::value(&isos)->required(), "isovalue λ, list a,b,c or sweep A:B:STEP")
-      ("out", po::value(&out), "PLY mesh to write ('-' for stdout); several queries add _t<T>_iso<λ>")
-      ("count-only", po::bool_switch(&count_only), "count triangles, write nothing (the default without --out)")
-      ("normals", po::bool_switch(&query_options.normals), "write per-vertex normals from the gradient")
+      ("out", po::value(&plan.out), "PLY mesh to write ('-' for stdout); several queries add _t<T>_iso<λ>; "
+                                    "a partitioned store writes one piece per rank, OUT with .<rank> before .ply, "
+                                    "and OUT.pieces.json")
+      ("gather", po::bool_switch(&plan.gather), "partitioned store: gather the ranks' pieces into the one mesh OUT")
+      ("count-only", po::bool_switch(&plan.count_only), "count triangles, write nothing (the default without --out)")
+      ("normals", po::bool_switch(&plan.query_options.normals), "write per-vertex normals from the gradient")
       ("io", po::value(&io)->default_value("direct"), "brick reads: direct, mmap or buffered")
-      ("drop-cache", po::bool_switch(&drop_cache), "drop the brick file's cached pages before each query (cold cache)")
-      ("threads", po::value(&query_options.threads)->default_value(0), "triangulation threads (0 = all cores)")
+      ("drop-cache", po::bool_switch(&plan.drop_cache), "drop the brick file's cached pages before each query (cold cache)")
+      ("threads", po::value(&plan.query_options.threads)->default_value(0), "triangulation threads per rank (0 = all cores, shared by in-process ranks)")
       ("memory-budget", po::value(&budget)->default_value("1G"), "memory for records in flight")
-      ("stats", po::bool_switch(&stats_flag), "print per-query statistics")
-      ("json", po::bool_switch(&json), "print one JSON object per query");
+      ("stats", po::bool_switch(&plan.stats), "print per-query statistics (per rank and the load balance when partitioned)")
+      ("json", po::bool_switch(&plan.json), "print one JSON object per query");
   po::variables_map vm;
   bool help = false;
   if (!ParseCommandLine("query", options, args, ctx, &vm, &help)) return 2;
@@ -91,54 +278,43 @@ int RunQuery(const std::vector<std::string>& args, CommandContext& ctx) {
 
   auto steps = ParseIntRange("timestep", timesteps);
   if (!steps.ok()) return ReportError("query", steps.status(), ctx);
+  plan.steps = *steps;
   auto values = ParseValueSweep("iso", isos);
   if (!values.ok()) return ReportError("query", values.status(), ctx);
+  plan.isos = *values;
   auto file_options = ParseIoMode(io);
   if (!file_options.ok()) return ReportError("query", file_options.status(), ctx);
+  plan.file_options = *file_options;
   auto bytes = ParseByteSize("memory-budget", budget);
   if (!bytes.ok()) return ReportError("query", bytes.status(), ctx);
   // Half the budget for records in flight; the rest for the mesh merger and output buffers.
-  query_options.batch_bytes = std::min<size_t>(query_options.batch_bytes, *bytes / 2 / (query_options.queue_batches + 1));
-  if (out.empty()) count_only = true;
+  plan.query_options.batch_bytes =
+      std::min<size_t>(plan.query_options.batch_bytes, *bytes / 2 / (plan.query_options.queue_batches + 1));
+  if (plan.out.empty()) plan.count_only = true;
 
-  auto catalog = Catalog::Open(ctx.fs, store);
+  auto catalog = Catalog::Open(ctx.fs, plan.store);
   if (!catalog.ok()) return ReportError("query", catalog.status(), ctx);
   const ScalarType type = catalog->description().volume.type;
-  for (double iso : *values) {
+  for (double iso : plan.isos) {
     if (Status s = query::ValidateIsovalue(iso, type); !s.ok()) return ReportError("query", s, ctx);
   }
-  const bool several = steps->size() * values->size() > 1;
-  if (out == "-" && several) {
+  if (plan.out == "-" && plan.several()) {
     return ReportError("query", Status::InvalidArgument("--out -: only one mesh can go to stdout"), ctx);
   }
-  std::ostream& report = out == "-" ? ctx.err : ctx.out;  // keep stdout clean for the mesh
-  for (int64_t t : *steps) {
-    auto step = index::OpenTimeStep(ctx.fs, *catalog, t, *file_options);
-    if (!step.ok()) return ReportError("query", step.status(), ctx);
-    for (double iso : *values) {
-      std::unique_ptr<query::MeshSink> sink;
-      if (count_only) {
-        sink = std::make_unique<query::CountingMeshSink>();
-      } else {
-        auto writer = out == "-" ? query::PlyWriter::ToStream(ctx.fs, store, &ctx.out, query_options.normals)
-                                 : query::PlyWriter::ToFile(ctx.fs, MeshPath(out, several, t, iso), query_options.normals);
-        if (!writer.ok()) return ReportError("query", writer.status(), ctx);
-        sink = std::move(*writer);
-      }
-      if (drop_cache) step->bricks->DropCache();
-      query::QueryStats stats;
-      Status s = query::RunIsosurfaceQuery(*step, iso, query_options, sink.get(), &stats);
-      if (!s.ok()) return ReportError("query", s, ctx);
-      if (json) {
-        report << StatsJson(t, iso, stats).dump() << "\n";
-      } else if (stats_flag) {
-        PrintStats(report, t, iso, stats);
-      } else {
-        report << "t=" << t << " iso=" << iso << ": " << stats.triangles << " triangles, " << stats.vertices
-               << " vertices" << (count_only ? "" : " -> " + MeshPath(out, several, t, iso)) << "\n";
-      }
-    }
+  const int partitions = catalog->description().partitions;
+  plan.distributed = partitions > 1;
+  if (plan.distributed && plan.out == "-") {
+    return ReportError("query", Status::InvalidArgument("--out -: a partitioned store writes one piece per rank; "
+                                                        "name a file (with --gather for one mesh)"), ctx);
   }
+  if (plan.gather && (!plan.distributed || plan.count_only)) {
+    return ReportError("query", Status::InvalidArgument("--gather: needs a partitioned store and --out"), ctx);
+  }
+  if (plan.distributed && plan.query_options.threads == 0) {
+    plan.query_options.threads = std::max(1, ResolveThreads(0) / partitions);
+  }
+  const Status s = RunRanksInProcess(plan, partitions, ctx);
+  if (!s.ok()) return ReportError("query", s, ctx);
   return 0;
 }
 
