@@ -3,7 +3,8 @@
 // (dissertation Tables 4.4 and 4.5).
 //
 // A partitioned store is queried by p ranks (query/distributed_query.h), one per partition: under
-// mpirun the MPI world's ranks, otherwise p threads of this process. Each rank writes its piece
+// mpirun the MPI world's ranks (tools/cluster/mpi_world.h; -np must equal p, and a plain store
+// takes -np 1), otherwise p threads of this process. Each rank writes its piece
 // `mesh.<r>.ply`; rank 0 then writes `mesh.ply.pieces.json` listing them, or with --gather streams
 // the pieces into one `mesh.ply`. RunRank() is one rank's whole run; MakeRankSink() makes the sink
 // its mesh goes to.
@@ -16,6 +17,7 @@
 #include "query/ply_writer.h"
 #include "storage/base/parallel.h"
 #include "tools/cli_values.h"
+#include "tools/cluster/mpi_world.h"
 #include "tools/command.h"
 #include "tools/format.h"
 
@@ -302,18 +304,20 @@ int RunQuery(const std::vector<std::string>& args, CommandContext& ctx) {
     return ReportError("query", Status::InvalidArgument("--out -: only one mesh can go to stdout"), ctx);
   }
   const int partitions = catalog->description().partitions;
-  plan.distributed = partitions > 1;
+  // Under mpirun the world's ranks answer, one per partition; otherwise threads do.
+  const std::unique_ptr<Communicator> world = WorldCommunicator();
+  plan.distributed = world != nullptr || partitions > 1;
   if (plan.distributed && plan.out == "-") {
-    return ReportError("query", Status::InvalidArgument("--out -: a partitioned store writes one piece per rank; "
+    return ReportError("query", Status::InvalidArgument("--out -: several ranks write one piece each; "
                                                         "name a file (with --gather for one mesh)"), ctx);
   }
   if (plan.gather && (!plan.distributed || plan.count_only)) {
-    return ReportError("query", Status::InvalidArgument("--gather: needs a partitioned store and --out"), ctx);
+    return ReportError("query", Status::InvalidArgument("--gather: needs several ranks (a partitioned store or mpirun) and --out"), ctx);
   }
-  if (plan.distributed && plan.query_options.threads == 0) {
+  if (world == nullptr && plan.distributed && plan.query_options.threads == 0) {
     plan.query_options.threads = std::max(1, ResolveThreads(0) / partitions);
   }
-  const Status s = RunRanksInProcess(plan, partitions, ctx);
+  const Status s = world ? RunRank(plan, *world, ctx) : RunRanksInProcess(plan, partitions, ctx);
   if (!s.ok()) return ReportError("query", s, ctx);
   return 0;
 }
