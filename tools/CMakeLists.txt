@@ -10,6 +10,7 @@ voxstore_library(voxstore_tools
   format.cc
   info_command.cc
   ingest_command.cc
+  query_image.cc
   render_command.cc
   query_command.cc
   source_options.cc
