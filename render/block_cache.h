@@ -2,7 +2,7 @@
 // least recently used first out; each cached block carries its min/max octree, built on load.
 //
 // Get() returns a shared pointer, so a block stays valid for its user even after eviction; the
-// budget bounds what the cache itself keeps (in-use blocks may exceed it by one per thread).
+// budget bounds what the cache itself keeps (blocks in use, such as those a BlockMemo holds, come on top).
 // Prefetch() pages a list of blocks in on a background thread, in order, until the budget is
 // reached; it replaces any earlier prefetch request. The cache does not own the source.
 // Thread safety: all methods may be called from many threads at once.

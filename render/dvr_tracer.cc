@@ -38,33 +38,28 @@ bool DvrTracer::MeetsBlock(const Ray& ray, uint32_t id, DvrRayWork* work) const 
   return RayMeetsBox(ray, lo, lo + Vec3{double(cells[0]), double(cells[1]), double(cells[2])});
 }
 
-Result<const DvrBlockMemo::Slot*> DvrTracer::Lookup(uint32_t id, DvrBlockMemo* memo) const {
-  DvrBlockMemo::Slot& slot = memo->slots_[DvrBlockMemo::SlotOf(id)];
-  if (slot.id == id) return &slot;
-  slot.id = std::numeric_limits<uint32_t>::max();  // stays invalid if a read fails
-  VOXSTORE_ASSIGN_OR_RETURN(slot.values, values_->cache().Get(id));
-  slot.gradient.reset();
+Status DvrTracer::FillExtra(const CachedBlock& block, DvrBlockExtra* extra) const {
   if (gradient_) {
-    VOXSTORE_ASSIGN_OR_RETURN(slot.gradient, gradient_->cache().Get(id));
+    VOXSTORE_ASSIGN_OR_RETURN(extra->gradient, gradient_->cache().Get(block.id));
   }
-  const index::BlockOctree& octree = slot.values->octree;
+  const index::BlockOctree& octree = block.octree;
   const int leaf = octree.leaf_level(), n = 1 << leaf;
-  slot.visible_leaves = 0;
   for (int z = 0; z < n; ++z)
     for (int y = 0; y < n; ++y)
       for (int x = 0; x < n; ++x) {
         const BlockClass cls = frame_.discrimination->Classify(
-            octree.node(leaf, x, y, z), slot.gradient ? slot.gradient->octree.node(leaf, x, y, z) : kZeroRange);
-        if (cls != BlockClass::kTransparent) slot.visible_leaves |= uint64_t{1} << (x + n * (y + n * z));
+            octree.node(leaf, x, y, z), extra->gradient ? extra->gradient->octree.node(leaf, x, y, z) : kZeroRange);
+        if (cls != BlockClass::kTransparent) extra->visible_leaves |= uint64_t{1} << (x + n * (y + n * z));
       }
-  slot.id = id;
-  return &slot;
+  return Status::Ok();
 }
 
 Status DvrTracer::TraceBlock(const Ray& ray, uint32_t id, DvrBlockMemo* memo, DvrRayState* state,
                              DvrRayWork* work) const {
-  VOXSTORE_ASSIGN_OR_RETURN(const DvrBlockMemo::Slot* slot, Lookup(id, memo));
-  if (slot->visible_leaves == 0) return Status::Ok();
+  VOXSTORE_ASSIGN_OR_RETURN(
+      const DvrBlockMemo::Slot* slot,
+      memo->Get(values_->cache(), id, [this](const CachedBlock& b, DvrBlockExtra* e) { return FillExtra(b, e); }));
+  if (slot->payload.visible_leaves == 0) return Status::Ok();
   const BlockGrid& grid = values_->grid();
   const Vec3 lo = ToVec(grid.Origin(id));
   const auto cells = grid.CellExtent(id);
@@ -87,8 +82,8 @@ void DvrTracer::CompositeSpan(const Ray& ray, const DvrBlockMemo::Slot& slot, do
   const int side = grid.side();
   const int leaves = grid.b() / 2;  // octree leaves (2 × 2 × 2 cells) per axis
   const auto cells = grid.CellExtent(slot.id);
-  const float* vals = slot.values->values.data();
-  const float* grads = slot.gradient ? slot.gradient->values.data() : nullptr;
+  const float* vals = slot.block->values.data();
+  const float* grads = slot.payload.gradient ? slot.payload.gradient->values.data() : nullptr;
   const Vec3 o = ToVec(grid.Origin(slot.id));
   for (; !state->done; ++i) {
     const double t = static_cast<double>(i) * step;
@@ -97,10 +92,11 @@ void DvrTracer::CompositeSpan(const Ray& ray, const DvrBlockMemo::Slot& slot, do
     int c[3];
     double w[3];
     for (int a = 0; a < 3; ++a) {
-      c[a] = std::clamp(static_cast<int>(std::floor(local[a])), 0, cells[a] - 1);
+      // Truncation is floor for local >= 0 and clamps to 0 below it, like floor then clamp.
+      c[a] = std::clamp(static_cast<int>(local[a]), 0, cells[a] - 1);
       w[a] = std::clamp(local[a] - c[a], 0.0, 1.0);
     }
-    if (!((slot.visible_leaves >> ((c[0] >> 1) + leaves * ((c[1] >> 1) + leaves * (c[2] >> 1)))) & 1)) continue;
+    if (!((slot.payload.visible_leaves >> ((c[0] >> 1) + leaves * ((c[1] >> 1) + leaves * (c[2] >> 1)))) & 1)) continue;
     CellCorners cell;
     double v = 0, g = 0;
     for (int k = 0; k < 8; ++k) {

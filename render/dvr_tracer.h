@@ -21,9 +21,9 @@
 #include <limits>
 #include <memory>
 #include <span>
-#include <vector>
 
 #include "render/block_discrimination.h"
+#include "render/block_memo.h"
 #include "render/iso_tracer.h"
 #include "render/paged_volume.h"
 #include "render/transfer_function.h"
@@ -56,27 +56,15 @@ struct DvrRayWork {
   int64_t composition_steps = 0;  // samples evaluated and composited
 };
 
-// One thread's memo of the blocks it traced last (direct-mapped by a hash of the id), each with the mask
-// of its visible octree leaves under the frame's transfer function: the next ray through the same
-// block skips the block cache's lock and the leaves' classification. It keeps up to kSlots blocks
-// alive beyond the cache's budget. Used by one thread at a time, with one DvrTracer.
-class DvrBlockMemo {
- public:
-  static constexpr int kSlotBits = 10;
-  static constexpr size_t kSlots = size_t{1} << kSlotBits;
-  DvrBlockMemo() : slots_(kSlots) {}
-
- private:
-  friend class DvrTracer;
-  // Fibonacci hashing: ids of a block column or row (id strides of nx, nx·ny) spread over the slots.
-  static size_t SlotOf(uint32_t id) { return (id * uint32_t{2654435769u}) >> (32 - kSlotBits); }
-  struct Slot {
-    uint32_t id = std::numeric_limits<uint32_t>::max();
-    std::shared_ptr<const CachedBlock> values, gradient;  // gradient: null for 1D transfer functions
-    uint64_t visible_leaves = 0;                          // bit l: octree leaf l is not transparent
-  };
-  std::vector<Slot> slots_;
+// What the DVR caster keeps with a memoised block (block_memo.h): the gradient-magnitude block
+// (null for 1D transfer functions) and the mask of the block's visible octree leaves under the
+// frame's transfer function.
+struct DvrBlockExtra {
+  std::shared_ptr<const CachedBlock> gradient;
+  uint64_t visible_leaves = 0;  // bit l: octree leaf l is not transparent
 };
+// One per thread.
+using DvrBlockMemo = BlockMemo<DvrBlockExtra>;
 
 class DvrTracer {
  public:
@@ -95,8 +83,8 @@ class DvrTracer {
                      DvrRayWork* work) const;
 
  private:
-  // Block `id`'s memo slot, filled from the caches (and its leaves classified) on a miss.
-  Result<const DvrBlockMemo::Slot*> Lookup(uint32_t id, DvrBlockMemo* memo) const;
+  // Reads block `id`'s gradient block (if any) and classifies its octree leaves.
+  Status FillExtra(const CachedBlock& block, DvrBlockExtra* extra) const;
   // Samples with t in [t0, t1) of the block in `slot` whose cells lie in visible leaves.
   void CompositeSpan(const Ray& ray, const DvrBlockMemo::Slot& slot, double t0, double t1, DvrRayState* state,
                      DvrRayWork* work) const;

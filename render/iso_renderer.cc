@@ -3,6 +3,7 @@
 #include <atomic>
 #include <optional>
 #include <span>
+#include <vector>
 
 #include "render/block_lists.h"
 #include "render/frame_driver.h"
@@ -30,6 +31,7 @@ class Renderer {
                    [&](BlockLists* lists) { return GenerateBlockLists(*volume_, rays_, options_.iso, threads_, lists); },
                    volume_->grid().total(), {}};
     if (options_.prefetch) spec.prefetch.push_back(&volume_->cache());
+    memos_.assign(static_cast<size_t>(threads_), IsoBlockMemo());
     VOXSTORE_RETURN_IF_ERROR(RunFrame(spec, &stats_, [this](int i, int j, const BlockLists* lists, RenderThreadWork* w) {
       return CastPixel(i, j, lists, w);
     }));
@@ -44,6 +46,7 @@ class Renderer {
   // no lists) through the BONO tree.
   Status CastPixel(int i, int j, const BlockLists* lists, RenderThreadWork* work) {
     const Ray ray(rays_.camera().eye, rays_.Direction(i, j));
+    IsoBlockMemo* memo = &memos_[static_cast<size_t>(work - stats_.per_thread.data())];  // this thread's
     RayWork ray_work;
     std::optional<IsoHit> hit;
     bool resumed = false;
@@ -53,12 +56,12 @@ class Renderer {
       listed = lists->List(g);
       for (uint32_t id : listed) {
         if (!tracer_.MeetsBlock(ray, id, &ray_work)) continue;
-        VOXSTORE_RETURN_IF_ERROR(tracer_.TraceBlock(ray, id, &ray_work, &hit));
+        VOXSTORE_RETURN_IF_ERROR(tracer_.TraceBlock(ray, id, memo, &ray_work, &hit));
         if (hit) break;
       }
       resumed = !hit && lists->Full(g);
     }
-    if (!lists || resumed) VOXSTORE_RETURN_IF_ERROR(tracer_.TraceVolume(ray, listed, &ray_work, &hit));
+    if (!lists || resumed) VOXSTORE_RETURN_IF_ERROR(tracer_.TraceVolume(ray, listed, memo, &ray_work, &hit));
     ++work->rays;
     work->traversal_steps += ray_work.traversal_steps;
     work->intersections += ray_work.intersections;
@@ -75,6 +78,7 @@ class Renderer {
   IsoRenderOptions options_;
   int threads_;
   IsoTracer tracer_;
+  std::vector<IsoBlockMemo> memos_;  // one per thread (RunFrame's per_thread order)
   Image image_;
   IsoRenderStats stats_;
   std::atomic<int64_t> hits_{0}, resumed_{0};

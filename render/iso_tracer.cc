@@ -111,21 +111,24 @@ bool IsoTracer::TraceOctree(const Ray& ray, const CachedBlock& block, int level,
   return false;
 }
 
-Status IsoTracer::TraceBlock(const Ray& ray, uint32_t id, RayWork* work, std::optional<IsoHit>* hit) const {
-  VOXSTORE_ASSIGN_OR_RETURN(auto block, volume_->cache().Get(id));
-  TraceOctree(ray, *block, 0, 0, 0, 0, work, hit);
+Status IsoTracer::TraceBlock(const Ray& ray, uint32_t id, IsoBlockMemo* memo, RayWork* work,
+                             std::optional<IsoHit>* hit) const {
+  VOXSTORE_ASSIGN_OR_RETURN(const IsoBlockMemo::Slot* slot,
+                            memo->Get(volume_->cache(), id, [](const CachedBlock&, IsoBlockExtra*) { return Status::Ok(); }));
+  TraceOctree(ray, *slot->block, 0, 0, 0, 0, work, hit);
   return Status::Ok();
 }
 
 Status IsoTracer::TraceBonoNode(const Ray& ray, uint32_t index, const std::array<int64_t, 3>& origin,
-                                std::span<const uint32_t> skip, RayWork* work, std::optional<IsoHit>* hit) const {
+                                std::span<const uint32_t> skip, IsoBlockMemo* memo, RayWork* work,
+                                std::optional<IsoHit>* hit) const {
   const index::BonoTree& bono = volume_->bono();
   const index::BonoTree::Node& node = bono.nodes()[index];
   if (!node.range.Active(iso_)) return Status::Ok();
   if (node.leaf()) {
     if (std::find(skip.begin(), skip.end(), node.first) != skip.end()) return Status::Ok();
     if (!MeetsBlock(ray, node.first, work)) return Status::Ok();
-    return TraceBlock(ray, node.first, work, hit);
+    return TraceBlock(ray, node.first, memo, work, hit);
   }
   ++work->traversal_steps;
   const BlockGrid& grid = volume_->grid();
@@ -140,14 +143,14 @@ Status IsoTracer::TraceBonoNode(const Ray& ray, uint32_t index, const std::array
     const int c = i ^ ray.sign_mask;
     if (!((node.child_mask >> c) & 1)) continue;
     VOXSTORE_RETURN_IF_ERROR(TraceBonoNode(ray, bono.Child(node, c), index::BonoTree::ChildOrigin(origin, node.level, c),
-                                           skip, work, hit));
+                                           skip, memo, work, hit));
   }
   return Status::Ok();
 }
 
-Status IsoTracer::TraceVolume(const Ray& ray, std::span<const uint32_t> skip, RayWork* work,
+Status IsoTracer::TraceVolume(const Ray& ray, std::span<const uint32_t> skip, IsoBlockMemo* memo, RayWork* work,
                               std::optional<IsoHit>* hit) const {
-  return TraceBonoNode(ray, 0, {0, 0, 0}, skip, work, hit);
+  return TraceBonoNode(ray, 0, {0, 0, 0}, skip, memo, work, hit);
 }
 
 std::array<float, 4> ShadeHit(const Ray& ray, const IsoHit& hit) {

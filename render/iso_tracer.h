@@ -5,7 +5,8 @@
 //
 // Node boxes are tested slightly enlarged and cell boxes exactly, so the first hit of a ray is the
 // same whatever path reached its cell (block size, list order, k, thread): every caster produces
-// the same image. Committed once per frame (volume, λ); thread-safe: Trace* may run concurrently.
+// the same image. Committed once per frame (volume, λ); thread-safe: Trace* may run concurrently,
+// each thread with its own IsoBlockMemo.
 #pragma once
 
 #include <array>
@@ -13,6 +14,7 @@
 #include <optional>
 #include <span>
 
+#include "render/block_memo.h"
 #include "render/paged_volume.h"
 #include "render/vec3.h"
 
@@ -37,6 +39,10 @@ struct IsoHit {
   Vec3 gradient;  // of the trilinear interpolant at the hit
 };
 
+// The isosurface caster memoises blocks only (block_memo.h); one memo per thread.
+struct IsoBlockExtra {};
+using IsoBlockMemo = BlockMemo<IsoBlockExtra>;
+
 class IsoTracer {
  public:
   IsoTracer(PagedVolume* volume, double iso) : volume_(volume), iso_(iso) {}
@@ -44,9 +50,9 @@ class IsoTracer {
   // Whether the ray (t >= 0) meets block `id`'s box; counts one traversal step.
   bool MeetsBlock(const Ray& ray, uint32_t id, RayWork* work) const;
   // First crossing inside block `id`, or nullopt in *hit.
-  Status TraceBlock(const Ray& ray, uint32_t id, RayWork* work, std::optional<IsoHit>* hit) const;
+  Status TraceBlock(const Ray& ray, uint32_t id, IsoBlockMemo* memo, RayWork* work, std::optional<IsoHit>* hit) const;
   // First crossing over the whole volume, skipping the blocks listed in `skip`.
-  Status TraceVolume(const Ray& ray, std::span<const uint32_t> skip, RayWork* work,
+  Status TraceVolume(const Ray& ray, std::span<const uint32_t> skip, IsoBlockMemo* memo, RayWork* work,
                      std::optional<IsoHit>* hit) const;
 
  private:
@@ -55,7 +61,8 @@ class IsoTracer {
   bool TraceLeafCells(const Ray& ray, const CachedBlock& block, int x, int y, int z, RayWork* work,
                       std::optional<IsoHit>* hit) const;
   Status TraceBonoNode(const Ray& ray, uint32_t node, const std::array<int64_t, 3>& origin,
-                       std::span<const uint32_t> skip, RayWork* work, std::optional<IsoHit>* hit) const;
+                       std::span<const uint32_t> skip, IsoBlockMemo* memo, RayWork* work,
+                       std::optional<IsoHit>* hit) const;
 
   PagedVolume* volume_;
   double iso_;

@@ -6,11 +6,6 @@
 namespace voxstore::render {
 namespace {
 
-TfSample Lerp(const TfSample& a, const TfSample& b, double w) {
-  auto mix = [w](float x, float y) { return static_cast<float>(x + (y - x) * w); };
-  return {mix(a.r, b.r), mix(a.g, b.g), mix(a.b, b.b), mix(a.opacity, b.opacity)};
-}
-
 // Normalised Gaussian falloff in [0, 1] for squared distance r2 (in standard deviations).
 double Falloff(double r2) {
   static const double floor_value = std::exp(-0.5 * kGaussianCutoff * kGaussianCutoff);
@@ -53,18 +48,7 @@ TransferFunction TransferFunction::TwoD(std::vector<TfWidget> widgets) {
   return tf;
 }
 
-TfSample TransferFunction::Evaluate(double v, double g) const {
-  if (!two_d_) {
-    if (points_.empty()) return {};
-    if (v <= points_.front().value) return points_.front().sample;
-    if (v >= points_.back().value) return points_.back().sample;
-    // First point with value > v; its predecessor has value <= v.
-    const auto it = std::upper_bound(points_.begin(), points_.end(), v,
-                                     [](double x, const TfPoint& p) { return x < p.value; });
-    const TfPoint& a = *(it - 1);
-    const TfPoint& b = *it;
-    return Lerp(a.sample, b.sample, (v - a.value) / (b.value - a.value));
-  }
+TfSample TransferFunction::Evaluate2D(double v, double g) const {
   double max_opacity = 0, weight = 0, rgb[3] = {0, 0, 0};
   for (const TfWidget& w : widgets_) {
     const double o = WidgetOpacity(w, v, g);

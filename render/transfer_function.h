@@ -58,13 +58,29 @@ class TransferFunction {
   const std::vector<TfPoint>& points() const { return points_; }
   const std::vector<TfWidget>& widgets() const { return widgets_; }
 
-  TfSample Evaluate(double v, double g) const;
+  // Inline: the DVR sampler calls it for every sample; the 1D case is a short search and a lerp.
+  TfSample Evaluate(double v, double g) const {
+    if (two_d_) return Evaluate2D(v, g);
+    if (points_.empty()) return {};
+    if (v <= points_.front().value) return points_.front().sample;
+    if (v >= points_.back().value) return points_.back().sample;
+    size_t hi = 1;  // the first point with value > v; its predecessor has value <= v
+    while (!(v < points_[hi].value)) ++hi;
+    const TfPoint& a = points_[hi - 1];
+    const TfPoint& b = points_[hi];
+    const double w = (v - a.value) / (b.value - a.value);
+    auto mix = [w](float x, float y) { return static_cast<float>(x + (y - x) * w); };
+    return {mix(a.sample.r, b.sample.r), mix(a.sample.g, b.sample.g), mix(a.sample.b, b.sample.b),
+            mix(a.sample.opacity, b.sample.opacity)};
+  }
   // Largest opacity over [v0, v1] × [g0, g1] (exact up to rounding).
   double MaxOpacity(double v0, double v1, double g0, double g1) const;
   // A lower bound of the smallest opacity over the rectangle (exact for 1D).
   double MinOpacityBound(double v0, double v1, double g0, double g1) const;
 
  private:
+  TfSample Evaluate2D(double v, double g) const;
+
   bool two_d_ = false;
   std::vector<TfPoint> points_;
   std::vector<TfWidget> widgets_;

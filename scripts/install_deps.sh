@@ -10,6 +10,7 @@ packages=(
   libopenexr-dev libopenmpi-dev openmpi-bin
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-vtk9 python3-numpy
+  xvfb valgrind
 )
 
 missing=()

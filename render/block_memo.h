@@ -1,0 +1,56 @@
+// BlockMemo: one thread's memo of the blocks it used last, in front of a BlockCache — a
+// direct-mapped table (by a Fibonacci hash of the block id, so that the ids of a block row or
+// column, strides of nx and nx·ny, spread over the slots) of the cache's shared pointers. A ray
+// caster visits the same blocks for neighbouring rays; with the memo those visits skip the
+// cache's lock, which otherwise serialises the threads.
+//
+// Each slot carries a `Payload` that the caller derives from the block when it enters the memo
+// (the DVR caster: the gradient block and the visible-leaf mask); Get() fills it on a miss.
+// The memo keeps up to kSlots blocks alive beyond the cache's budget (BlockCache::Get's shared
+// pointers). Not thread-safe: one memo per thread; it must not outlive the cache's blocks' users.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include "render/block_cache.h"
+#include "storage/base/status.h"
+
+namespace voxstore::render {
+
+template <typename Payload>
+class BlockMemo {
+ public:
+  static constexpr int kSlotBits = 10;
+  static constexpr size_t kSlots = size_t{1} << kSlotBits;
+
+  struct Slot {
+    uint32_t id = std::numeric_limits<uint32_t>::max();  // max: empty
+    std::shared_ptr<const CachedBlock> block;
+    Payload payload{};
+  };
+
+  BlockMemo() : slots_(kSlots) {}
+
+  // Block `id` and its payload; on a miss reads the block through `cache` and then calls
+  // `Status fill(const CachedBlock& block, Payload* payload)`. Errors leave the slot empty.
+  template <typename Fill>
+  Result<const Slot*> Get(BlockCache& cache, uint32_t id, Fill&& fill) {
+    Slot& slot = slots_[(id * uint32_t{2654435769u}) >> (32 - kSlotBits)];
+    if (slot.id == id) return &slot;
+    slot.id = std::numeric_limits<uint32_t>::max();
+    VOXSTORE_ASSIGN_OR_RETURN(slot.block, cache.Get(id));
+    slot.payload = Payload{};
+    VOXSTORE_RETURN_IF_ERROR(fill(*slot.block, &slot.payload));
+    slot.id = id;
+    return &slot;
+  }
+
+ private:
+  std::vector<Slot> slots_;
+};
+
+}  // namespace voxstore::render
