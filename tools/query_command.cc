@@ -20,6 +20,7 @@
 #include "tools/cluster/mpi_world.h"
 #include "tools/command.h"
 #include "tools/format.h"
+#include "tools/query_image.h"
 
 namespace voxstore::tools {
 
@@ -40,6 +41,7 @@ struct QueryPlan {
   bool distributed = false;  // pieces per rank, rank statistics (a partitioned store or mpirun)
   FileOptions file_options;
   query::QueryOptions query_options;
+  const QueryImage* image = nullptr;  // --image: rasterized on the way to the sink
   bool several() const { return steps.size() * isos.size() > 1; }
 };
 
@@ -194,9 +196,12 @@ Status RunOneQuery(const QueryPlan& plan, Communicator& comm, CommandContext& ct
   const std::string mesh = MeshPath(plan.out, plan.several(), t, iso);
   auto sink = MakeRankSink(plan, ctx, comm.rank(), mesh);
   VOXSTORE_RETURN_IF_ERROR(AgreeOnStatus(comm, kTagPiecesIndex, sink.status()));
+  std::unique_ptr<RasterizingMeshSink> raster = plan.image ? plan.image->MakeSink(sink->get()) : nullptr;
   if (plan.drop_cache) step.bricks->DropCache();
   const std::string piece = RankPiecePath(plan, mesh, comm.rank());
-  Status s = query::RunDistributedQuery(comm, step, iso, plan.query_options, sink->get(), result);
+  Status s = query::RunDistributedQuery(comm, step, iso, plan.query_options,
+                                        raster ? raster.get() : sink->get(), result);
+  if (s.ok() && raster) s = plan.image->Write(ctx.fs, raster.get(), &comm, nullptr);
   if (s.ok() && plan.distributed && !plan.count_only) {
     s = plan.gather ? GatherMesh(plan, comm, ctx, mesh) : WritePiecesIndex(comm, ctx, mesh, t, iso, *result);
   }
@@ -273,6 +278,8 @@ int RunQuery(const std::vector<std::string>& args, CommandContext& ctx) {
       ("memory-budget", po::value(&budget)->default_value("1G"), "memory for records in flight")
       ("stats", po::bool_switch(&plan.stats), "print per-query statistics (per rank and the load balance when partitioned)")
       ("json", po::bool_switch(&plan.json), "print one JSON object per query");
+  QueryImageArgs image_args;
+  AddQueryImageOptions(&options, &image_args);
   po::variables_map vm;
   bool help = false;
   if (!ParseCommandLine("query", options, args, ctx, &vm, &help)) return 2;
@@ -293,6 +300,12 @@ int RunQuery(const std::vector<std::string>& args, CommandContext& ctx) {
   plan.query_options.batch_bytes =
       std::min<size_t>(plan.query_options.batch_bytes, *bytes / 2 / (plan.query_options.queue_batches + 1));
   if (plan.out.empty()) plan.count_only = true;
+  auto image = QueryImage::Open(ctx.fs, image_args);
+  if (!image.ok()) return ReportError("query", image.status(), ctx);
+  plan.image = image->get();
+  if (plan.image && plan.several()) {
+    return ReportError("query", Status::InvalidArgument("--image: one image per run; give one time step and one isovalue"), ctx);
+  }
 
   auto catalog = Catalog::Open(ctx.fs, plan.store);
   if (!catalog.ok()) return ReportError("query", catalog.status(), ctx);
