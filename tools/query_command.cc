@@ -331,7 +331,11 @@ int RunQuery(const std::vector<std::string>& args, CommandContext& ctx) {
     plan.query_options.threads = std::max(1, ResolveThreads(0) / partitions);
   }
   const Status s = world ? RunRank(plan, *world, ctx) : RunRanksInProcess(plan, partitions, ctx);
-  if (!s.ok()) return ReportError("query", s, ctx);
+  if (!s.ok()) {
+    // One write per line, so the lines of ranks sharing a terminal do not interleave.
+    ctx.err << ("voxstore query: " + s.message() + "\n") << std::flush;
+    return 1;
+  }
   return 0;
 }
 
