@@ -1,0 +1,29 @@
+// How the cluster tests launch the real mpirun.
+#pragma once
+
+#include <unistd.h>
+
+#include <string>
+
+#include "tests/support/test_support.h"
+
+namespace voxstore::testing {
+
+inline bool HaveMpirun() {
+  std::string out;
+  return RunCommand("command -v mpirun", &out) == 0;
+}
+
+// The command line prefix that runs a program on `ranks` local processes. Open MPI refuses root
+// without --allow-run-as-root. Its shared-memory transport copies large messages with CMA
+// (process_vm_readv), which containers without ptrace permission refuse; the copy-in/copy-out
+// path works everywhere, so the tests use it.
+inline std::string Mpirun(int ranks) {
+  return "OMPI_MCA_btl_vader_single_copy_mechanism=none timeout 120 mpirun -np " + std::to_string(ranks) +
+         " --oversubscribe " + (geteuid() == 0 ? "--allow-run-as-root " : "");
+}
+
+}  // namespace voxstore::testing
+
+#define VOXSTORE_REQUIRE_MPIRUN() \
+  if (!::voxstore::testing::HaveMpirun()) GTEST_SKIP() << "mpirun is not installed"

@@ -1,0 +1,93 @@
+// `voxstore query --image` end to end: one process on a plain store, and p ranks (under mpirun, and
+// as threads of one process) on stores partitioned p ways, give the same image pixel for pixel.
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <string>
+
+#include "render/image.h"
+#include "tests/support/test_support.h"
+#include "tests/tools/cluster/mpirun.h"
+
+namespace voxstore {
+namespace {
+
+using testing::RunCommand;
+
+class QueryImageMpirunTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    Run("synth --kind marschner-lobb --dims 41,41,41 --out " + dir_.File("ml.raw"));
+    Run("ingest --no-blocks --input " + dir_.File("ml.nhdr") + " --store " + dir_.File("plain"));
+    for (int p = 2; p <= 4; ++p) {
+      Run("ingest --no-blocks --input " + dir_.File("ml.nhdr") + " --store " + Store(p) + " --partitions " +
+          std::to_string(p));
+    }
+    ASSERT_TRUE(WriteFileAtomically(DefaultFileSystem(), dir_.File("cam.json"),
+                                    R"({"eye":[70,-50,60], "center":[20,20,20], "up":[0,0,1], )"
+                                    R"("fovy_deg":35, "width":201, "height":151})")
+                    .ok());
+  }
+
+  std::string Store(int partitions) const {
+    return partitions == 1 ? dir_.File("plain") : dir_.File("part" + std::to_string(partitions));
+  }
+  std::string Query(int partitions, const std::string& image) const {
+    return testing::VoxstoreBinary() + " query --iso 128 --store " + Store(partitions) + " --image " +
+           dir_.File(image) + " --camera " + dir_.File("cam.json");
+  }
+  void Run(const std::string& args) {
+    std::string output;
+    ASSERT_EQ(RunCommand(testing::VoxstoreBinary() + " " + args + " 2>&1", &output), 0) << args << "\n" << output;
+  }
+  render::Image Read(const std::string& image) const {
+    auto read = render::ReadExr(DefaultFileSystem(), dir_.File(image));
+    EXPECT_TRUE(read.ok()) << read.status().message();
+    return read.ok() ? std::move(*read) : render::Image();
+  }
+
+  testing::ScratchDir dir_;
+};
+
+TEST_F(QueryImageMpirunTest, RanksAsThreadsGiveTheSingleProcessImage) {
+  std::string output;
+  ASSERT_EQ(RunCommand(Query(1, "single.exr") + " 2>&1", &output), 0) << output;
+  const render::Image single = Read("single.exr");
+  size_t covered = 0;
+  for (float z : single.depth) covered += z != std::numeric_limits<float>::infinity();
+  EXPECT_GT(covered, 2000u);
+  for (int p = 2; p <= 4; ++p) {
+    const std::string image = "threads" + std::to_string(p) + ".exr";
+    ASSERT_EQ(RunCommand(Query(p, image) + " 2>&1", &output), 0) << output;
+    const render::Image ranks = Read(image);
+    EXPECT_EQ(ranks.depth, single.depth) << p << " ranks";
+    EXPECT_EQ(ranks.rgba, single.rgba) << p << " ranks";
+  }
+}
+
+TEST_F(QueryImageMpirunTest, MpirunRanksGiveTheSingleProcessImage) {
+  VOXSTORE_REQUIRE_MPIRUN();
+  std::string output;
+  ASSERT_EQ(RunCommand(Query(1, "single.exr") + " 2>&1", &output), 0) << output;
+  const render::Image single = Read("single.exr");
+  for (int p = 1; p <= 4; ++p) {
+    const std::string image = "mpi" + std::to_string(p) + ".exr";
+    ASSERT_EQ(RunCommand(testing::Mpirun(p) + Query(p, image) + " 2>&1", &output), 0) << output;
+    const render::Image ranks = Read(image);
+    EXPECT_EQ(ranks.depth, single.depth) << p << " ranks";
+    EXPECT_EQ(ranks.rgba, single.rgba) << p << " ranks";
+  }
+}
+
+TEST_F(QueryImageMpirunTest, ImageFlagErrorsAreOneLine) {
+  std::string output;
+  EXPECT_NE(RunCommand(testing::VoxstoreBinary() + " query --iso 128 --store " + Store(1) + " --image " +
+                           dir_.File("x.png") + " 2>&1",
+                       &output),
+            0);
+  EXPECT_EQ(output, "voxstore query: --image and --camera: give both or neither\n");
+  EXPECT_NE(RunCommand(Query(1, "x.png") + " --iso 100,128 2>&1", &output), 0);
+}
+
+}  // namespace
+}  // namespace voxstore
