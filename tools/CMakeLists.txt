@@ -1,5 +1,6 @@
 # voxstore_tools: the subcommands; the voxstore binary is a thin main() over them.
 voxstore_library(voxstore_tools
+  bench_balance_command.cc
   bench_command.cc
   bench_io_command.cc
   bench_query_command.cc

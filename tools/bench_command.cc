@@ -37,6 +37,7 @@ int RunBench(const std::vector<std::string>& args, CommandContext& ctx) {
   static const Workload workloads[] = {
       {"io", "raw device read bandwidth vs cold-cache query retrieval bandwidth", RunBenchIo},
       {"query", "indexed queries vs a full marching-cubes scan of the same data in memory", RunBenchQuery},
+      {"balance", "active metacells per partition for p = 2..16 vs the bound 2*sqrt(N/p) (Tables 4.2, 4.3)", RunBenchBalance},
   };
   if (!args.empty()) {
     for (const auto& w : workloads) {
