@@ -94,7 +94,6 @@ class DvrRenderer {
       listed = lists->List(g);
       for (uint32_t id : listed) {
         if (state.done) break;
-        if (!tracer_->MeetsBlock(ray, id, &ray_work)) continue;
         VOXSTORE_RETURN_IF_ERROR(tracer_->TraceBlock(ray, id, memo, &state, &ray_work));
       }
       resume = !state.done && lists->Full(g);

@@ -30,14 +30,6 @@ BlockClass DvrTracer::ClassifyBonoNode(uint32_t node) const {
                                          gradient_ ? gradient_->bono().nodes()[node].range : kZeroRange);
 }
 
-bool DvrTracer::MeetsBlock(const Ray& ray, uint32_t id, DvrRayWork* work) const {
-  ++work->traversal_steps;
-  const BlockGrid& grid = values_->grid();
-  const Vec3 lo = ToVec(grid.Origin(id));
-  const auto cells = grid.CellExtent(id);
-  return RayMeetsBox(ray, lo, lo + Vec3{double(cells[0]), double(cells[1]), double(cells[2])});
-}
-
 Status DvrTracer::FillExtra(const CachedBlock& block, DvrBlockExtra* extra) const {
   if (gradient_) {
     VOXSTORE_ASSIGN_OR_RETURN(extra->gradient, gradient_->cache().Get(block.id));
@@ -56,10 +48,7 @@ Status DvrTracer::FillExtra(const CachedBlock& block, DvrBlockExtra* extra) cons
 
 Status DvrTracer::TraceBlock(const Ray& ray, uint32_t id, DvrBlockMemo* memo, DvrRayState* state,
                              DvrRayWork* work) const {
-  VOXSTORE_ASSIGN_OR_RETURN(
-      const DvrBlockMemo::Slot* slot,
-      memo->Get(values_->cache(), id, [this](const CachedBlock& b, DvrBlockExtra* e) { return FillExtra(b, e); }));
-  if (slot->payload.visible_leaves == 0) return Status::Ok();
+  ++work->traversal_steps;
   const BlockGrid& grid = values_->grid();
   const Vec3 lo = ToVec(grid.Origin(id));
   const auto cells = grid.CellExtent(id);
@@ -67,6 +56,10 @@ Status DvrTracer::TraceBlock(const Ray& ray, uint32_t id, DvrBlockMemo* memo, Dv
   if (!RayBox(ray, lo, lo + Vec3{double(cells[0]), double(cells[1]), double(cells[2])}, &t0, &t1) || t1 < 0) {
     return Status::Ok();
   }
+  VOXSTORE_ASSIGN_OR_RETURN(
+      const DvrBlockMemo::Slot* slot,
+      memo->Get(values_->cache(), id, [this](const CachedBlock& b, DvrBlockExtra* e) { return FillExtra(b, e); }));
+  if (slot->payload.visible_leaves == 0) return Status::Ok();
   CompositeSpan(ray, *slot, std::max(t0, 0.0), t1, state, work);
   return Status::Ok();
 }
@@ -113,7 +106,8 @@ void DvrTracer::CompositeSpan(const Ray& ray, const DvrBlockMemo::Slot& slot, do
     } else {
       const TfSample s = frame_.tf->Evaluate(v, g);
       rgb[0] = s.r, rgb[1] = s.g, rgb[2] = s.b;
-      alpha = s.opacity > 0 ? 1 - std::exp(-static_cast<double>(s.opacity) * step) : 0.0;
+      // 1 − exp(−x) as −expm1(−x): accurate for small x, and in float (ample for 8-bit output).
+      alpha = s.opacity > 0 ? -static_cast<double>(std::expm1(-s.opacity * static_cast<float>(step))) : 0.0;
     }
     state->last_index = i;
     state->last_value = v;
@@ -141,7 +135,6 @@ Status DvrTracer::TraceBonoNode(const Ray& ray, uint32_t index, const std::array
   const index::BonoTree::Node& node = bono.nodes()[index];
   if (node.leaf()) {
     if (std::find(skip.begin(), skip.end(), node.first) != skip.end()) return Status::Ok();
-    if (!MeetsBlock(ray, node.first, work)) return Status::Ok();
     return TraceBlock(ray, node.first, memo, state, work);
   }
   ++work->traversal_steps;

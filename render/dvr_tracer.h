@@ -74,9 +74,8 @@ class DvrTracer {
 
   // Class of BONO node `node` (same index in both BONO trees).
   BlockClass ClassifyBonoNode(uint32_t node) const;
-  // Whether the ray (t >= 0) meets block `id`'s box; counts one traversal step.
-  bool MeetsBlock(const Ray& ray, uint32_t id, DvrRayWork* work) const;
-  // Composites the samples of block `id` in its visible octree leaves into *state.
+  // Composites the samples of block `id` in its visible octree leaves into *state (nothing when
+  // the ray misses the block's box); counts one traversal step.
   Status TraceBlock(const Ray& ray, uint32_t id, DvrBlockMemo* memo, DvrRayState* state, DvrRayWork* work) const;
   // Composites every non-transparent block front to back, skipping those in `skip`.
   Status TraceVolume(const Ray& ray, std::span<const uint32_t> skip, DvrBlockMemo* memo, DvrRayState* state,
