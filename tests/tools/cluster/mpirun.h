@@ -17,9 +17,12 @@ inline bool HaveMpirun() {
 // The command line prefix that runs a program on `ranks` local processes. Open MPI refuses root
 // without --allow-run-as-root. Its shared-memory transport copies large messages with CMA
 // (process_vm_readv), which containers without ptrace permission refuse; the copy-in/copy-out
-// path works everywhere, so the tests use it.
+// path works everywhere, so the tests use it. Open MPI does not free its own allocations at exit
+// (some in plugins it has unloaded, so no suppression can name them): a sanitizer build launched
+// by mpirun turns leak detection off.
 inline std::string Mpirun(int ranks) {
-  return "OMPI_MCA_btl_vader_single_copy_mechanism=none timeout 120 mpirun -np " + std::to_string(ranks) +
+  return "OMPI_MCA_btl_vader_single_copy_mechanism=none ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0 "
+         "timeout 120 mpirun -np " + std::to_string(ranks) +
          " --oversubscribe " + (geteuid() == 0 ? "--allow-run-as-root " : "");
 }
 
