@@ -105,8 +105,8 @@ class MpiQueryTest : public ::testing::Test {
 TEST_F(MpiQueryTest, PiecesAndGatheredMeshEqualTheSingleProcessMesh) {
   REQUIRE_MPIRUN();
   for (int p = 1; p <= 4; ++p) {
-    SCOPED_TRACE("p=" + std::to_string(p));
-    const std::string mesh = dir_.File("m" + std::to_string(p) + ".ply");
+    SCOPED_TRACE(std::string("p=") + std::to_string(p));
+    const std::string mesh = dir_.File(std::string("m") + std::to_string(p) + ".ply");
     std::string out;
     ASSERT_EQ(Run("query --store " + Store(p) + " --iso 130 --json --out " + mesh, &out, Mpirun(p)), 0) << out;
     const nlohmann::json j = nlohmann::json::parse(out, nullptr, false);
@@ -116,7 +116,7 @@ TEST_F(MpiQueryTest, PiecesAndGatheredMeshEqualTheSingleProcessMesh) {
     EXPECT_LE(j["balance"]["max_minus_min"].get<double>(), j["balance"]["bound"].get<double>());
     EXPECT_TRUE(query::testing::SameMesh(single_, Weld(ReadPieces(dir_.path(), mesh + ".pieces.json", p))));
 
-    const std::string gathered = dir_.File("g" + std::to_string(p) + ".ply");
+    const std::string gathered = dir_.File(std::string("g") + std::to_string(p) + ".ply");
     ASSERT_EQ(Run("query --store " + Store(p) + " --iso 130 --gather --out " + gathered, &out, Mpirun(p)), 0) << out;
     EXPECT_TRUE(query::testing::SameMesh(single_, Weld(ReadMesh(gathered))));
     for (int r = 0; r < p; ++r) {
@@ -131,6 +131,26 @@ TEST_F(MpiQueryTest, WithoutMpirunThreadsAnswerForThePartitions) {
   EXPECT_TRUE(query::testing::SameMesh(single_, Weld(ReadPieces(dir_.path(), dir_.File("t.ply.pieces.json"), 3))));
   ASSERT_EQ(Run("query --store " + Store(3) + " --iso 130 --gather --out " + dir_.File("tg.ply"), &out), 0) << out;
   EXPECT_TRUE(query::testing::SameMesh(single_, Weld(ReadMesh(dir_.File("tg.ply")))));
+}
+
+TEST_F(MpiQueryTest, InfoShowsEveryPartitionAndVerifiesThem) {
+  std::string out;
+  ASSERT_EQ(Run("info --store " + Store(4) + " --json --verify", &out), 0) << out;
+  const nlohmann::json j = nlohmann::json::parse(out, nullptr, false);
+  ASSERT_FALSE(j.is_discarded()) << out;
+  EXPECT_EQ(j["partitions"], 4);
+  EXPECT_EQ(j["partition_dirs"].size(), 4u);
+  const auto& step = j["timesteps"][0];
+  uint64_t sum = 0;
+  for (const auto& n : step["partition_metacells"]) sum += n.get<uint64_t>();
+  EXPECT_EQ(sum, step["metacells"].get<uint64_t>());
+  // Other partition directories than the recorded ones are refused.
+  std::string ingest = "ingest --partitions 2 --partition-dirs a,b --no-blocks --metacell-size 4 --store ";
+  ingest += Store(2);
+  ingest += " --input ";
+  ingest += dir_.File("v.nhdr");
+  EXPECT_NE(Run(ingest, &out), 0);
+  EXPECT_NE(out.find("records other partition directories than requested"), std::string::npos) << out;
 }
 
 // Every rank exits non-zero and prints `line`; nothing is left as if complete.
