@@ -16,16 +16,23 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Sleeps a little longer each time it is asked, so that a waiting rank leaves the CPU to the
-// others (ranks often outnumber cores) without adding much latency to a quick answer.
+// How a rank waits between polls. For the first 50 ms it only yields the CPU: a large message
+// moves in fragments that need both ranks to poll, and a sleep per fragment would dominate the
+// transfer. Past that the peer is evidently busy, so it sleeps a little longer each time, up to
+// 1 ms, leaving the cores to the other ranks (ranks often outnumber cores).
 class Backoff {
  public:
   void Wait() {
+    if (Clock::now() - start_ < std::chrono::milliseconds(50)) {
+      std::this_thread::yield();
+      return;
+    }
     std::this_thread::sleep_for(pause_);
     pause_ = std::min(pause_ * 2, std::chrono::microseconds(1000));
   }
 
  private:
+  Clock::time_point start_ = Clock::now();
   std::chrono::microseconds pause_{10};
 };
 
