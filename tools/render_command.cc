@@ -4,6 +4,8 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <ostream>
+#include <utility>
+#include <vector>
 
 #include "index/step/time_step_reader.h"
 #include "render/block_source.h"
@@ -29,7 +31,7 @@ struct RenderArgs {
   std::string store, mode = "iso", camera, view, size, out, block = "auto", cache_budget = "1G", tf;
   int64_t timestep = -1;
   double iso = 0, phi = 45, theta = 22.5, step = 0.5, ert = 0.99, epsilon = 0;
-  int k = 22, threads = 0;
+  int k = 22, threads = 0, repeat = 1;
   bool stats = false, json = false, preintegrate = false, shading = false;
   SourceArgs source;
 };
@@ -96,7 +98,8 @@ Result<render::Camera> MakeCamera(const RenderArgs& a, const Dims& dims, Command
 template <typename ThreadWork>
 nlohmann::json FrameStatsJson(const RenderArgs& a, const render::Camera& camera, int b, int threads,
                               const render::FrameStats<ThreadWork>& s, const char* counter,
-                              int64_t ThreadWork::*counter_field, const render::PagedVolume& volume) {
+                              int64_t ThreadWork::*counter_field, const render::PagedVolume& volume,
+                              const std::vector<double>& frame_seconds) {
   nlohmann::json per_thread = nlohmann::json::array();
   for (const ThreadWork& w : s.per_thread) {
     per_thread.push_back({{"rays", w.rays},
@@ -113,6 +116,7 @@ nlohmann::json FrameStatsJson(const RenderArgs& a, const render::Camera& camera,
           {"block_size", b},
           {"threads", threads},
           {"seconds", {{"phase1", s.phase1_seconds}, {"phase2", s.phase2_seconds}, {"total", s.total_seconds}}},
+          {"frame_seconds", frame_seconds},
           {"rays", s.rays},
           {"rays_without_hit", s.rays_without_hit},
           {"resumed_rays", s.resumed_rays},
@@ -126,17 +130,19 @@ nlohmann::json FrameStatsJson(const RenderArgs& a, const render::Camera& camera,
 }
 
 nlohmann::json StatsJson(const RenderArgs& a, const render::Camera& camera, int b, int threads,
-                         const render::IsoRenderStats& s, const render::PagedVolume& volume) {
-  nlohmann::json j =
-      FrameStatsJson(a, camera, b, threads, s, "intersections", &render::RenderThreadWork::intersections, volume);
+                         const render::IsoRenderStats& s, const render::PagedVolume& volume,
+                         const std::vector<double>& frame_seconds) {
+  nlohmann::json j = FrameStatsJson(a, camera, b, threads, s, "intersections", &render::RenderThreadWork::intersections,
+                                    volume, frame_seconds);
   j.update({{"mode", "iso"}, {"iso", a.iso}, {"intersections", s.intersections}, {"composition_steps", 0}});
   return j;
 }
 
 nlohmann::json DvrStatsJson(const RenderArgs& a, const render::Camera& camera, int b, int threads,
-                            const render::DvrRenderStats& s, const render::PagedVolume& volume) {
-  nlohmann::json j =
-      FrameStatsJson(a, camera, b, threads, s, "composition_steps", &render::DvrThreadWork::composition_steps, volume);
+                            const render::DvrRenderStats& s, const render::PagedVolume& volume,
+                            const std::vector<double>& frame_seconds) {
+  nlohmann::json j = FrameStatsJson(a, camera, b, threads, s, "composition_steps",
+                                    &render::DvrThreadWork::composition_steps, volume, frame_seconds);
   j.update({{"mode", "dvr"},
             {"tf", a.tf},
             {"step", a.step},
@@ -213,6 +219,19 @@ int WriteAndReport(const RenderArgs& a, const render::Image& image, const std::f
   return 0;
 }
 
+// Renders `repeat` frames of one volume (its block cache stays warm after the first); returns the
+// last frame's result and every frame's seconds.
+template <typename FrameResult, typename Render>
+Result<std::pair<FrameResult, std::vector<double>>> RenderFrames(int repeat, const Render& render) {
+  std::vector<double> seconds;
+  for (int r = 0;; ++r) {
+    auto result = render();
+    if (!result.ok()) return result.status();
+    seconds.push_back(result->stats.total_seconds);
+    if (r + 1 >= repeat) return std::make_pair(std::move(result).value(), std::move(seconds));
+  }
+}
+
 // --tf FILE or --tf preset:NAME.
 Result<render::TransferFunction> LoadTransferFunction(const std::string& tf, CommandContext& ctx) {
   if (tf.empty()) return Status::InvalidArgument("--tf: required with --mode dvr (a JSON file or preset:NAME)");
@@ -243,10 +262,13 @@ int RenderDvr(RenderArgs& a, const render::Camera& camera, int b, size_t budget,
   options.threads = threads;
   options.preintegrate = a.preintegrate;
   options.shading = a.shading;
-  auto result = render::RenderVolumeDvr({volume, gradient.get()}, camera, *tf, options);
+  auto result = RenderFrames<render::DvrRenderResult>(a.repeat, [&] {
+    return render::RenderVolumeDvr({volume, gradient.get()}, camera, *tf, options);
+  });
   if (!result.ok()) return fail(result.status());
   return WriteAndReport(
-      a, result->image, [&] { return DvrStatsJson(a, camera, b, threads, result->stats, *volume); }, PrintDvrStats,
+      a, result->first.image,
+      [&] { return DvrStatsJson(a, camera, b, threads, result->first.stats, *volume, result->second); }, PrintDvrStats,
       ctx);
 }
 
@@ -276,6 +298,8 @@ int RunRender(const std::vector<std::string>& args, CommandContext& ctx) {
       ("block", po::value(&a.block)->default_value("auto"), "block size: auto | 4 | 8")
       ("threads", po::value(&a.threads)->default_value(0), "threads (0 = all cores)")
       ("cache-budget", po::value(&a.cache_budget)->default_value("1G"), "block cache budget, e.g. 512M")
+      ("repeat", po::value(&a.repeat)->default_value(1), "render the frame N times (warm cache after the first); "
+                                                          "the statistics are the last frame's")
       ("stats", po::bool_switch(&a.stats), "print the renderer's statistics")
       ("json", po::bool_switch(&a.json), "print the statistics as one JSON object");
   AddSourceOptions(&options, &a.source);
@@ -291,6 +315,7 @@ int RunRender(const std::vector<std::string>& args, CommandContext& ctx) {
   if (!dvr && !vm.count("iso")) return fail(Status::InvalidArgument("--iso: required with --mode iso"));
   if (a.k < 0) return fail(Status::InvalidArgument("--k " + std::to_string(a.k) + ": expected >= 0"));
   if (a.threads < 0) return fail(Status::InvalidArgument("--threads: expected >= 0"));
+  if (a.repeat < 1) return fail(Status::InvalidArgument("--repeat " + std::to_string(a.repeat) + ": expected >= 1"));
   if (a.store.empty() && a.source.input.empty()) return fail(Status::InvalidArgument("--store or --input: required"));
   if (Status s = render::CheckImagePath(a.out); !s.ok()) return fail(s);
   auto budget = ParseByteSize("--cache-budget", a.cache_budget);
@@ -331,10 +356,12 @@ int RunRender(const std::vector<std::string>& args, CommandContext& ctx) {
   render::PagedVolume volume(std::move(source).value(), *budget);
   if (dvr) return RenderDvr(a, *camera, b, *budget, &volume, ctx);
   const int threads = ResolveThreads(a.threads);
-  auto result = render::RenderIsosurface(&volume, *camera, {a.iso, a.k, threads, true});
+  auto result = RenderFrames<render::IsoRenderResult>(
+      a.repeat, [&] { return render::RenderIsosurface(&volume, *camera, {a.iso, a.k, threads, true}); });
   if (!result.ok()) return fail(result.status());
   return WriteAndReport(
-      a, result->image, [&] { return StatsJson(a, *camera, b, threads, result->stats, volume); }, PrintStats, ctx);
+      a, result->first.image,
+      [&] { return StatsJson(a, *camera, b, threads, result->first.stats, volume, result->second); }, PrintStats, ctx);
 }
 
 }  // namespace voxstore::tools

@@ -81,6 +81,27 @@ TEST_F(RenderCommandTest, ReadsACameraFileAndWritesPng) {
   EXPECT_TRUE(fs_->FileExists("o.png"));
 }
 
+TEST_F(RenderCommandTest, RepeatRendersTheSameFrameOnAWarmCache) {
+  ASSERT_EQ(Run({"render", "--input", "v_40x36x32_uint8.raw", "--iso", "131.5", "--view", "far", "--size", "48x40",
+                 "--out", "once.exr", "--json"}),
+            0)
+      << err_.str();
+  const auto once = nlohmann::json::parse(out_.str());
+  ASSERT_EQ(Run({"render", "--input", "v_40x36x32_uint8.raw", "--iso", "131.5", "--view", "far", "--size", "48x40",
+                 "--out", "thrice.exr", "--repeat", "3", "--json"}),
+            0)
+      << err_.str();
+  const auto thrice = nlohmann::json::parse(out_.str());
+  EXPECT_EQ(once["frame_seconds"].size(), 1u);
+  ASSERT_EQ(thrice["frame_seconds"].size(), 3u);
+  EXPECT_EQ(thrice["frame_seconds"][2], thrice["seconds"]["total"]);
+  // The later frames find their blocks in the cache: no more misses than one frame had.
+  EXPECT_EQ(thrice["cache"]["misses"].get<int64_t>() + thrice["cache"]["prefetched"].get<int64_t>(),
+            once["cache"]["misses"].get<int64_t>() + once["cache"]["prefetched"].get<int64_t>());
+  EXPECT_EQ(thrice["traversal_steps"], once["traversal_steps"]);
+  EXPECT_EQ(render::ReadExr(fs_.get(), "thrice.exr")->depth, render::ReadExr(fs_.get(), "once.exr")->depth);
+}
+
 TEST_F(RenderCommandTest, RejectsBadArgumentsWithOneLine) {
   const std::string input = "v_40x36x32_uint8.raw";
   auto expect_error = [&](std::vector<std::string> args, const std::string& message) {
@@ -101,6 +122,8 @@ TEST_F(RenderCommandTest, RejectsBadArgumentsWithOneLine) {
                "--block 16: expected auto, 4 or 8");
   expect_error({"--input", input, "--iso", "30", "--view", "far", "--mode", "mip", "--out", "o.png"},
                "--mode mip: expected iso or dvr");
+  expect_error({"--input", input, "--iso", "30", "--view", "far", "--repeat", "0", "--out", "o.png"},
+               "--repeat 0: expected >= 1");
 }
 
 }  // namespace
