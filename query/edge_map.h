@@ -31,6 +31,8 @@ class EdgeMap {
       if (slots_[i].key == kEmpty) return nullptr;
     }
   }
+  // Hints that `edge` will be looked up soon (starts loading its slot into the cache).
+  void Prefetch(uint64_t edge) const { __builtin_prefetch(slots_.data() + Home(edge)); }
   // Inserts (edge, value) unless `edge` is present; returns its value and whether it was inserted.
   std::pair<V*, bool> Insert(uint64_t edge, const V& value) {
     if (2 * (size_ + 1) > slots_.size()) Rehash(2 * slots_.size());

@@ -87,20 +87,24 @@ Status ReadActiveRecords(const index::TimeStep& step, double iso, const QueryOpt
   stats->ranges = ranges.size();
   const size_t rb = step.bricks->record_bytes();
   const size_t batch_records = std::max<size_t>(1, options.batch_bytes / rb);
+  // The first batches are smaller (1/16 of batch_bytes, doubling), so that triangulation starts
+  // soon after the first reads even when the whole query is only a few batches.
+  size_t limit = std::max<size_t>(1, batch_records / 16);
   std::vector<char> batch;
   batch.reserve(batch_records * rb);
   Status stopped = Status::Cancelled("query stopped by its consumer");
   auto sink = [&](const char* records, size_t n) -> Status {
     stats->active_metacells += n;
     while (n > 0) {
-      const size_t take = std::min(n, batch_records - batch.size() / rb);
+      const size_t take = std::min(n, limit - batch.size() / rb);
       batch.insert(batch.end(), records, records + take * rb);
       records += take * rb;
       n -= take;
-      if (batch.size() == batch_records * rb) {
+      if (batch.size() == limit * rb) {
         if (!queue->Push(std::move(batch))) return stopped;
         batch = queue->Spare();
         batch.reserve(batch_records * rb);
+        limit = std::min(batch_records, 2 * limit);
       }
     }
     return Status::Ok();

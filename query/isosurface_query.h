@@ -25,6 +25,7 @@ struct QueryOptions {
   bool normals = false;
   int threads = 0;                      // triangulation threads; 0 = all hardware threads
   size_t batch_bytes = size_t{4} << 20; // records handed from the reader to the triangulation at once
+                                        // (the first batches of a query are smaller, see the .cc)
   int queue_batches = 4;                // batches in flight between reader and triangulation
   bool triangulate = true;              // false: retrieve the active records only (I/O benchmarks)
 };

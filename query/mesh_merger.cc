@@ -8,48 +8,44 @@ namespace voxstore::query {
 
 Status MeshMerger::Merge(const BatchMesh& batch) {
   const size_t count = batch.vertex_count();
-  remap_.assign(count, -1);
-  for (const BatchMesh::SharedVertex& shared : batch.shared) {
-    OpenVertex* open = open_.Find(shared.edge);
-    if (open == nullptr) continue;
-    remap_[shared.vertex] = open->index;
-    if (open->remaining <= shared.sightings) {
-      open_.Erase(shared.edge);
+  const bool normals = !batch.normals.empty();
+  remap_.assign(count, kNew);
+  positions_.clear();
+  normals_.clear();
+  positions_.reserve(3 * count);
+  if (normals) normals_.reserve(3 * count);
+  uint64_t next = vertices_;
+  auto take = [&](uint32_t v) {  // batch vertex v is new to the mesh: the next number
+    remap_[v] = static_cast<uint32_t>(next++);
+    positions_.insert(positions_.end(), batch.positions.data() + 3 * v, batch.positions.data() + 3 * v + 3);
+    if (normals) normals_.insert(normals_.end(), batch.normals.data() + 3 * v, batch.normals.data() + 3 * v + 3);
+  };
+  // Shared vertices first, in batch order: an edge already produced (by an earlier batch or
+  // earlier in this one) maps to its vertex; a new edge is numbered now and waits for the others.
+  constexpr size_t kPrefetchAhead = 8;  // the map is large and probed at random: hide the misses
+  for (size_t i = 0; i < std::min(kPrefetchAhead, batch.shared.size()); ++i) open_.Prefetch(batch.shared[i].edge);
+  for (size_t i = 0; i < batch.shared.size(); ++i) {
+    if (i + kPrefetchAhead < batch.shared.size()) open_.Prefetch(batch.shared[i + kPrefetchAhead].edge);
+    const BatchMesh::SharedVertex& shared = batch.shared[i];
+    auto [open, inserted] =
+        open_.Insert(shared.edge, OpenVertex{static_cast<uint32_t>(next), static_cast<uint32_t>(shared.sharers - 1)});
+    if (inserted) {
+      take(shared.vertex);
     } else {
-      open->remaining -= shared.sightings;
+      remap_[shared.vertex] = open->index;
+      if (--open->remaining == 0) open_.Erase(shared.edge);
     }
   }
-  const bool normals = !batch.normals.empty();
-  const int64_t first_new = static_cast<int64_t>(vertices_);
-  size_t fresh = count;  // batch vertices that are new to the mesh
-  for (size_t v = 0; v < count; ++v) fresh -= remap_[v] >= 0;
-  if (vertices_ + fresh > kMaxVertices) {
+  for (uint32_t v = 0; v < count; ++v) {
+    if (remap_[v] == kNew) take(v);
+  }
+  if (next > kMaxVertices) {
     return Status::Unsupported("isosurface: more than " + std::to_string(kMaxVertices) + " vertices");
   }
-  positions_.resize(3 * fresh);
-  normals_.resize(normals ? 3 * fresh : 0);
-  float* position = positions_.data();
-  float* normal = normals_.data();
-  for (size_t v = 0; v < count; ++v) {
-    if (remap_[v] >= 0) continue;
-    remap_[v] = static_cast<int64_t>(vertices_++);
-    std::copy_n(batch.positions.data() + 3 * v, 3, position);
-    position += 3;
-    if (normals) {
-      std::copy_n(batch.normals.data() + 3 * v, 3, normal);
-      normal += 3;
-    }
-  }
-  for (const BatchMesh::SharedVertex& shared : batch.shared) {  // new here: wait for the others
-    const int64_t index = remap_[shared.vertex];
-    if (index >= first_new && shared.sightings < shared.sharers) {
-      open_.Insert(shared.edge, OpenVertex{static_cast<uint32_t>(index),
-                                           static_cast<uint32_t>(shared.sharers - shared.sightings)});
-    }
-  }
+  vertices_ = next;
   triangles_out_.resize(batch.triangles.size());
   for (size_t i = 0; i < batch.triangles.size(); ++i) {
-    triangles_out_[i] = static_cast<uint32_t>(remap_[batch.triangles[i]]);
+    triangles_out_[i] = remap_[batch.triangles[i]];
   }
   const auto start = std::chrono::steady_clock::now();
   if (!positions_.empty()) VOXSTORE_RETURN_IF_ERROR(sink_->AddVertices(positions_, normals_));

@@ -1,7 +1,8 @@
 // MeshMerger: turns a sequence of BatchMeshes into one mesh with shared vertices, streamed to a
-// MeshSink. Batch vertices get global numbers in order of first appearance; a shared vertex
-// (one on a plane between metacells, query/metacell_triangulator.h) that an earlier batch
-// produced is mapped to that batch's number through a hash map keyed by its global edge id.
+// MeshSink. A shared vertex (one on a plane between metacells, query/metacell_triangulator.h)
+// whose edge an earlier batch, or an earlier metacell of the same batch, produced is mapped to
+// that vertex's number through a hash map keyed by its global edge id; the batch's other
+// vertices get new global numbers, its new shared vertices first, in batch order.
 //
 // Memory: the map holds the shared vertices that not every metacell containing their edge has
 // produced yet (a flat hash map, query/edge_map.h). An intersected edge makes every cell around it active, so when the records of all
@@ -48,7 +49,8 @@ class MeshMerger {
   };
   MeshSink* sink_;
   EdgeMap<OpenVertex> open_;
-  std::vector<int64_t> remap_;  // batch vertex → global number, or −1 while new
+  static constexpr uint32_t kNew = ~uint32_t{0};
+  std::vector<uint32_t> remap_;  // batch vertex → global number, or kNew while unnumbered
   std::vector<float> positions_, normals_;
   std::vector<uint32_t> triangles_out_;
   uint64_t vertices_ = 0, triangles_ = 0;

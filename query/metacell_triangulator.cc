@@ -19,6 +19,15 @@ constexpr std::array<uint32_t, 4> kSwapPair = {0, 2, 1, 3};
 
 uint32_t LowBits(int n) { return (uint32_t{1} << n) - 1; }
 
+// Set bits of a row mask (at most 17 bits) by table: the baseline x86-64 target has no popcnt
+// instruction, and std::popcount then becomes a library call.
+constexpr std::array<uint8_t, 256> kByteBits = [] {
+  std::array<uint8_t, 256> bits{};
+  for (int b = 1; b < 256; ++b) bits[b] = static_cast<uint8_t>((b & 1) + bits[b / 2]);
+  return bits;
+}();
+uint32_t RowBits(uint32_t mask) { return kByteBits[mask & 255] + kByteBits[(mask >> 8) & 255] + kByteBits[mask >> 16]; }
+
 }  // namespace
 
 template <typename T>
@@ -59,6 +68,7 @@ Status MetacellTriangulator<T>::Add(const char* record) {
   }
   LoadRecord(record);
   ClassifyCells();
+  CountVertices();
   EmitVertices();
   EmitTriangles();
   ++batch_.metacells;
@@ -75,7 +85,6 @@ BatchMesh MetacellTriangulator<T>::TakeBatch() {
   batch_.normals.reserve(batch.normals.size());
   batch_.triangles.reserve(batch.triangles.size());
   batch_.shared.reserve(batch.shared.size());
-  shared_index_.Clear();
   return batch;
 }
 
@@ -111,6 +120,7 @@ void MetacellTriangulator<T>::LoadRecord(const char* record) {
 template <typename T>
 void MetacellTriangulator<T>::ClassifyCells() {
   active_.clear();
+  triangle_count_ = 0;
   const uint32_t full = LowBits(extent_[0] + 1);
   for (int k = 0; k < extent_[2]; ++k) {
     for (int j = 0; j < extent_[1]; ++j) {
@@ -123,72 +133,85 @@ void MetacellTriangulator<T>::ClassifyCells() {
                                    kSwapPair[(r11 >> i) & 3] << 6;
         if (cube_case != 0 && cube_case != 255) {
           active_.push_back({row + static_cast<uint32_t>(i), static_cast<uint8_t>(cube_case)});
+          triangle_count_ += static_cast<uint32_t>(table_[cube_case].count);
         }
       }
     }
   }
 }
 
-// Stage 3: one vertex per intersected edge between real vertices (every such edge belongs to a
-// real cell of the record, which is then active): the set bits of the row XORs.
+// Stage 3: the intersected edges between real vertices (every such edge belongs to a real cell
+// of the record, which is then active): per vertex row and axis, the set bits of the row XORs.
 template <typename T>
-void MetacellTriangulator<T>::EmitVertices() {
+void MetacellTriangulator<T>::CountVertices() {
   const std::array<int, 3>& ex = extent_;
   const uint32_t full = LowBits(ex[0] + 1);
+  crossed_.clear();
+  vertex_count_ = 0;
   for (int axis = 0; axis < 3; ++axis) {
     const int rows_y = ex[1] + (axis == 1 ? 0 : 1), rows_z = ex[2] + (axis == 2 ? 0 : 1);
     const int neighbour = axis == 1 ? 1 : side_;  // row offset of the upper end (y, z edges)
     for (int k = 0; k < rows_z; ++k) {
       for (int j = 0; j < rows_y; ++j) {
         const uint32_t r = row_inside_[j + side_ * k];
-        uint32_t crossed = axis == 0 ? (r ^ (r >> 1)) & LowBits(ex[0]) : (r ^ row_inside_[j + side_ * k + neighbour]) & full;
-        const uint32_t row = stride_[1] * static_cast<uint32_t>(j) + stride_[2] * static_cast<uint32_t>(k);
-        for (; crossed != 0; crossed &= crossed - 1) {
-          const int i = std::countr_zero(crossed);
-          const int planes = (axis != 0 && on_plane_[0][i]) + (axis != 1 && on_plane_[1][j]) + (axis != 2 && on_plane_[2][k]);
-          EmitVertex(row + static_cast<uint32_t>(i), axis, i, j, k, planes);
-        }
+        const uint32_t crossed =
+            axis == 0 ? (r ^ (r >> 1)) & LowBits(ex[0]) : (r ^ row_inside_[j + side_ * k + neighbour]) & full;
+        if (crossed == 0) continue;
+        crossed_.push_back({crossed, static_cast<uint8_t>(axis), static_cast<uint8_t>(j), static_cast<uint8_t>(k)});
+        vertex_count_ += RowBits(crossed);
       }
     }
   }
 }
 
-// Stage 4: the triangles of the active cells, in batch vertex numbers.
+// Stage 4: one vertex per intersected edge.
+template <typename T>
+void MetacellTriangulator<T>::EmitVertices() {
+  const size_t first = batch_.vertex_count();
+  batch_.positions.resize(3 * (first + vertex_count_));
+  if (normals_) batch_.normals.resize(3 * (first + vertex_count_));
+  uint32_t vertex = static_cast<uint32_t>(first);
+  for (const CrossedRow& row : crossed_) {
+    const int axis = row.axis, j = row.j, k = row.k;
+    const uint32_t base = stride_[1] * static_cast<uint32_t>(j) + stride_[2] * static_cast<uint32_t>(k);
+    for (uint32_t crossed = row.crossed; crossed != 0; crossed &= crossed - 1) {
+      const int i = std::countr_zero(crossed);
+      const int planes = (axis != 0 && on_plane_[0][i]) + (axis != 1 && on_plane_[1][j]) + (axis != 2 && on_plane_[2][k]);
+      EmitVertex(vertex++, base + static_cast<uint32_t>(i), axis, {i, j, k}, planes);
+    }
+  }
+}
+
+// Stage 5: the triangles of the active cells, in batch vertex numbers.
 template <typename T>
 void MetacellTriangulator<T>::EmitTriangles() {
+  const size_t first = batch_.triangles.size();
+  batch_.triangles.resize(first + 3 * size_t{triangle_count_});
+  uint32_t* out = batch_.triangles.data() + first;
   for (const ActiveCell& cell : active_) {
     const CubeCase& cube = table_[cell.cube_case];
     const uint32_t base = 3 * cell.vertex;
     for (int t = 0; t < cube.count; ++t) {
-      for (uint8_t e : cube.triangles[t]) batch_.triangles.push_back(slot_vertex_[base + edge_slot_offset_[e]]);
+      for (uint8_t e : cube.triangles[t]) *out++ = slot_vertex_[base + edge_slot_offset_[e]];
     }
   }
 }
 
 template <typename T>
-void MetacellTriangulator<T>::EmitVertex(uint32_t lower, int axis, int i, int j, int k, int planes) {
-  const std::array<int, 3> local = {i, j, k};
+void MetacellTriangulator<T>::EmitVertex(uint32_t vertex, uint32_t lower, int axis, const std::array<int, 3>& local,
+                                         int planes) {
   std::array<int64_t, 3> global;
   for (int b = 0; b < 3; ++b) global[b] = origin_[b] + local[b];
-  uint32_t& slot = slot_vertex_[3 * lower + static_cast<uint32_t>(axis)];
+  slot_vertex_[3 * lower + static_cast<uint32_t>(axis)] = vertex;
   if (planes > 0) {
     const uint64_t edge =
         3 * static_cast<uint64_t>(global[0] + dims_[0] * (global[1] + dims_[1] * global[2])) + static_cast<uint64_t>(axis);
-    auto [index, inserted] = shared_index_.Insert(edge, static_cast<uint32_t>(batch_.shared.size()));
-    if (!inserted) {
-      BatchMesh::SharedVertex& shared = batch_.shared[*index];
-      ++shared.sightings;
-      slot = shared.vertex;
-      return;
-    }
-    batch_.shared.push_back({edge, static_cast<uint32_t>(batch_.vertex_count()), static_cast<uint8_t>(1 << planes), 1});
+    batch_.shared.push_back({edge, vertex, static_cast<uint8_t>(1 << planes)});
   }
   const uint32_t upper = lower + stride_[axis];
   const double t = EdgeCrossing(static_cast<double>(values_[lower]), static_cast<double>(values_[upper]), iso_);
-  slot = static_cast<uint32_t>(batch_.vertex_count());
-  for (int b = 0; b < 3; ++b) {
-    batch_.positions.push_back(static_cast<float>(static_cast<double>(global[b]) + (b == axis ? t : 0.0)));
-  }
+  float* position = batch_.positions.data() + 3 * size_t{vertex};
+  for (int b = 0; b < 3; ++b) position[b] = static_cast<float>(static_cast<double>(global[b]) + (b == axis ? t : 0.0));
   if (normals_) {
     std::array<int, 3> upper_local = local;
     ++upper_local[axis];
@@ -196,7 +219,8 @@ void MetacellTriangulator<T>::EmitVertex(uint32_t lower, int axis, int i, int j,
     std::array<double, 3> g;
     for (int b = 0; b < 3; ++b) g[b] = g0[b] + t * (g1[b] - g0[b]);
     const double length = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
-    for (int b = 0; b < 3; ++b) batch_.normals.push_back(length > 0 ? static_cast<float>(-g[b] / length) : 0.0f);
+    float* normal = batch_.normals.data() + 3 * size_t{vertex};
+    for (int b = 0; b < 3; ++b) normal[b] = length > 0 ? static_cast<float>(-g[b] / length) : 0.0f;
   }
 }
 

@@ -8,13 +8,16 @@
 // Only edges on a plane between two metacells (a coordinate other than the edge's axis is a
 // multiple of m strictly inside the volume) can belong to several metacells; such a vertex is
 // "shared" and carries its edge id (and how many metacells contain it, 2 or 4) so the merger can
-// deduplicate it. Every other vertex is numbered locally, without any lookup. Within a batch the
-// shared vertices are deduplicated through a flat hash map keyed by edge id (query/edge_map.h),
-// so memory is O(vertices of the batch) here and O(face vertices) in the merger.
-// Stages, flying-edges style: the inside flags of each x-row of vertices are packed into a bit
-// mask; intersected edges are the set bits of row XORs (x: a row against itself shifted, y and z:
-// against the neighbouring row), so vertices are made per intersected edge without visiting the
-// others, and cell rows whose four bounding vertex rows are all inside or all outside are skipped.
+// deduplicate it. Every other vertex is numbered locally, without any lookup. The triangulator
+// does no lookup at all: two metacells of one batch that share an edge each produce its vertex,
+// and the merger's one hash probe per shared vertex (query/edge_map.h) deduplicates them as it
+// does across batches. Memory is O(vertices of the batch) here and O(face vertices) in the merger.
+// Stages (LoadRecord → ClassifyCells → CountVertices → EmitVertices → EmitTriangles), flying-edges
+// style: the inside flags of each x-row of vertices are packed into a bit mask; intersected edges
+// are the set bits of row XORs (x: a row against itself shifted, y and z: against the
+// neighbouring row), so vertices are made per intersected edge without visiting the others, and
+// cell rows whose four bounding vertex rows are all inside or all outside are skipped. Vertices
+// and triangles are counted first and written into buffers sized once per record.
 // Vertices of a record are numbered x-edges first, then y, then z, each in row order.
 // Positions: linear interpolation on the edge in voxel space (EdgeCrossing in
 // query/marching_cubes.h). Normals (optional): −gradient, normalised, interpolated along the edge
@@ -31,7 +34,6 @@
 #include <cstdint>
 #include <vector>
 
-#include "query/edge_map.h"
 #include "query/marching_cubes.h"
 #include "storage/base/status.h"
 #include "storage/metacell/metacell_grid.h"
@@ -45,12 +47,11 @@ struct BatchMesh {
     uint64_t edge = 0;       // global edge id
     uint32_t vertex = 0;     // index into this batch's vertices
     uint8_t sharers = 0;     // metacells that contain the edge (2 or 4)
-    uint8_t sightings = 0;   // metacells of this batch that produced it
   };
   std::vector<float> positions;      // x, y, z per vertex (voxel space)
   std::vector<float> normals;        // nx, ny, nz per vertex when normals were asked for
   std::vector<uint32_t> triangles;   // batch vertex indices, three per triangle
-  std::vector<SharedVertex> shared;  // the batch's shared vertices, in order of creation
+  std::vector<SharedVertex> shared;  // one per shared vertex produced, in order of creation
   int64_t metacells = 0;
   int64_t active_cells = 0;
 
@@ -78,11 +79,12 @@ class MetacellTriangulator {
   // The named stages of one metacell.
   void LoadRecord(const char* record);
   void ClassifyCells();
+  void CountVertices();
   void EmitVertices();
   void EmitTriangles();
-  // Creates the vertex of the intersected edge from local vertex `lower` (coordinates i, j, k)
-  // along `axis`, lying on `planes` planes between metacells, and records it in slot_vertex_.
-  void EmitVertex(uint32_t lower, int axis, int i, int j, int k, int planes);
+  // Writes batch vertex `vertex`: the crossing on the edge from local vertex `lower` (coordinates
+  // `local`) along `axis`, lying on `planes` planes between metacells; records it in slot_vertex_.
+  void EmitVertex(uint32_t vertex, uint32_t lower, int axis, const std::array<int, 3>& local, int planes);
   std::array<double, 3> Gradient(uint32_t vertex, const std::array<int, 3>& local) const;
 
   MetacellGrid grid_;
@@ -100,13 +102,20 @@ class MetacellTriangulator {
   std::array<std::array<uint8_t, 17>, 3> on_plane_{};  // [axis][local]: lies on a plane between metacells
   std::vector<T> values_;
   std::vector<uint32_t> row_inside_;  // bit i of row j + side·k: vertex (i, j, k) is inside
+  // A vertex row's intersected edges along one axis: bit i set for the edge from vertex (i, j, k).
+  struct CrossedRow {
+    uint32_t crossed;
+    uint8_t axis, j, k;
+  };
   std::vector<ActiveCell> active_;
+  uint32_t triangle_count_ = 0;  // of the active cells
+  std::vector<CrossedRow> crossed_;
+  uint32_t vertex_count_ = 0;  // intersected edges
   // Batch vertex of local edge slot 3·vertex + axis; valid for the intersected edges of the
   // current metacell (EmitVertices writes all of them before EmitTriangles reads any).
   std::vector<uint32_t> slot_vertex_;
 
   BatchMesh batch_;
-  EdgeMap<uint32_t> shared_index_;  // edge id → index into batch_.shared
 };
 
 extern template class MetacellTriangulator<uint8_t>;

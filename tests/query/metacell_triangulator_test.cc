@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <random>
+#include <set>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -127,11 +128,12 @@ TEST(MetacellTriangulatorTest, MarksVerticesOnPlanesBetweenMetacellsAsShared) {
   const BatchMesh batch = triangulator.TakeBatch();
   ASSERT_FALSE(batch.shared.empty());
   std::vector<bool> is_shared(batch.vertex_count());
+  std::set<uint64_t> edges;
   for (const BatchMesh::SharedVertex& shared : batch.shared) {
+    EXPECT_TRUE(edges.insert(shared.edge).second) << "edge " << shared.edge << " listed twice";
     is_shared[shared.vertex] = true;
     EXPECT_EQ(batch.positions[3 * shared.vertex], 8.0f);
     EXPECT_EQ(shared.sharers, 2);
-    EXPECT_EQ(shared.sightings, 1);
     EXPECT_NE(shared.edge % 3, 0u);  // y or z edges lie in the plane x = 8
   }
   for (size_t v = 0; v < batch.vertex_count(); ++v) {
