@@ -38,15 +38,13 @@ void Write(FileSystem* fs, const std::string& path, const std::string& records, 
   ASSERT_TRUE((*writer)->Finish().ok());
 }
 
-// A file system whose readable files fail their nth ReadAt (counted over all of them, from 1)
-// with a short read of half the bytes asked for.
+// A file system whose readable files answer a ReadAt that covers byte `offset` with a short
+// read of half the bytes asked for (reads in flight reach it in any order, so the fault is tied
+// to a place in the file, not to a count of calls).
 class FailNthReadFileSystem final : public FileSystem {
  public:
   explicit FailNthReadFileSystem(FileSystem* base) : base_(base) {}
-  void FailNthRead(uint64_t n) {
-    fail_at_ = n;
-    reads_ = 0;
-  }
+  void FailReadsCovering(uint64_t offset) { fail_at_ = offset; }
 
   Result<std::unique_ptr<ReadableFile>> NewReadableFile(const std::string& path, const FileOptions& options) override {
     VOXSTORE_ASSIGN_OR_RETURN(auto file, base_->NewReadableFile(path, options));
@@ -70,8 +68,8 @@ class FailNthReadFileSystem final : public FileSystem {
    public:
     File(std::unique_ptr<ReadableFile> base, FailNthReadFileSystem* fs) : base_(std::move(base)), fs_(fs) {}
     Result<size_t> ReadAt(uint64_t offset, void* buf, size_t n) const override {
-      const bool fail = ++fs_->reads_ == fs_->fail_at_;
-      return base_->ReadAt(offset, buf, fail ? n / 2 : n);
+      const uint64_t at = fs_->fail_at_;
+      return base_->ReadAt(offset, buf, offset <= at && at < offset + n ? n / 2 : n);
     }
     uint64_t Size() const override { return base_->Size(); }
     size_t alignment() const override { return base_->alignment(); }
@@ -82,7 +80,7 @@ class FailNthReadFileSystem final : public FileSystem {
     FailNthReadFileSystem* fs_;
   };
   FileSystem* base_;
-  std::atomic<uint64_t> fail_at_{0}, reads_{0};
+  std::atomic<uint64_t> fail_at_{~uint64_t{0}};
 };
 
 // Reads `ranges` (prefixes: records whose index is below `stop`), concatenating the records.
@@ -136,7 +134,7 @@ TEST(BrickFilePipelineTest, ReadRangesEqualsTheRecordsOfEveryRangeForAnyDepth) {
           uint64_t taken = 0;
           auto got = ReadAll(**reader, ranges, stop, &taken);
           ASSERT_TRUE(got.ok()) << got.status().message();
-          ASSERT_EQ(*got, want);
+          ASSERT_TRUE(*got == want) << got->size() << " bytes, want " << want.size();
           EXPECT_EQ(taken, want_taken);
           if (depth == 1 && !direct) sync_bytes = (*reader)->stats().bytes_read;
           if (!direct) {
@@ -159,8 +157,8 @@ TEST(BrickFilePipelineTest, AShortReadInTheMiddleNamesTheFileAfterTheRecordsBefo
   options.requests_in_flight = 6;
   auto reader = BrickFileReader::Open(&fs, "/s/bricks", {}, options);
   ASSERT_TRUE(reader.ok()) << reader.status().message();
-  for (uint64_t n : {1, 2, 7, 25}) {
-    fs.FailNthRead(n);
+  for (uint64_t n : {1, 2, 7, 25}) {  // the nth request (chunks 4n - 4 .. 4n - 1) fails
+    fs.FailReadsCovering((*reader)->chunks()[4 * (n - 1)].offset + 100);
     std::string got;
     Status s = (*reader)->ReadRecords(0, 8900, [&](const char* r, size_t count) {
       got.append(r, count * kRecordBytes);
@@ -169,7 +167,8 @@ TEST(BrickFilePipelineTest, AShortReadInTheMiddleNamesTheFileAfterTheRecordsBefo
     ASSERT_FALSE(s.ok()) << "read " << n;
     EXPECT_EQ(s.code(), Status::Code::kIOError);
     EXPECT_EQ(s.message().rfind("/s/bricks: short read at offset ", 0), 0u) << s.message();
-    EXPECT_EQ(got, records.substr(0, (n - 1) * 356 * kRecordBytes)) << "read " << n;
+    EXPECT_EQ(got.size(), (n - 1) * 356 * kRecordBytes) << "read " << n;
+    EXPECT_TRUE(got == records.substr(0, got.size())) << "read " << n;
   }
 }
 
@@ -196,7 +195,8 @@ TEST(BrickFilePipelineTest, ACorruptChunkInTheMiddleIsNamedAfterTheChunksBeforeI
     });
     ASSERT_FALSE(n.ok());
     EXPECT_EQ(n.status().message(), "/s/bricks: chunk 57 checksum mismatch");
-    EXPECT_EQ(got, records.substr(0, 57 * 89 * kRecordBytes));
+    EXPECT_EQ(got.size(), 57 * 89 * kRecordBytes);
+    EXPECT_TRUE(got == records.substr(0, got.size()));
   }
 }
 
