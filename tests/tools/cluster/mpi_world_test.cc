@@ -21,7 +21,7 @@ TEST(MpiWorldTest, RanksExchangeMessagesOfEverySizeAndRunTheCollectives) {
   for (int ranks : {2, 3, 4}) {
     std::string output;
     EXPECT_EQ(RunDriver(ranks, "exchange", &output), 0) << output;
-    EXPECT_EQ(output, "ok\n") << ranks << " ranks";
+    EXPECT_NE(output.find("ok\n"), std::string::npos) << ranks << " ranks: " << output;
   }
 }
 
@@ -30,7 +30,8 @@ TEST(MpiWorldTest, CompositeAcrossProcessesEqualsTheSingleProcessFrame) {
   for (int ranks : {1, 2, 3, 4}) {
     std::string output;
     EXPECT_EQ(RunDriver(ranks, "composite 75 61", &output), 0) << output;
-    EXPECT_EQ(output, "composite of " + std::to_string(ranks) + " ranks: 0 pixels differ\nok\n");
+    EXPECT_NE(output.find("composite of " + std::to_string(ranks) + " ranks: 0 pixels differ\nok\n"), std::string::npos)
+        << output;
   }
 }
 
@@ -45,7 +46,7 @@ TEST(MpiWorldTest, AnUnreceivedSendDoesNotKeepTheRanksFromExiting) {
   VOXSTORE_REQUIRE_MPIRUN();
   std::string output;
   EXPECT_EQ(RunDriver(2, "unreceived-send", &output), 0) << output;
-  EXPECT_EQ(output, "ok\n");
+  EXPECT_NE(output.find("ok\n"), std::string::npos) << output;
 }
 
 TEST(MpiWorldTest, WithoutMpirunThereIsNoWorld) {

@@ -9,9 +9,12 @@
 
 namespace voxstore::testing {
 
-inline bool HaveMpirun() {
+// Why the mpirun tests cannot run here, or empty when they can. VOXSTORE_WITH_MPI is defined by
+// the tests' CMakeLists (0 or 1).
+inline std::string MpirunUnavailable() {
+  if (!VOXSTORE_WITH_MPI) return "voxstore was built without MPI";
   std::string out;
-  return RunCommand("command -v mpirun", &out) == 0;
+  return RunCommand("command -v mpirun", &out) == 0 ? "" : "mpirun is not installed";
 }
 
 // The command line prefix that runs a program on `ranks` local processes. Open MPI refuses root
@@ -28,5 +31,6 @@ inline std::string Mpirun(int ranks) {
 
 }  // namespace voxstore::testing
 
-#define VOXSTORE_REQUIRE_MPIRUN() \
-  if (!::voxstore::testing::HaveMpirun()) GTEST_SKIP() << "mpirun is not installed"
+#define VOXSTORE_REQUIRE_MPIRUN()                                                   \
+  if (const std::string why = ::voxstore::testing::MpirunUnavailable(); !why.empty()) \
+  GTEST_SKIP() << why
