@@ -36,7 +36,7 @@ struct RasterOptions {
 
 struct RasterStats {
   uint64_t triangles = 0;        // given to AddTriangles
-  uint64_t degenerate = 0;       // zero area in space or on screen, or wholly in front of the near plane
+  uint64_t degenerate = 0;       // zero area in space, or wholly nearer than the near plane (skipped)
   uint64_t near_clipped = 0;     // crossed the near plane and were clipped
   uint64_t fragments = 0;        // covered pixel centres, before the depth test
   uint64_t depth_writes = 0;     // fragments that won the depth test when they arrived
