@@ -37,6 +37,13 @@ std::optional<Status> DecodeStatus(const std::vector<std::byte>& bytes) {
   return std::nullopt;
 }
 
+// `status` with its message starting "rank r: " — unless it already does (communicator errors
+// name the rank that saw them).
+Status NamedByRank(const Status& status, int rank) {
+  const std::string prefix = "rank " + std::to_string(rank) + ": ";
+  return status.message().starts_with(prefix) ? status : status.WithContext(prefix.substr(0, prefix.size() - 2));
+}
+
 }  // namespace
 
 std::string DescribeTimeout(std::chrono::milliseconds timeout) {
@@ -74,13 +81,13 @@ Status AgreeOnStatus(Communicator& comm, int tag, const Status& mine) {
     return DecodeStatus(*agreed).value_or(MalformedStatus(0));
   }
   // The root decides: its own failure first, then the lowest failing (or unreachable) rank.
-  Status agreed = mine.ok() ? Status::Ok() : mine.WithContext("rank 0");
+  Status agreed = mine.ok() ? Status::Ok() : NamedByRank(mine, 0);
   for (int from = 1; from < comm.size(); ++from) {
     auto bytes = comm.Receive(from, tag);
     Status theirs = bytes.status();
     if (bytes.ok()) {
       const std::optional<Status> decoded = DecodeStatus(*bytes);
-      theirs = decoded ? decoded->WithContext("rank " + std::to_string(from)) : MalformedStatus(from);
+      theirs = decoded ? NamedByRank(*decoded, from) : MalformedStatus(from);
     }
     if (agreed.ok() && !theirs.ok()) agreed = theirs;
   }

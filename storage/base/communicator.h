@@ -28,7 +28,8 @@ class Communicator {
   // Sends one message to rank `to` (any rank but this one) with `tag` >= 0.
   virtual Status Send(int to, int tag, std::span<const std::byte> bytes) = 0;
   // The next message from `from` with `tag`; after the timeout a one-line error such as
-  // "rank 1: no message from rank 0 (tag 7) within 60 s".
+  // "rank 1: no message from rank 0 (tag 7) within 60 s". Errors name the rank that saw them, so
+  // AgreeOnStatus passes them on without prefixing the rank again.
   virtual Result<std::vector<std::byte>> Receive(int from, int tag) = 0;
 };
 
@@ -42,7 +43,7 @@ Result<std::vector<std::vector<std::byte>>> GatherToRoot(Communicator& comm, int
 Result<std::vector<std::byte>> BroadcastFromRoot(Communicator& comm, int tag,
                                                  std::span<const std::byte> bytes_at_root);
 // Every rank returns the same Status: OK when every rank passed OK, else the failure of the lowest
-// failing rank with its message prefixed "rank r: ". Called after each local phase, it lets one
+// failing rank with its message prefixed "rank r: " (once). Called after each local phase, it lets one
 // rank's error stop all ranks cleanly. A rank that cannot reach the others returns its own error.
 Status AgreeOnStatus(Communicator& comm, int tag, const Status& mine);
 

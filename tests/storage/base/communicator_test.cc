@@ -88,6 +88,16 @@ TEST(CommunicatorTest, AgreeOnStatusGivesEveryRankTheLowestFailingRanksError) {
   }
 }
 
+TEST(CommunicatorTest, AFailureThatNamesItsRankIsNotPrefixedTwice) {
+  auto ranks = MakeInProcessCommunicators(2, 10s);
+  std::vector<Status> agreed(2);
+  RunRanks(ranks, [&](Communicator& comm) {
+    Status mine = comm.rank() == 1 ? Status::IOError("rank 1: no message from rank 0 (tag 9) within 1 s") : Status::Ok();
+    agreed[comm.rank()] = AgreeOnStatus(comm, 5, mine);
+  });
+  for (const auto& s : agreed) EXPECT_EQ(s.message(), "rank 1: no message from rank 0 (tag 9) within 1 s");
+}
+
 TEST(CommunicatorTest, ReceiveFromASilentRankTimesOutWithOneLine) {
   auto ranks = MakeInProcessCommunicators(2, 50ms);
   auto got = ranks[1]->Receive(0, 7);
