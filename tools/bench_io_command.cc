@@ -1,7 +1,8 @@
 // voxstore bench io: the raw sequential read bandwidth of the device a store lives on (direct
 // I/O, 1 MiB requests, queue depth 8, on a scratch file of the step's data size) against the
 // retrieval bandwidth of real queries over an isovalue sweep, read with direct I/O (cold: the page
-// cache is bypassed), in one run.
+// cache is bypassed), in one run; and that retrieval with one read request in flight against the
+// brick reader's default (BrickReaderOptions::requests_in_flight) or --query-depth.
 #include <atomic>
 #include <cstring>
 #include <chrono>
@@ -68,7 +69,7 @@ int RunBenchIo(const std::vector<std::string>& args, CommandContext& ctx) {
   po::options_description options("bench io options");
   std::string store, isos, scratch;
   int64_t timestep = 0;
-  int repeats = 3, depth = 8;
+  int repeats = 3, depth = 8, query_depth = BrickReaderOptions().requests_in_flight;
   bool json = false;
   options.add_options()
       ("store", po::value(&store)->required(), "store directory")
@@ -77,6 +78,7 @@ int RunBenchIo(const std::vector<std::string>& args, CommandContext& ctx) {
       ("scratch", po::value(&scratch), "directory for the raw-read scratch file (default: the store, same device)")
       ("repeats", po::value(&repeats)->default_value(3), "runs of each measurement (the median is reported)")
       ("depth", po::value(&depth)->default_value(8), "raw reads in flight")
+      ("query-depth", po::value(&query_depth)->default_value(query_depth), "brick read requests in flight for the queries")
       ("json", po::bool_switch(&json), "print JSON pairs");
   po::variables_map vm;
   bool help = false;
@@ -113,21 +115,32 @@ int RunBenchIo(const std::vector<std::string>& args, CommandContext& ctx) {
   (void)ctx.fs->RemoveFile(path);
   if (!s.ok()) return ReportError("bench io", s, ctx);
 
+  // Retrieval with one request in flight (the synchronous reader) and with the reader's default,
+  // alternating per repeat so that load hits both alike.
+  const int default_depth = std::max(1, query_depth);
+  std::vector<double> retrieval_sync;
   query::QueryOptions qo;
   qo.triangulate = false;
   uint64_t bytes_read = 0;
   for (int r = 0; r < repeats; ++r) {
-    double seconds = 0;
-    bytes_read = 0;
-    for (double iso : sweep) {
-      query::QueryStats stats;
-      query::CountingMeshSink sink;
-      Status q = query::RunIsosurfaceQuery(*step, iso, qo, &sink, &stats);
-      if (!q.ok()) return ReportError("bench io", q, ctx);
-      seconds += stats.retrieval_seconds;
-      bytes_read += stats.bytes_read;
+    for (int in_flight : {1, default_depth}) {
+      BrickReaderOptions reader_options;
+      reader_options.requests_in_flight = in_flight;
+      auto reader = BrickFileReader::Open(ctx.fs, step->bricks->path(), FileOptions{.direct_io = true}, reader_options);
+      if (!reader.ok()) return ReportError("bench io", reader.status(), ctx);
+      step->bricks = std::move(*reader);
+      double seconds = 0;
+      bytes_read = 0;
+      for (double iso : sweep) {
+        query::QueryStats stats;
+        query::CountingMeshSink sink;
+        Status q = query::RunIsosurfaceQuery(*step, iso, qo, &sink, &stats);
+        if (!q.ok()) return ReportError("bench io", q, ctx);
+        seconds += stats.retrieval_seconds;
+        bytes_read += stats.bytes_read;
+      }
+      (in_flight == 1 ? retrieval_sync : retrieval).push_back(seconds > 0 ? bytes_read / 1e6 / seconds : 0);
     }
-    retrieval.push_back(seconds > 0 ? bytes_read / 1e6 / seconds : 0);
   }
   if (!json) {
     ctx.out << "store " << store << " t=" << timestep << ": data " << FormatBytes(step->bricks->file_size())
@@ -135,6 +148,9 @@ int RunBenchIo(const std::vector<std::string>& args, CommandContext& ctx) {
             << sweep.size() << " queries reading " << FormatBytes(bytes_read) << " per sweep (direct I/O)\n";
   }
   PrintBenchPair({"read bandwidth (raw device vs query retrieval)", Median(raw), Median(retrieval), "MB/s"}, json, ctx);
+  PrintBenchPair({"query retrieval (1 vs " + std::to_string(default_depth) + " requests in flight)",
+                  Median(retrieval_sync), Median(retrieval), "MB/s"},
+                 json, ctx);
   return 0;
 }
 

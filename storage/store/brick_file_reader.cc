@@ -149,15 +149,17 @@ struct BrickFileReader::Request {
   AlignedBuffer buffer;
   Status status;
   const char* data = nullptr;  // the bytes of chunk `first` onwards, once done
+  uint64_t checked_end = 0;    // chunks [first, checked_end) passed their checksums
   uint64_t requested = 0;
   bool done = false;
+  bool continued = false;  // prefix: its continuation was decided before it reached the front
 };
 
 // Runs read requests on a few threads so that several are in flight; shared by every caller of
 // one reader. A request is done when `done` is set under the lock.
 class BrickFileReader::IoThreads {
  public:
-  IoThreads(const ReadableFile* file, int threads) : file_(file) {
+  IoThreads(const BrickFileReader* reader, int threads) : reader_(reader) {
     for (int i = 0; i < threads; ++i) threads_.emplace_back([this] { Serve(); });
   }
   ~IoThreads() {
@@ -179,11 +181,21 @@ class BrickFileReader::IoThreads {
     std::unique_lock<std::mutex> lock(mu_);
     done_.wait(lock, [&] { return request->done; });
   }
+  // Waits until `ready` (evaluated under the lock that guards every request's `done`) holds.
+  template <typename Ready>
+  void WaitUntil(const Ready& ready) {
+    std::unique_lock<std::mutex> lock(mu_);
+    done_.wait(lock, ready);
+  }
+  bool IsDone(const Request* request) {
+    std::lock_guard<std::mutex> lock(mu_);
+    return request->done;
+  }
 
  private:
   void Serve();
 
-  const ReadableFile* file_;
+  const BrickFileReader* reader_;
   std::mutex mu_;
   std::condition_variable work_, done_;
   std::deque<Request*> queue_;
@@ -199,10 +211,8 @@ void BrickFileReader::IoThreads::Serve() {
     Request* r = queue_.front();
     queue_.pop_front();
     lock.unlock();
-    Result<const char*> got = ReadSpan(*file_, r->byte_start, r->byte_end, &r->buffer, &r->requested);
+    reader_->Fetch(r);
     lock.lock();
-    r->status = got.status();
-    r->data = got.ok() ? *got : nullptr;
     r->done = true;
     done_.notify_all();
   }
@@ -230,13 +240,14 @@ class BrickFileReader::Pipeline {
     while (!window_.empty()) {
       std::unique_ptr<Request> r = std::move(window_.front());
       window_.pop_front();
-      Wait(r.get());
+      WaitFront(r.get());
       reader_.bytes_read_.fetch_add(r->requested, std::memory_order_relaxed);
       VOXSTORE_RETURN_IF_ERROR(r->status);
       VOXSTORE_ASSIGN_OR_RETURN(const bool go_on, Consume(*r));
+      spare_buffers_.push_back(std::move(r->buffer));
       const RecordRange& range = ranges_[r->range];
       const uint64_t range_end = reader_.ChunkRange(range.first, range.count).end;
-      if (range.prefix && go_on && r->end < range_end) {  // the prefix goes on: its next request first
+      if (range.prefix && go_on && r->end < range_end && !r->continued) {  // the prefix goes on: next request first
         window_.push_front(NewRequest(r->range, r->end, range_end, 2 * r->grow));
       }
       Refill();
@@ -248,11 +259,62 @@ class BrickFileReader::Pipeline {
   void Wait(Request* r) {
     if (io_ != nullptr) io_->Wait(r);
   }
+  // Waits for `front` (just taken from the window); meanwhile, whenever a later prefix request
+  // completes, decides at once whether its prefix goes on and issues the continuation, so that
+  // dependent prefix reads overlap with the rest of the window.
+  void WaitFront(Request* front) {
+    if (io_ == nullptr) return;
+    for (;;) {
+      io_->WaitUntil([&] { return front->done || std::any_of(window_.begin(), window_.end(), [&](const auto& r) {
+                                    return r->done && Undecided(*r);
+                                  }); });
+      ContinueFinishedPrefixes();
+      if (io_->IsDone(front)) return;
+    }
+  }
+  // A prefix request whose continuation can be decided early: raw records (no decompression).
+  bool Undecided(const Request& r) const {
+    return ranges_[r.range].prefix && !r.continued && reader_.compression() == Compression::kNone;
+  }
+  void ContinueFinishedPrefixes() {
+    for (size_t i = 0; i < window_.size(); ++i) {
+      Request& r = *window_[i];
+      if (!Undecided(r) || !io_->IsDone(&r)) continue;
+      r.continued = true;
+      if (!r.status.ok() || r.checked_end < r.end) continue;  // reported when it reaches the front
+      const RecordRange& range = ranges_[r.range];
+      const uint64_t range_end = reader_.ChunkRange(range.first, range.count).end;
+      if (r.end == range_end || !AllHold(r)) continue;
+      window_.insert(window_.begin() + static_cast<std::ptrdiff_t>(i) + 1,
+                     NewRequest(r.range, r.end, range_end, 2 * r.grow));
+    }
+  }
+  // Whether the predicate holds for every record of the range in the (uncompressed) request.
+  bool AllHold(const Request& r) const {
+    const RecordRange& range = ranges_[r.range];
+    const uint64_t per_chunk = reader_.records_per_chunk();
+    const size_t rb = reader_.record_bytes();
+    for (uint64_t k = r.first; k < r.end; ++k) {
+      const char* raw = r.data + (reader_.chunks_[k].offset - r.byte_start);
+      const uint64_t base = k * per_chunk;
+      const uint64_t lo = std::max(range.first, base), hi = std::min(range.first + range.count, base + per_chunk);
+      for (uint64_t j = lo; j < hi; ++j) {
+        if (!predicate_(raw + (j - base) * rb)) return false;
+      }
+    }
+    return true;
+  }
   // A request for chunks from `first` (at most `limit` of them, coalesced up to
   // max_request_bytes), issued at once.
   std::unique_ptr<Request> NewRequest(size_t range, uint64_t first, uint64_t end, uint64_t limit) {
     const std::vector<ChunkEntry>& chunks = reader_.chunks_;
     auto r = std::make_unique<Request>();
+    if (!spare_buffers_.empty()) {  // fresh buffers would cost page faults on every request
+      r->buffer = std::move(spare_buffers_.back());
+      spare_buffers_.pop_back();
+    } else if (reader_.file_->MappedData() == nullptr) {  // room for any coalesced request
+      r->buffer = AlignedBuffer(reader_.options_.max_request_bytes + 2 * reader_.file_->alignment());
+    }
     r->range = range;
     r->first = first;
     r->grow = limit;
@@ -267,9 +329,7 @@ class BrickFileReader::Pipeline {
     r->byte_end = chunks[e - 1].offset + chunks[e - 1].stored_bytes;
     reader_.requests_.fetch_add(1, std::memory_order_relaxed);
     if (io_ == nullptr) {
-      Result<const char*> got = ReadSpan(*reader_.file_, r->byte_start, r->byte_end, &r->buffer, &r->requested);
-      r->status = got.status();
-      r->data = got.ok() ? *got : nullptr;
+      reader_.Fetch(r.get());
       r->done = true;
     } else {
       io_->Submit(r.get());
@@ -310,7 +370,7 @@ class BrickFileReader::Pipeline {
       const ChunkEntry& chunk = reader_.chunks_[k];
       const char* stored = r.data + (chunk.offset - start);
       reader_.chunks_read_.fetch_add(1, std::memory_order_relaxed);
-      if (Checksum64(stored, chunk.stored_bytes) != chunk.checksum) {
+      if (k == r.checked_end) {
         return Status::Corruption(reader_.path() + ": chunk " + std::to_string(k) + " checksum mismatch");
       }
       const char* raw = stored;
@@ -345,9 +405,25 @@ class BrickFileReader::Pipeline {
   size_t next_range_ = 0;
   uint64_t next_chunk_ = 0;  // next chunk to request of ranges_[next_range_] (0: its first)
   uint64_t taken_ = 0;
+  std::vector<AlignedBuffer> spare_buffers_;  // of consumed requests, for the next ones
   std::vector<char> raw_buffer_;
   std::unique_ptr<ZSTD_DCtx, DCtxFree> dctx_;
 };
+
+// Reads the request's bytes and checks its chunks' checksums up to the first mismatch (on the I/O
+// thread, so that checking runs in parallel with the caller's decoding).
+void BrickFileReader::Fetch(Request* r) const {
+  Result<const char*> got = ReadSpan(*file_, r->byte_start, r->byte_end, &r->buffer, &r->requested);
+  r->status = got.status();
+  if (!got.ok()) return;
+  r->data = *got;
+  r->checked_end = r->first;
+  while (r->checked_end < r->end) {
+    const ChunkEntry& chunk = chunks_[r->checked_end];
+    if (Checksum64(r->data + (chunk.offset - r->byte_start), chunk.stored_bytes) != chunk.checksum) break;
+    ++r->checked_end;
+  }
+}
 
 BrickFileReader::BrickFileReader(std::unique_ptr<ReadableFile> file, const BrickReaderOptions& options)
     : file_(std::move(file)), options_(options) {}
@@ -356,7 +432,7 @@ BrickFileReader::~BrickFileReader() = default;
 
 BrickFileReader::IoThreads* BrickFileReader::io_threads() const {
   if (file_->MappedData() != nullptr || options_.requests_in_flight <= 1) return nullptr;
-  std::call_once(io_once_, [&] { io_ = std::make_unique<IoThreads>(file_.get(), options_.requests_in_flight); });
+  std::call_once(io_once_, [&] { io_ = std::make_unique<IoThreads>(this, options_.requests_in_flight); });
   return io_.get();
 }
 

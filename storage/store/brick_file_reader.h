@@ -14,8 +14,8 @@
 // truncated while open, which published store files never are).
 // Reads in flight: unless the file is mapped, a reader keeps up to
 // BrickReaderOptions::requests_in_flight requests outstanding (its own I/O threads issue them
-// into per-request aligned buffers; the calling thread checks, decompresses and hands records to
-// the sink strictly in file-request order), within one range and, through ReadRanges(), across
+// into per-request aligned buffers and verify their chunks' checksums; the calling thread
+// decompresses and hands records to the sink strictly in file-request order), within one range and, through ReadRanges(), across
 // ranges. Prefix continuations are not issued speculatively, so bytes read stay what a
 // synchronous read would fetch.
 // Ownership: the reader owns its ReadableFile and its I/O threads (joined by the destructor).
@@ -126,6 +126,8 @@ class BrickFileReader {
   Status Load();
   Status CheckRange(uint64_t first, uint64_t count) const;
   uint64_t FirstRecordOf(uint64_t chunk) const { return chunk * records_per_chunk(); }
+  // Runs one request: its read and its chunks' checksums.
+  void Fetch(Request* request) const;
   // The I/O threads, started on first use; null when reads are synchronous.
   IoThreads* io_threads() const;
 
