@@ -7,6 +7,7 @@
 #include <type_traits>
 
 #include "index/partition/span_space_striping.h"
+#include "index/step/partitioned_reader.h"
 #include "storage/base/endian.h"
 
 namespace voxstore::query {

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "index/step/partitioned_reader.h"
+#include "index/step/time_step_reader.h"
 #include "query/isosurface_query.h"
 #include "query/mesh_sink.h"
 #include "storage/base/communicator.h"

@@ -187,7 +187,10 @@ Status GatherMesh(const QueryPlan& plan, Communicator& comm, CommandContext& ctx
     if (writer.ok()) gathered = std::move(*writer);
   }
   VOXSTORE_RETURN_IF_ERROR(AgreeOnStatus(comm, kTagPiecesIndex, opened));
-  return query::GatherPieces(comm, ctx.fs, RankPiecePath(plan, mesh, comm.rank()), gathered.get());
+  const Status s = query::GatherPieces(comm, ctx.fs, RankPiecePath(plan, mesh, comm.rank()), gathered.get());
+  // Rank 0 may have published the mesh before a later rank failed: take it back.
+  if (!s.ok() && comm.rank() == 0) (void)ctx.fs->RemoveFile(mesh);
+  return s;
 }
 
 // One (t, λ) on this rank: its mesh into its sink, then the pieces index or the gather.

@@ -13,22 +13,26 @@
 namespace voxstore::index {
 namespace {
 
-// The store's partitions.json: the recorded one (which `dirs`, when given, must equal), or a new one.
-Result<PartitionLayout> PrepareLayout(FileSystem* fs, const std::string& store_dir, const PartitionOptions& po) {
+Status ValidatePartitionOptions(const PartitionOptions& po) {
   if (po.partitions < 2) {
     return Status::InvalidArgument("--partitions " + std::to_string(po.partitions) +
                                    ": a partitioned store needs at least 2 partitions");
   }
-  if (!po.dirs.empty()) {
-    if (static_cast<int>(po.dirs.size()) != po.partitions) {
-      return Status::InvalidArgument("--partition-dirs: " + std::to_string(po.dirs.size()) + " directories for " +
-                                     std::to_string(po.partitions) + " partitions");
-    }
-    if (std::set<std::string>(po.dirs.begin(), po.dirs.end()).size() != po.dirs.size() ||
-        std::count(po.dirs.begin(), po.dirs.end(), "") > 0) {
-      return Status::InvalidArgument("--partition-dirs: expected distinct, non-empty directories");
-    }
+  if (po.dirs.empty()) return Status::Ok();
+  if (static_cast<int>(po.dirs.size()) != po.partitions) {
+    return Status::InvalidArgument("--partition-dirs: " + std::to_string(po.dirs.size()) + " directories for " +
+                                   std::to_string(po.partitions) + " partitions");
   }
+  if (std::set<std::string>(po.dirs.begin(), po.dirs.end()).size() != po.dirs.size() ||
+      std::count(po.dirs.begin(), po.dirs.end(), "") > 0) {
+    return Status::InvalidArgument("--partition-dirs: expected distinct, non-empty directories");
+  }
+  return Status::Ok();
+}
+
+// The store's partitions.json: the recorded one (which `dirs`, when given, must equal), or a new one.
+// REQUIRES: ValidatePartitionOptions(po) is OK.
+Result<PartitionLayout> PrepareLayout(FileSystem* fs, const std::string& store_dir, const PartitionOptions& po) {
   if (fs->FileExists(JoinPath(store_dir, kPartitionLayoutFileName))) {
     VOXSTORE_ASSIGN_OR_RETURN(PartitionLayout layout, ReadPartitionLayout(fs, store_dir));
     if (layout.partitions() != po.partitions || (!po.dirs.empty() && layout.dirs != po.dirs)) {
@@ -123,8 +127,8 @@ Result<PartitionedIngestResult> IngestPartitionedTimeStep(FileSystem* fs, const 
     return Status::InvalidArgument("timestep " + std::to_string(timestep) + ": expected 0.." +
                                    std::to_string(kMaxTimestep));
   }
+  VOXSTORE_RETURN_IF_ERROR(ValidatePartitionOptions(partition_options));
   const int p = partition_options.partitions;
-  if (p < 2) return PrepareLayout(fs, store_dir, partition_options).status();
   const MetacellGrid grid(info.dims, options.metacell_size);
   const ScalarType type = info.type;
   const size_t rb = grid.RecordBytes(type);
