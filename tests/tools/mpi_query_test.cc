@@ -3,8 +3,6 @@
 // equal the single-process mesh, rank 0 prints the balance line, and a missing partition, a corrupt
 // partition or a rank count other than the partition count fails every rank with one line, no
 // pieces index and no gathered mesh left behind, and no hang.
-#include <unistd.h>
-
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -17,27 +15,13 @@
 #include "query/ply_reader.h"
 #include "tests/query/mesh_checks.h"
 #include "tests/support/test_support.h"
+#include "tests/tools/cluster/mpirun.h"
 
 namespace voxstore {
 namespace {
 
 using testing::RunCommand;
 using testing::VoxstoreBinary;
-
-bool HaveMpirun() {
-  std::string out;
-  return RunCommand("command -v mpirun", &out) == 0;
-}
-
-// mpirun as the cluster tests run it (tests/tools/cluster/mpi_world_test.cc): root allowed,
-// oversubscribed, copy-in/copy-out shared memory, and a bound on the whole run.
-std::string Mpirun(int ranks) {
-  return "OMPI_MCA_btl_vader_single_copy_mechanism=none timeout 120 mpirun -np " + std::to_string(ranks) +
-         " --oversubscribe " + (geteuid() == 0 ? "--allow-run-as-root " : "");
-}
-
-#define REQUIRE_MPIRUN() \
-  if (!HaveMpirun()) GTEST_SKIP() << "mpirun is not installed"
 
 query::Mesh Weld(const query::Mesh& mesh) {
   query::Mesh out;
@@ -77,6 +61,17 @@ query::Mesh ReadPieces(const std::string& dir, const std::string& index_path, in
   return all;
 }
 
+// The one JSON line of `out` (rank 0's; other lines may be launcher warnings); discarded when there
+// is none or more than one.
+nlohmann::json OnlyJsonLine(const std::string& out) {
+  std::istringstream in(out);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) {
+    if (!line.empty() && line[0] == '{') lines.push_back(line);
+  }
+  return lines.size() == 1 ? nlohmann::json::parse(lines[0], nullptr, false) : nlohmann::json(nlohmann::json::value_t::discarded);
+}
+
 class MpiQueryTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -103,21 +98,21 @@ class MpiQueryTest : public ::testing::Test {
 };
 
 TEST_F(MpiQueryTest, PiecesAndGatheredMeshEqualTheSingleProcessMesh) {
-  REQUIRE_MPIRUN();
+  VOXSTORE_REQUIRE_MPIRUN();
   for (int p = 1; p <= 4; ++p) {
     SCOPED_TRACE(std::string("p=") + std::to_string(p));
     const std::string mesh = dir_.File(std::string("m") + std::to_string(p) + ".ply");
     std::string out;
-    ASSERT_EQ(Run("query --store " + Store(p) + " --iso 130 --json --out " + mesh, &out, Mpirun(p)), 0) << out;
-    const nlohmann::json j = nlohmann::json::parse(out, nullptr, false);
-    ASSERT_FALSE(j.is_discarded()) << out;  // one line, from rank 0 only
+    ASSERT_EQ(Run("query --store " + Store(p) + " --iso 130 --json --out " + mesh, &out, testing::Mpirun(p)), 0) << out;
+    const nlohmann::json j = OnlyJsonLine(out);
+    ASSERT_FALSE(j.is_discarded()) << out;
     EXPECT_EQ(j["ranks"].size(), static_cast<size_t>(p));
     EXPECT_EQ(j["triangles"].get<size_t>(), single_.triangle_count());
     EXPECT_LE(j["balance"]["max_minus_min"].get<double>(), j["balance"]["bound"].get<double>());
     EXPECT_TRUE(query::testing::SameMesh(single_, Weld(ReadPieces(dir_.path(), mesh + ".pieces.json", p))));
 
     const std::string gathered = dir_.File(std::string("g") + std::to_string(p) + ".ply");
-    ASSERT_EQ(Run("query --store " + Store(p) + " --iso 130 --gather --out " + gathered, &out, Mpirun(p)), 0) << out;
+    ASSERT_EQ(Run("query --store " + Store(p) + " --iso 130 --gather --out " + gathered, &out, testing::Mpirun(p)), 0) << out;
     EXPECT_TRUE(query::testing::SameMesh(single_, Weld(ReadMesh(gathered))));
     for (int r = 0; r < p; ++r) {
       EXPECT_FALSE(std::filesystem::exists(gathered + "." + std::to_string(r) + ".piece.tmp"));
@@ -169,27 +164,27 @@ void ExpectEveryRankFails(const std::string& out, int status, const std::string&
 }
 
 TEST_F(MpiQueryTest, RankCountOtherThanPartitionsFailsEveryRank) {
-  REQUIRE_MPIRUN();
+  VOXSTORE_REQUIRE_MPIRUN();
   std::string out;
   const std::string mesh = dir_.File("x.ply");
-  const int status = Run("query --store " + Store(3) + " --iso 130 --out " + mesh, &out, Mpirun(2));
+  const int status = Run("query --store " + Store(3) + " --iso 130 --out " + mesh, &out, testing::Mpirun(2));
   ExpectEveryRankFails(out, status, "voxstore query: rank 0: store " + Store(3) + " has 3 partition(s); run 3 rank(s), not 2",
                        2, mesh);
 }
 
 TEST_F(MpiQueryTest, MissingPartitionFailsEveryRank) {
-  REQUIRE_MPIRUN();
+  VOXSTORE_REQUIRE_MPIRUN();
   std::filesystem::rename(Store(3) + "/part-001", dir_.File("moved"));
   std::string out;
   const std::string mesh = dir_.File("y.ply");
-  const int status = Run("query --store " + Store(3) + " --iso 130 --gather --out " + mesh, &out, Mpirun(3));
+  const int status = Run("query --store " + Store(3) + " --iso 130 --gather --out " + mesh, &out, testing::Mpirun(3));
   ExpectEveryRankFails(out, status, "voxstore query: rank 1: store " + Store(3) + ": partition 1 (" + Store(3) +
                                         "/part-001): " + Store(3) + "/part-001: not a voxstore store",
                        3, mesh);
 }
 
 TEST_F(MpiQueryTest, CorruptPartitionFailsEveryRank) {
-  REQUIRE_MPIRUN();
+  VOXSTORE_REQUIRE_MPIRUN();
   std::string bricks;
   for (const auto& e : std::filesystem::recursive_directory_iterator(Store(2) + "/part-001")) {
     if (e.path().filename() == "bricks") bricks = e.path();
@@ -205,7 +200,7 @@ TEST_F(MpiQueryTest, CorruptPartitionFailsEveryRank) {
   }
   std::string out;
   const std::string mesh = dir_.File("z.ply");
-  const int status = Run("query --store " + Store(2) + " --iso 130 --out " + mesh, &out, Mpirun(2));
+  const int status = Run("query --store " + Store(2) + " --iso 130 --out " + mesh, &out, testing::Mpirun(2));
   ExpectEveryRankFails(out, status, "voxstore query: rank 1: ", 2, mesh);
 }
 
