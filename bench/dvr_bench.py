@@ -7,7 +7,8 @@ on the same volume, image size, camera and the matching 1D transfer function, in
 For each volume and size: a k sweep (--ks, one warm frame per view and k), the best k (highest fps in
 the sweep), then k = 0 and the best k again, --repeats warm frames per view each (median per view),
 and VTK (--repeats frames per view after one untimed frame). Ours and VTK's are both warm frames: the
-data in memory (`voxstore render --repeat`: the first frame pages the blocks in and is not timed).
+data in memory (`voxstore render --repeat`: the first frame pages the blocks in and is not timed;
+--cache-budget 8G holds every block of these volumes).
 Every volume is ingested once into a store in a scratch directory.
 
 Usage: bench/dvr_bench.py BUILD_DIR [--data DIR] [--sizes 512,1024] [--threads 2] [--views 6]
@@ -49,7 +50,7 @@ VIEWS = [(15, 12), (45, 12), (75, 12), (15, 102), (45, 102), (75, 102)]
 def voxstore_render(binary, store, tf, size, k, threads, phi, theta, out, frames):
     cmd = [binary, "render", "--store", store, "--timestep", "0", "--mode", "dvr", "--tf", tf, "--view", "far",
            "--phi", str(phi), "--theta", str(theta), "--size", f"{size}x{size}", "--k", str(k), "--threads",
-           str(threads), "--out", out, "--json", "--repeat", str(frames)]
+           str(threads), "--out", out, "--json", "--repeat", str(frames), "--cache-budget", "8G"]
     res = subprocess.run(cmd, capture_output=True, text=True, check=True)
     return json.loads(res.stdout.strip().splitlines()[-1])
 

@@ -4,7 +4,8 @@
 
 Subcommands (each prints Markdown tables; every render is `voxstore render --store ... --json`, and
 times are the renderer's own, phase I + phase II, of warm frames: `--repeat` renders an untimed
-first frame that pages the blocks in; the block files are built by ingest before):
+first frame that pages the blocks in, under a cache budget (8G) that holds every block of these
+volumes; the block files are built by ingest before):
   tables   Tables 5.5/5.6: the six views of §5.6 (phi in {15, 45, 75} x theta in {22.5, 45}), far and
            close, per volume and image size: traversal steps and fps (frames per second averaged over
            the six views) of octree and hybrid; checks that both hit the same number of pixels.
@@ -64,7 +65,7 @@ def ingest(binary, data, tmp, name, rel):
 def render(binary, store, iso, view, phi, theta, size, k, threads, out, frames):
     cmd = [binary, "render", "--store", store, "--timestep", "0", "--mode", "iso", "--iso", str(iso), "--view", view,
            "--phi", str(phi), "--theta", str(theta), "--size", f"{size}x{size}", "--k", str(k), "--threads",
-           str(threads), "--out", out, "--json", "--repeat", str(frames)]
+           str(threads), "--out", out, "--json", "--repeat", str(frames), "--cache-budget", "8G"]
     return json.loads(subprocess.run(cmd, check=True, capture_output=True, text=True).stdout.strip().splitlines()[-1])
 
 
@@ -167,7 +168,7 @@ def cmd_cachegrind(a, tmp, out):
                 cmd = ["valgrind", "--tool=cachegrind", "--cache-sim=yes", f"--cachegrind-out-file={cg}", a.binary,
                        "render", "--store", store, "--timestep", "0", "--mode", "iso", "--iso", str(iso), "--view",
                        view, "--phi", "45", "--theta", "22.5", "--size", f"{size}x{size}", "--k", str(k),
-                       "--threads", "1", "--out", out]
+                       "--threads", "1", "--cache-budget", "8G", "--out", out]
                 res = subprocess.run(cmd, check=True, capture_output=True, text=True)
                 counts = {}
                 for key in ("D1  misses", "LLd misses", "D   refs"):

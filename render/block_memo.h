@@ -24,7 +24,7 @@ namespace voxstore::render {
 template <typename Payload>
 class BlockMemo {
  public:
-  static constexpr int kSlotBits = 10;
+  static constexpr int kSlotBits = 12;
   static constexpr size_t kSlots = size_t{1} << kSlotBits;
 
   struct Slot {

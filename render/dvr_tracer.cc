@@ -106,8 +106,7 @@ void DvrTracer::CompositeSpan(const Ray& ray, const DvrBlockMemo::Slot& slot, do
     } else {
       const TfSample s = frame_.tf->Evaluate(v, g);
       rgb[0] = s.r, rgb[1] = s.g, rgb[2] = s.b;
-      // 1 − exp(−x) as −expm1(−x): accurate for small x, and in float (ample for 8-bit output).
-      alpha = s.opacity > 0 ? -static_cast<double>(std::expm1(-s.opacity * static_cast<float>(step))) : 0.0;
+      alpha = s.opacity > 0 ? 1 - std::exp(-static_cast<double>(s.opacity) * step) : 0.0;  // libm's expm1f is slower
     }
     state->last_index = i;
     state->last_value = v;
