@@ -12,6 +12,7 @@ voxstore_library(voxstore_tools
   info_command.cc
   ingest_command.cc
   query_image.cc
+  query_report.cc
   render_command.cc
   query_command.cc
   source_options.cc
@@ -22,6 +23,7 @@ target_link_libraries(voxstore_tools PUBLIC voxstore_query voxstore_render voxst
   PRIVATE nlohmann_json::nlohmann_json)
 add_subdirectory(cluster)
 target_link_libraries(voxstore_tools PUBLIC voxstore_cluster)
+target_compile_definitions(voxstore_tools PRIVATE VOXSTORE_WITH_MPI=$<BOOL:${VOXSTORE_WITH_MPI}>)
 
 add_executable(voxstore main.cc)
 target_link_libraries(voxstore PRIVATE voxstore_tools)

@@ -8,6 +8,7 @@
 // `mesh.<r>.ply`; rank 0 then writes `mesh.ply.pieces.json` listing them, or with --gather streams
 // the pieces into one `mesh.ply`. RunRank() is one rank's whole run; MakeRankSink() makes the sink
 // its mesh goes to.
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <thread>
@@ -19,8 +20,8 @@
 #include "tools/cli_values.h"
 #include "tools/cluster/mpi_world.h"
 #include "tools/command.h"
-#include "tools/format.h"
 #include "tools/query_image.h"
+#include "tools/query_report.h"
 
 namespace voxstore::tools {
 
@@ -79,73 +80,6 @@ std::string BaseName(const std::string& path) {
   return slash == std::string::npos ? path : path.substr(slash + 1);
 }
 
-nlohmann::json SecondsJson(const query::QueryStats& s) {
-  return {{"retrieval", s.retrieval_seconds},
-          {"triangulation", s.triangulation_seconds},
-          {"output", s.output_seconds},
-          {"total", s.total_seconds}};
-}
-
-nlohmann::json StatsJson(int64_t t, double iso, const query::QueryStats& s) {
-  return {{"timestep", t},
-          {"iso", iso},
-          {"active_metacells", s.active_metacells},
-          {"active_cells", s.active_cells},
-          {"triangles", s.triangles},
-          {"vertices", s.vertices},
-          {"bytes_read", s.bytes_read},
-          {"active_bytes", s.active_bytes},
-          {"requests", s.requests},
-          {"ranges", s.ranges},
-          {"triangles_per_second", s.total_seconds > 0 ? s.triangles / s.total_seconds : 0.0},
-          {"read_mb_per_second", s.retrieval_seconds > 0 ? s.bytes_read / 1e6 / s.retrieval_seconds : 0.0},
-          {"seconds", SecondsJson(s)}};
-}
-
-// The DESIGN.md line of a distributed query: the totals plus "ranks" and "balance".
-nlohmann::json DistributedJson(int64_t t, double iso, const query::DistributedQueryResult& r) {
-  nlohmann::json j = StatsJson(t, iso, r.total);
-  j["ranks"] = nlohmann::json::array();
-  for (size_t k = 0; k < r.ranks.size(); ++k) {
-    const query::QueryStats& s = r.ranks[k];
-    j["ranks"].push_back({{"rank", k},
-                          {"active_metacells", s.active_metacells},
-                          {"triangles", s.triangles},
-                          {"vertices", s.vertices},
-                          {"bytes_read", s.bytes_read},
-                          {"seconds", SecondsJson(s)}});
-  }
-  j["balance"] = {{"max_minus_min", r.balance.max_minus_min()},
-                  {"bound", r.balance.bound},
-                  {"metacells", r.balance.metacells},
-                  {"max_active", r.balance.max_active},
-                  {"min_active", r.balance.min_active}};
-  return j;
-}
-
-void PrintStats(std::ostream& os, int64_t t, double iso, const query::QueryStats& s) {
-  os << "t=" << t << " iso=" << iso << ": " << s.active_metacells << " active metacells, " << s.triangles
-     << " triangles, " << s.vertices << " vertices; read " << FormatBytes(s.bytes_read) << " in " << s.requests
-     << " requests (" << FormatFixed(s.active_bytes ? static_cast<double>(s.bytes_read) / s.active_bytes : 1.0, 3)
-     << "x the active records), retrieval " << FormatSeconds(s.retrieval_seconds) << " ("
-     << FormatFixed(s.retrieval_seconds > 0 ? s.bytes_read / 1e6 / s.retrieval_seconds : 0, 0)
-     << " MB/s), triangulation " << FormatSeconds(s.triangulation_seconds) << ", output "
-     << FormatSeconds(s.output_seconds) << ", total " << FormatSeconds(s.total_seconds) << " ("
-     << FormatFixed(s.total_seconds > 0 ? s.triangles / 1e6 / s.total_seconds : 0, 2) << " M triangles/s)\n";
-}
-
-void PrintDistributedStats(std::ostream& os, int64_t t, double iso, const query::DistributedQueryResult& r) {
-  PrintStats(os, t, iso, r.total);
-  for (size_t k = 0; k < r.ranks.size(); ++k) {
-    const query::QueryStats& s = r.ranks[k];
-    os << "  rank " << k << ": " << s.active_metacells << " active metacells, " << s.triangles << " triangles, "
-       << "retrieval " << FormatSeconds(s.retrieval_seconds) << ", triangulation "
-       << FormatSeconds(s.triangulation_seconds) << ", total " << FormatSeconds(s.total_seconds) << "\n";
-  }
-  os << "  balance: max - min active metacells " << r.balance.max_minus_min() << " (bound 2*sqrt(N/p) = "
-     << FormatFixed(r.balance.bound, 1) << " for N = " << r.balance.metacells << ", p = " << r.ranks.size() << ")\n";
-}
-
 // The sink rank `rank`'s mesh of (t, λ) goes to: a counter, the mesh file, stdout, or its piece.
 Result<std::unique_ptr<query::MeshSink>> MakeRankSink(const QueryPlan& plan, CommandContext& ctx, int rank,
                                                       const std::string& mesh) {
@@ -193,36 +127,45 @@ Status GatherMesh(const QueryPlan& plan, Communicator& comm, CommandContext& ctx
   return s;
 }
 
-// One (t, λ) on this rank: its mesh into its sink, then the pieces index or the gather.
+// One (t, λ) on this rank: its mesh into its sink (and its image), then the pieces index or the
+// gather. Rank 0's `figures` get every rank's statistics.
 Status RunOneQuery(const QueryPlan& plan, Communicator& comm, CommandContext& ctx, const index::TimeStep& step,
-                   int64_t t, double iso, query::DistributedQueryResult* result) {
-  const std::string mesh = MeshPath(plan.out, plan.several(), t, iso);
+                   QueryFigures* figures) {
+  const std::string mesh = MeshPath(plan.out, plan.several(), figures->timestep, figures->iso);
   auto sink = MakeRankSink(plan, ctx, comm.rank(), mesh);
   VOXSTORE_RETURN_IF_ERROR(AgreeOnStatus(comm, kTagPiecesIndex, sink.status()));
   std::unique_ptr<RasterizingMeshSink> raster = plan.image ? plan.image->MakeSink(sink->get()) : nullptr;
   if (plan.drop_cache) step.bricks->DropCache();
   const std::string piece = RankPiecePath(plan, mesh, comm.rank());
-  Status s = query::RunDistributedQuery(comm, step, iso, plan.query_options,
-                                        raster ? raster.get() : sink->get(), result);
-  if (s.ok() && raster) s = plan.image->Write(ctx.fs, raster.get(), &comm, nullptr);
+  Status s = query::RunDistributedQuery(comm, step, figures->iso, plan.query_options,
+                                        raster ? raster.get() : sink->get(), &figures->result);
+  if (s.ok() && raster) {
+    render::CompositeStats composite;
+    s = plan.image->Write(ctx.fs, raster.get(), &comm, &composite);
+    if (s.ok()) {
+      auto seconds = GatherImageSeconds(comm, {raster->rasterization_seconds(), composite.seconds});
+      s = seconds.status();
+      if (s.ok()) figures->image = std::move(*seconds);
+    }
+  }
   if (s.ok() && plan.distributed && !plan.count_only) {
-    s = plan.gather ? GatherMesh(plan, comm, ctx, mesh) : WritePiecesIndex(comm, ctx, mesh, t, iso, *result);
+    s = plan.gather ? GatherMesh(plan, comm, ctx, mesh)
+                    : WritePiecesIndex(comm, ctx, mesh, figures->timestep, figures->iso, figures->result);
   }
   // A failed run leaves no piece, and a gather leaves only the gathered mesh.
   if (plan.distributed && !plan.count_only && (!s.ok() || plan.gather)) (void)ctx.fs->RemoveFile(piece);
   return s;
 }
 
-void Report(const QueryPlan& plan, std::ostream& os, int ranks, int64_t t, double iso,
-            const query::DistributedQueryResult& r) {
-  const query::QueryStats& s = plan.distributed ? r.total : r.local;
-  const std::string mesh = MeshPath(plan.out, plan.several(), t, iso);
+void Report(const QueryPlan& plan, std::ostream& os, int ranks, const QueryFigures& f) {
   if (plan.json) {
-    os << (plan.distributed ? DistributedJson(t, iso, r) : StatsJson(t, iso, s)).dump() << "\n";
+    os << QueryFiguresJson(f, plan.distributed) << "\n";
   } else if (plan.stats) {
-    plan.distributed ? PrintDistributedStats(os, t, iso, r) : PrintStats(os, t, iso, s);
+    PrintQueryFigures(os, f, plan.distributed);
   } else {
-    os << "t=" << t << " iso=" << iso << ": " << s.triangles << " triangles, " << s.vertices << " vertices";
+    const query::QueryStats& s = plan.distributed ? f.result.total : f.result.local;
+    const std::string mesh = MeshPath(plan.out, plan.several(), f.timestep, f.iso);
+    os << "t=" << f.timestep << " iso=" << f.iso << ": " << s.triangles << " triangles, " << s.vertices << " vertices";
     if (!plan.count_only) {
       os << " -> " << (!plan.distributed ? mesh
                        : plan.gather      ? mesh + " (gathered from " + std::to_string(ranks) + " ranks)"
@@ -239,12 +182,21 @@ Status RunRank(const QueryPlan& plan, Communicator& comm, CommandContext& ctx) {
     VOXSTORE_ASSIGN_OR_RETURN(index::TimeStep step,
                               query::OpenRankTimeStep(comm, ctx.fs, plan.store, t, plan.file_options));
     for (double iso : plan.isos) {
-      query::DistributedQueryResult result;
-      VOXSTORE_RETURN_IF_ERROR(RunOneQuery(plan, comm, ctx, step, t, iso, &result));
-      if (comm.rank() == 0) Report(plan, report, comm.size(), t, iso, result);
+      QueryFigures figures{.timestep = t, .iso = iso};
+      VOXSTORE_RETURN_IF_ERROR(RunOneQuery(plan, comm, ctx, step, &figures));
+      if (comm.rank() == 0) Report(plan, report, comm.size(), figures);
     }
   }
   return Status::Ok();
+}
+
+// How many ranks share this machine's cores: the in-process ranks, or under mpirun the ranks the
+// launcher started on this node (Open MPI's OMPI_COMM_WORLD_LOCAL_SIZE; the whole world when unset).
+int RanksOnThisMachine(const Communicator* world, int partitions) {
+  if (world == nullptr) return partitions;
+  const char* local = std::getenv("OMPI_COMM_WORLD_LOCAL_SIZE");
+  const int n = local ? std::atoi(local) : 0;
+  return n > 0 ? n : world->size();
 }
 
 // Runs `ranks` ranks as threads of this process; the statuses agree, so the first is returned.
@@ -277,7 +229,7 @@ int RunQuery(const std::vector<std::string>& args, CommandContext& ctx) {
       ("normals", po::bool_switch(&plan.query_options.normals), "write per-vertex normals from the gradient")
       ("io", po::value(&io)->default_value("direct"), "brick reads: direct, mmap or buffered")
       ("drop-cache", po::bool_switch(&plan.drop_cache), "drop the brick file's cached pages before each query (cold cache)")
-      ("threads", po::value(&plan.query_options.threads)->default_value(0), "triangulation threads per rank (0 = all cores, shared by in-process ranks)")
+      ("threads", po::value(&plan.query_options.threads)->default_value(0), "triangulation threads per rank (0 = all cores, shared by the ranks on this machine)")
       ("memory-budget", po::value(&budget)->default_value("1G"), "memory for records in flight")
       ("stats", po::bool_switch(&plan.stats), "print per-query statistics (per rank and the load balance when partitioned)")
       ("json", po::bool_switch(&plan.json), "print one JSON object per query");
@@ -330,8 +282,8 @@ int RunQuery(const std::vector<std::string>& args, CommandContext& ctx) {
   if (plan.gather && (!plan.distributed || plan.count_only)) {
     return ReportError("query", Status::InvalidArgument("--gather: needs several ranks (a partitioned store or mpirun) and --out"), ctx);
   }
-  if (world == nullptr && plan.distributed && plan.query_options.threads == 0) {
-    plan.query_options.threads = std::max(1, ResolveThreads(0) / partitions);
+  if (plan.distributed && plan.query_options.threads == 0) {
+    plan.query_options.threads = std::max(1, ResolveThreads(0) / RanksOnThisMachine(world.get(), partitions));
   }
   const Status s = world ? RunRank(plan, *world, ctx) : RunRanksInProcess(plan, partitions, ctx);
   if (!s.ok()) {

@@ -1,5 +1,8 @@
 #include "tools/query_image.h"
 
+#include <chrono>
+#include <cstring>
+
 namespace voxstore::tools {
 
 namespace po = boost::program_options;
@@ -19,7 +22,10 @@ Status RasterizingMeshSink::AddVertices(std::span<const float> positions, std::s
 }
 
 Status RasterizingMeshSink::AddTriangles(std::span<const uint32_t> indices) {
-  VOXSTORE_RETURN_IF_ERROR(rasterizer_.AddTriangles(positions_, indices));
+  const auto start = std::chrono::steady_clock::now();
+  const Status drawn = rasterizer_.AddTriangles(positions_, indices);
+  rasterization_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  VOXSTORE_RETURN_IF_ERROR(drawn);
   return next_ ? next_->AddTriangles(indices) : Status::Ok();
 }
 
@@ -50,6 +56,24 @@ Status QueryImage::Write(FileSystem* fs, RasterizingMeshSink* sink, Communicator
   Status written = composite.status();
   if (composite.ok() && comm->rank() == 0) written = render::WriteImage(fs, path_, *composite);
   return AgreeOnStatus(*comm, kQueryImageTag, written);
+}
+
+Result<std::vector<ImageSeconds>> GatherImageSeconds(Communicator& comm, const ImageSeconds& mine) {
+  auto gathered = GatherToRoot(comm, kQueryImageSecondsTag, std::as_bytes(std::span(&mine, 1)));
+  std::vector<ImageSeconds> seconds;
+  Status decoded = gathered.status();
+  for (size_t k = 0; gathered.ok() && k < gathered->size(); ++k) {
+    const std::vector<std::byte>& bytes = (*gathered)[k];
+    if (bytes.size() != sizeof(ImageSeconds)) {
+      decoded = Status::Corruption("image seconds of rank " + std::to_string(k) + ": " +
+                                   std::to_string(bytes.size()) + " bytes, expected " +
+                                   std::to_string(sizeof(ImageSeconds)));
+      break;
+    }
+    std::memcpy(&seconds.emplace_back(), bytes.data(), sizeof(ImageSeconds));
+  }
+  VOXSTORE_RETURN_IF_ERROR(AgreeOnStatus(comm, kQueryImageSecondsDoneTag, decoded));
+  return seconds;
 }
 
 }  // namespace voxstore::tools

@@ -6,7 +6,8 @@
 //
 // Use: AddQueryImageOptions on the command's options; QueryImage::Open after parsing (null
 // without --image); MakeSink for the query, in front of the mesh sink the query would use anyway;
-// after the query, Write on every rank. QueryImage owns the camera; a sink borrows its `next`.
+// after the query, Write on every rank, then GatherImageSeconds for the rasterization and
+// compositing times of every rank. QueryImage owns the camera; a sink borrows its `next`.
 // Thread safety: one thread at a time per object (a sink is called as MeshSink says).
 #pragma once
 
@@ -29,8 +30,11 @@
 
 namespace voxstore::tools {
 
-// Messages of QueryImage::Write's agreement (compositing's tag range is 200-299).
+// Messages of QueryImage::Write's agreement and of GatherImageSeconds (compositing's tag range
+// is 200-299).
 inline constexpr int kQueryImageTag = 250;
+inline constexpr int kQueryImageSecondsTag = 251;      // the gather
+inline constexpr int kQueryImageSecondsDoneTag = 252;  // its agreement
 
 struct QueryImageArgs {
   std::string image;   // --image: .png or .exr; empty: no image
@@ -53,12 +57,25 @@ class RasterizingMeshSink final : public query::MeshSink {
 
   const render::Rasterizer& rasterizer() const { return rasterizer_; }
   render::Image TakeImage() { return rasterizer_.TakeImage(); }
+  // Wall time spent drawing triangles so far (part of the query's output time).
+  double rasterization_seconds() const { return rasterization_seconds_; }
 
  private:
   render::Rasterizer rasterizer_;
   query::MeshSink* next_;
   std::vector<float> positions_;
+  double rasterization_seconds_ = 0;
 };
+
+// One rank's image times: `query --stats/--json` report them as "rasterization" and "compositing".
+struct ImageSeconds {
+  double rasterization = 0;  // RasterizingMeshSink::rasterization_seconds()
+  double compositing = 0;    // CompositeStats::seconds of QueryImage::Write (0 in one process)
+};
+
+// Rank 0 gets every rank's `mine`, by rank; the other ranks get an empty vector. Every rank returns
+// the same Status.
+Result<std::vector<ImageSeconds>> GatherImageSeconds(Communicator& comm, const ImageSeconds& mine);
 
 class QueryImage {
  public:

@@ -1,8 +1,12 @@
 // `voxstore query --image` end to end: one process on a plain store, and p ranks (under mpirun, and
-// as threads of one process) on stores partitioned p ways, give the same image pixel for pixel.
+// as threads of one process) on stores partitioned p ways, give the same image pixel for pixel, and
+// --json reports the rasterization and compositing seconds, per rank when there are several.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
+#include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
 #include "render/image.h"
@@ -87,6 +91,49 @@ TEST_F(QueryImageMpirunTest, ImageFlagErrorsAreOneLine) {
             0);
   EXPECT_EQ(output, "voxstore query: --image and --camera: give both or neither\n");
   EXPECT_NE(RunCommand(Query(1, "x.png") + " --iso 100,128 2>&1", &output), 0);
+}
+
+// The one JSON line of `output` (other lines may be launcher warnings); discarded unless exactly one.
+nlohmann::json OnlyJsonLine(const std::string& output) {
+  std::istringstream in(output);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) {
+    if (!line.empty() && line[0] == '{') lines.push_back(line);
+  }
+  return lines.size() == 1 ? nlohmann::json::parse(lines[0], nullptr, false)
+                           : nlohmann::json(nlohmann::json::value_t::discarded);
+}
+
+// The totals' image seconds are the slowest rank's; every rank reports both.
+void ExpectImageSeconds(const nlohmann::json& j, int ranks) {
+  ASSERT_EQ(j["ranks"].size(), static_cast<size_t>(ranks)) << j;
+  double rasterization = 0, compositing = 0;
+  for (const auto& rank : j["ranks"]) {
+    ASSERT_TRUE(rank["seconds"].contains("rasterization")) << j;
+    ASSERT_TRUE(rank["seconds"].contains("compositing")) << j;
+    rasterization = std::max(rasterization, rank["seconds"]["rasterization"].get<double>());
+    compositing = std::max(compositing, rank["seconds"]["compositing"].get<double>());
+  }
+  EXPECT_EQ(j["seconds"]["rasterization"].get<double>(), rasterization) << j;
+  EXPECT_EQ(j["seconds"]["compositing"].get<double>(), compositing) << j;
+}
+
+TEST_F(QueryImageMpirunTest, JsonReportsRasterizationAndCompositingSeconds) {
+  std::string output;
+  ASSERT_EQ(RunCommand(Query(1, "single.exr") + " --json 2>&1", &output), 0) << output;
+  nlohmann::json j = OnlyJsonLine(output);
+  ASSERT_FALSE(j.is_discarded()) << output;
+  EXPECT_GE(j["seconds"]["rasterization"].get<double>(), 0) << j;
+  EXPECT_EQ(j["seconds"]["compositing"].get<double>(), 0) << "one process composites nothing: " << j;
+  ASSERT_EQ(RunCommand(testing::VoxstoreBinary() + " query --iso 128 --store " + Store(1) + " --json 2>&1", &output), 0);
+  j = OnlyJsonLine(output);
+  EXPECT_FALSE(j["seconds"].contains("rasterization")) << "no image, no image seconds: " << j;
+
+  ASSERT_EQ(RunCommand(Query(3, "threads3.exr") + " --json 2>&1", &output), 0) << output;
+  ExpectImageSeconds(OnlyJsonLine(output), 3);
+  if (!testing::MpirunUnavailable().empty()) return;
+  ASSERT_EQ(RunCommand(testing::Mpirun(2) + Query(2, "mpi2.exr") + " --json 2>&1", &output), 0) << output;
+  ExpectImageSeconds(OnlyJsonLine(output), 2);
 }
 
 }  // namespace

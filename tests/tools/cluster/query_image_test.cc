@@ -112,5 +112,26 @@ TEST(QueryImageTest, RankZeroWritesTheImageOfOneProcess) {
   EXPECT_EQ(composite->rgba, expected->rgba);
 }
 
+TEST(QueryImageTest, GatherImageSecondsGivesRankZeroEveryRanksFiguresByRank) {
+  constexpr int kRanks = 3;
+  auto comms = MakeInProcessCommunicators(kRanks, 10s);
+  std::vector<Result<std::vector<ImageSeconds>>> results(kRanks, std::vector<ImageSeconds>());
+  std::vector<std::thread> threads;
+  for (int r = 0; r < kRanks; ++r) {
+    threads.emplace_back([&, r] { results[r] = GatherImageSeconds(*comms[r], {0.5 + r, 2.0 * r}); });
+  }
+  for (auto& t : threads) t.join();
+  ASSERT_TRUE(results[0].ok()) << results[0].status().message();
+  ASSERT_EQ(results[0]->size(), static_cast<size_t>(kRanks));
+  for (int r = 0; r < kRanks; ++r) {
+    EXPECT_EQ((*results[0])[r].rasterization, 0.5 + r);
+    EXPECT_EQ((*results[0])[r].compositing, 2.0 * r);
+  }
+  for (int r = 1; r < kRanks; ++r) {
+    ASSERT_TRUE(results[r].ok()) << results[r].status().message();
+    EXPECT_TRUE(results[r]->empty());
+  }
+}
+
 }  // namespace
 }  // namespace voxstore::tools
