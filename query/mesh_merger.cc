@@ -18,17 +18,19 @@ Status MeshMerger::Merge(const BatchMesh& batch) {
   auto take = [&](uint32_t v) {  // batch vertex v is new to the mesh: the next number
     remap_[v] = static_cast<uint32_t>(next++);
     positions_.insert(positions_.end(), batch.positions.data() + 3 * v, batch.positions.data() + 3 * v + 3);
-    if (normals) normals_.insert(normals_.end(), batch.normals.data() + 3 * v, batch.normals.data() + 3 * v + 3);
+    if (normals)
+      normals_.insert(normals_.end(), batch.normals.data() + 3 * v, batch.normals.data() + 3 * v + 3);
   };
   // Shared vertices first, in batch order: an edge already produced (by an earlier batch or
   // earlier in this one) maps to its vertex; a new edge is numbered now and waits for the others.
   constexpr size_t kPrefetchAhead = 8;  // the map is large and probed at random: hide the misses
-  for (size_t i = 0; i < std::min(kPrefetchAhead, batch.shared.size()); ++i) open_.Prefetch(batch.shared[i].edge);
+  for (size_t i = 0; i < std::min(kPrefetchAhead, batch.shared.size()); ++i)
+    open_.Prefetch(batch.shared[i].edge);
   for (size_t i = 0; i < batch.shared.size(); ++i) {
     if (i + kPrefetchAhead < batch.shared.size()) open_.Prefetch(batch.shared[i + kPrefetchAhead].edge);
     const BatchMesh::SharedVertex& shared = batch.shared[i];
-    auto [open, inserted] =
-        open_.Insert(shared.edge, OpenVertex{static_cast<uint32_t>(next), static_cast<uint32_t>(shared.sharers - 1)});
+    auto [open, inserted] = open_.Insert(
+        shared.edge, OpenVertex{static_cast<uint32_t>(next), static_cast<uint32_t>(shared.sharers - 1)});
     if (inserted) {
       take(shared.vertex);
     } else {

@@ -5,9 +5,9 @@
 // vertices get new global numbers, its new shared vertices first, in batch order.
 //
 // Memory: the map holds the shared vertices that not every metacell containing their edge has
-// produced yet (a flat hash map, query/edge_map.h). An intersected edge makes every cell around it active, so when the records of all
-// active metacells are merged, an entry leaves the map as soon as its last metacell is merged:
-// the map holds O(face vertices) and, for spatially coherent input, much less. Merging only some
+// produced yet (a flat hash map, query/edge_map.h). An intersected edge makes every cell around it active, so
+// when the records of all active metacells are merged, an entry leaves the map as soon as its last metacell
+// is merged: the map holds O(face vertices) and, for spatially coherent input, much less. Merging only some
 // of the active records stays correct but leaves entries behind.
 // REQUIRES: every metacell is merged at most once (distinct record ids).
 // Ownership: borrows the sink. Thread safety: Merge() calls must be serialised by the caller.

@@ -26,7 +26,9 @@ constexpr std::array<uint8_t, 256> kByteBits = [] {
   for (int b = 1; b < 256; ++b) bits[b] = static_cast<uint8_t>((b & 1) + bits[b / 2]);
   return bits;
 }();
-uint32_t RowBits(uint32_t mask) { return kByteBits[mask & 255] + kByteBits[(mask >> 8) & 255] + kByteBits[mask >> 16]; }
+uint32_t RowBits(uint32_t mask) {
+  return kByteBits[mask & 255] + kByteBits[(mask >> 8) & 255] + kByteBits[mask >> 16];
+}
 
 }  // namespace
 
@@ -157,7 +159,8 @@ void MetacellTriangulator<T>::CountVertices() {
         const uint32_t crossed =
             axis == 0 ? (r ^ (r >> 1)) & LowBits(ex[0]) : (r ^ row_inside_[j + side_ * k + neighbour]) & full;
         if (crossed == 0) continue;
-        crossed_.push_back({crossed, static_cast<uint8_t>(axis), static_cast<uint8_t>(j), static_cast<uint8_t>(k)});
+        crossed_.push_back(
+            {crossed, static_cast<uint8_t>(axis), static_cast<uint8_t>(j), static_cast<uint8_t>(k)});
         vertex_count_ += RowBits(crossed);
       }
     }
@@ -176,7 +179,8 @@ void MetacellTriangulator<T>::EmitVertices() {
     const uint32_t base = stride_[1] * static_cast<uint32_t>(j) + stride_[2] * static_cast<uint32_t>(k);
     for (uint32_t crossed = row.crossed; crossed != 0; crossed &= crossed - 1) {
       const int i = std::countr_zero(crossed);
-      const int planes = (axis != 0 && on_plane_[0][i]) + (axis != 1 && on_plane_[1][j]) + (axis != 2 && on_plane_[2][k]);
+      const int planes =
+          (axis != 0 && on_plane_[0][i]) + (axis != 1 && on_plane_[1][j]) + (axis != 2 && on_plane_[2][k]);
       EmitVertex(vertex++, base + static_cast<uint32_t>(i), axis, {i, j, k}, planes);
     }
   }
@@ -198,20 +202,23 @@ void MetacellTriangulator<T>::EmitTriangles() {
 }
 
 template <typename T>
-void MetacellTriangulator<T>::EmitVertex(uint32_t vertex, uint32_t lower, int axis, const std::array<int, 3>& local,
-                                         int planes) {
+void MetacellTriangulator<T>::EmitVertex(uint32_t vertex, uint32_t lower, int axis,
+                                         const std::array<int, 3>& local, int planes) {
   std::array<int64_t, 3> global;
   for (int b = 0; b < 3; ++b) global[b] = origin_[b] + local[b];
   slot_vertex_[3 * lower + static_cast<uint32_t>(axis)] = vertex;
   if (planes > 0) {
     const uint64_t edge =
-        3 * static_cast<uint64_t>(global[0] + dims_[0] * (global[1] + dims_[1] * global[2])) + static_cast<uint64_t>(axis);
+        3 * static_cast<uint64_t>(global[0] + dims_[0] * (global[1] + dims_[1] * global[2])) +
+        static_cast<uint64_t>(axis);
     batch_.shared.push_back({edge, vertex, static_cast<uint8_t>(1 << planes)});
   }
   const uint32_t upper = lower + stride_[axis];
-  const double t = EdgeCrossing(static_cast<double>(values_[lower]), static_cast<double>(values_[upper]), iso_);
+  const double t =
+      EdgeCrossing(static_cast<double>(values_[lower]), static_cast<double>(values_[upper]), iso_);
   float* position = batch_.positions.data() + 3 * size_t{vertex};
-  for (int b = 0; b < 3; ++b) position[b] = static_cast<float>(static_cast<double>(global[b]) + (b == axis ? t : 0.0));
+  for (int b = 0; b < 3; ++b)
+    position[b] = static_cast<float>(static_cast<double>(global[b]) + (b == axis ? t : 0.0));
   if (normals_) {
     std::array<int, 3> upper_local = local;
     ++upper_local[axis];
@@ -226,7 +233,8 @@ void MetacellTriangulator<T>::EmitVertex(uint32_t vertex, uint32_t lower, int ax
 
 // Central differences where both neighbours are real vertices of the record, else one-sided.
 template <typename T>
-std::array<double, 3> MetacellTriangulator<T>::Gradient(uint32_t vertex, const std::array<int, 3>& local) const {
+std::array<double, 3> MetacellTriangulator<T>::Gradient(uint32_t vertex,
+                                                        const std::array<int, 3>& local) const {
   std::array<double, 3> g;
   for (int b = 0; b < 3; ++b) {
     const bool has_lower = local[b] > 0, has_upper = local[b] < extent_[b];

@@ -44,9 +44,9 @@ namespace voxstore::query {
 struct BatchMesh {
   // A vertex on a plane between metacells, which other batches may produce too.
   struct SharedVertex {
-    uint64_t edge = 0;       // global edge id
-    uint32_t vertex = 0;     // index into this batch's vertices
-    uint8_t sharers = 0;     // metacells that contain the edge (2 or 4)
+    uint64_t edge = 0;    // global edge id
+    uint32_t vertex = 0;  // index into this batch's vertices
+    uint8_t sharers = 0;  // metacells that contain the edge (2 or 4)
   };
   std::vector<float> positions;      // x, y, z per vertex (voxel space)
   std::vector<float> normals;        // nx, ny, nz per vertex when normals were asked for

@@ -78,7 +78,8 @@ int RunBenchIo(const std::vector<std::string>& args, CommandContext& ctx) {
       ("scratch", po::value(&scratch), "directory for the raw-read scratch file (default: the store, same device)")
       ("repeats", po::value(&repeats)->default_value(3), "runs of each measurement (the median is reported)")
       ("depth", po::value(&depth)->default_value(8), "raw reads in flight")
-      ("query-depth", po::value(&query_depth)->default_value(query_depth), "brick read requests in flight for the queries")
+      ("query-depth", po::value(&query_depth)->default_value(query_depth),
+       "brick read requests in flight for the queries")
       ("json", po::bool_switch(&json), "print JSON pairs");
   po::variables_map vm;
   bool help = false;
@@ -126,7 +127,8 @@ int RunBenchIo(const std::vector<std::string>& args, CommandContext& ctx) {
     for (int in_flight : {1, default_depth}) {
       BrickReaderOptions reader_options;
       reader_options.requests_in_flight = in_flight;
-      auto reader = BrickFileReader::Open(ctx.fs, step->bricks->path(), FileOptions{.direct_io = true}, reader_options);
+      auto reader =
+          BrickFileReader::Open(ctx.fs, step->bricks->path(), FileOptions{.direct_io = true}, reader_options);
       if (!reader.ok()) return ReportError("bench io", reader.status(), ctx);
       step->bricks = std::move(*reader);
       double seconds = 0;

@@ -33,8 +33,9 @@ Result<const char*> ReadSpan(const ReadableFile& file, uint64_t start, uint64_t 
   *requested += length;
   VOXSTORE_ASSIGN_OR_RETURN(size_t got, file.ReadAt(aligned_start, buf->data(), length));
   if (got < end - aligned_start) {
-    return Status::IOError(file.path() + ": short read at offset " + std::to_string(aligned_start) + " (got " +
-                           std::to_string(got) + " of " + std::to_string(end - aligned_start) + " bytes)");
+    return Status::IOError(file.path() + ": short read at offset " + std::to_string(aligned_start) +
+                           " (got " + std::to_string(got) + " of " + std::to_string(end - aligned_start) +
+                           " bytes)");
   }
   return static_cast<const char*>(buf->data() + (start - aligned_start));
 }
@@ -60,7 +61,8 @@ Status BrickFileReader::Load() {
   // Header first: a file that does not start with the magic is not a brick file at all.
   const uint64_t head = std::min<uint64_t>(size, kBrickHeaderBytes);
   VOXSTORE_ASSIGN_OR_RETURN(const char* header, ReadSpan(*file_, 0, head, &buf, &requested));
-  if (head < sizeof kBrickMagic || !HasBrickMagic(header)) return corrupt("not a voxstore brick file (bad magic)");
+  if (head < sizeof kBrickMagic || !HasBrickMagic(header))
+    return corrupt("not a voxstore brick file (bad magic)");
   std::string header_bytes(header, head);
   if (size < kBrickHeaderBytes + kBrickFooterBytes) {
     return corrupt("truncated (no footer in its " + std::to_string(size) + " bytes)");
@@ -91,14 +93,14 @@ Status BrickFileReader::Load() {
     return corrupt("footer inconsistent (records of " + std::to_string(f.record_bytes) + " bytes, " +
                    std::to_string(f.records_per_chunk) + " per chunk)");
   }
-  const uint64_t chunk_count = footer_.record_count / f.records_per_chunk +
-                               (footer_.record_count % f.records_per_chunk != 0 ? 1 : 0);
+  const uint64_t chunk_count =
+      footer_.record_count / f.records_per_chunk + (footer_.record_count % f.records_per_chunk != 0 ? 1 : 0);
   if (chunk_count > size / kChunkEntryBytes || footer_.chunk_table_bytes != chunk_count * kChunkEntryBytes ||
       footer_.chunk_table_offset < kBrickHeaderBytes || footer_.chunk_table_offset > size ||
       footer_.chunk_table_offset + footer_.chunk_table_bytes + kBrickFooterBytes != size) {
-    return corrupt("footer inconsistent (" + std::to_string(footer_.record_count) + " records, chunk table of " +
-                   std::to_string(footer_.chunk_table_bytes) + " bytes at offset " +
-                   std::to_string(footer_.chunk_table_offset) + ")");
+    return corrupt("footer inconsistent (" + std::to_string(footer_.record_count) +
+                   " records, chunk table of " + std::to_string(footer_.chunk_table_bytes) +
+                   " bytes at offset " + std::to_string(footer_.chunk_table_offset) + ")");
   }
 
   const uint64_t table_end = footer_.chunk_table_offset + footer_.chunk_table_bytes;
@@ -112,14 +114,15 @@ Status BrickFileReader::Load() {
   uint64_t previous_end = kBrickHeaderBytes;
   for (uint64_t i = 0; i < chunk_count; ++i) {
     const ChunkEntry e = DecodeChunkEntry(table + i * kChunkEntryBytes);
-    const uint64_t records = std::min<uint64_t>(f.records_per_chunk, footer_.record_count - i * f.records_per_chunk);
+    const uint64_t records =
+        std::min<uint64_t>(f.records_per_chunk, footer_.record_count - i * f.records_per_chunk);
     const bool raw_ok = e.raw_bytes == records * f.record_bytes &&
                         (f.compression != Compression::kNone || e.stored_bytes == e.raw_bytes);
     if (!raw_ok || e.stored_bytes == 0 || e.offset < previous_end || e.offset % alignment != 0 ||
         e.offset > footer_.chunk_table_offset || e.stored_bytes > footer_.chunk_table_offset - e.offset) {
-      return corrupt("chunk " + std::to_string(i) + " entry inconsistent (offset " + std::to_string(e.offset) + ", " +
-                     std::to_string(e.stored_bytes) + " stored bytes, " + std::to_string(e.raw_bytes) +
-                     " raw bytes)");
+      return corrupt("chunk " + std::to_string(i) + " entry inconsistent (offset " +
+                     std::to_string(e.offset) + ", " + std::to_string(e.stored_bytes) + " stored bytes, " +
+                     std::to_string(e.raw_bytes) + " raw bytes)");
     }
     previous_end = e.offset + e.stored_bytes;
     chunks_[i] = e;
@@ -134,8 +137,9 @@ ChunkSpan BrickFileReader::ChunkRange(uint64_t first_record, uint64_t count) con
 
 Status BrickFileReader::CheckRange(uint64_t first, uint64_t count) const {
   if (first > record_count() || count > record_count() - first) {
-    return Status::InvalidArgument(path() + ": records [" + std::to_string(first) + ", " + std::to_string(first + count) +
-                                   ") outside its " + std::to_string(record_count()) + " records");
+    return Status::InvalidArgument(path() + ": records [" + std::to_string(first) + ", " +
+                                   std::to_string(first + count) + ") outside its " +
+                                   std::to_string(record_count()) + " records");
   }
   return Status::Ok();
 }
@@ -144,7 +148,7 @@ Status BrickFileReader::CheckRange(uint64_t first, uint64_t count) const {
 struct BrickFileReader::Request {
   size_t range = 0;
   uint64_t first = 0, end = 0;
-  uint64_t grow = 1;  // chunks of this request when it continues a prefix
+  uint64_t grow = 1;                      // chunks of this request when it continues a prefix
   uint64_t byte_start = 0, byte_end = 0;  // the file bytes it asks for
   AlignedBuffer buffer;
   Status status;
@@ -222,8 +226,8 @@ void BrickFileReader::IoThreads::Serve() {
 // requests_in_flight, consumed from its front.
 class BrickFileReader::Pipeline {
  public:
-  Pipeline(const BrickFileReader& reader, std::span<const RecordRange> ranges, const RecordPredicate& predicate,
-           const RecordSink& sink)
+  Pipeline(const BrickFileReader& reader, std::span<const RecordRange> ranges,
+           const RecordPredicate& predicate, const RecordSink& sink)
       : reader_(reader), ranges_(ranges), predicate_(predicate), sink_(sink), io_(reader.io_threads()) {
     if (reader.compression() == Compression::kZstd) {
       raw_buffer_.resize(size_t{reader.records_per_chunk()} * reader.record_bytes());
@@ -247,7 +251,8 @@ class BrickFileReader::Pipeline {
       spare_buffers_.push_back(std::move(r->buffer));
       const RecordRange& range = ranges_[r->range];
       const uint64_t range_end = reader_.ChunkRange(range.first, range.count).end;
-      if (range.prefix && go_on && r->end < range_end && !r->continued) {  // the prefix goes on: next request first
+      if (range.prefix && go_on && r->end < range_end &&
+          !r->continued) {  // the prefix goes on: next request first
         window_.push_front(NewRequest(r->range, r->end, range_end, 2 * r->grow));
       }
       Refill();
@@ -265,9 +270,10 @@ class BrickFileReader::Pipeline {
   void WaitFront(Request* front) {
     if (io_ == nullptr) return;
     for (;;) {
-      io_->WaitUntil([&] { return front->done || std::any_of(window_.begin(), window_.end(), [&](const auto& r) {
-                                    return r->done && Undecided(*r);
-                                  }); });
+      io_->WaitUntil([&] {
+        return front->done || std::any_of(window_.begin(), window_.end(),
+                                          [&](const auto& r) { return r->done && Undecided(*r); });
+      });
       ContinueFinishedPrefixes();
       if (io_->IsDone(front)) return;
     }
@@ -297,7 +303,8 @@ class BrickFileReader::Pipeline {
     for (uint64_t k = r.first; k < r.end; ++k) {
       const char* raw = r.data + (reader_.chunks_[k].offset - r.byte_start);
       const uint64_t base = k * per_chunk;
-      const uint64_t lo = std::max(range.first, base), hi = std::min(range.first + range.count, base + per_chunk);
+      const uint64_t lo = std::max(range.first, base),
+                     hi = std::min(range.first + range.count, base + per_chunk);
       for (uint64_t j = lo; j < hi; ++j) {
         if (!predicate_(raw + (j - base) * rb)) return false;
       }
@@ -348,7 +355,8 @@ class BrickFileReader::Pipeline {
         continue;
       }
       const uint64_t first = std::max(span.first, next_chunk_);
-      auto r = NewRequest(next_range_, first, span.end, range.prefix ? 1 : std::numeric_limits<uint64_t>::max());
+      auto r =
+          NewRequest(next_range_, first, span.end, range.prefix ? 1 : std::numeric_limits<uint64_t>::max());
       if (range.prefix || r->end == span.end) {
         ++next_range_;
         next_chunk_ = 0;
@@ -375,10 +383,12 @@ class BrickFileReader::Pipeline {
       }
       const char* raw = stored;
       if (dctx_ != nullptr) {
-        const size_t n = ZSTD_decompressDCtx(dctx_.get(), raw_buffer_.data(), chunk.raw_bytes, stored, chunk.stored_bytes);
+        const size_t n =
+            ZSTD_decompressDCtx(dctx_.get(), raw_buffer_.data(), chunk.raw_bytes, stored, chunk.stored_bytes);
         if (ZSTD_isError(n) || n != chunk.raw_bytes) {
-          return Status::Corruption(reader_.path() + ": chunk " + std::to_string(k) + " does not decompress to its " +
-                                    std::to_string(chunk.raw_bytes) + " bytes");
+          return Status::Corruption(reader_.path() + ": chunk " + std::to_string(k) +
+                                    " does not decompress to its " + std::to_string(chunk.raw_bytes) +
+                                    " bytes");
         }
         raw = raw_buffer_.data();
       }
@@ -436,8 +446,8 @@ BrickFileReader::IoThreads* BrickFileReader::io_threads() const {
   return io_.get();
 }
 
-Result<uint64_t> BrickFileReader::ReadRanges(std::span<const RecordRange> ranges, const RecordPredicate& predicate,
-                                             const RecordSink& sink) const {
+Result<uint64_t> BrickFileReader::ReadRanges(std::span<const RecordRange> ranges,
+                                             const RecordPredicate& predicate, const RecordSink& sink) const {
   for (const RecordRange& r : ranges) VOXSTORE_RETURN_IF_ERROR(CheckRange(r.first, r.count));
   Pipeline pipeline(*this, ranges, predicate, sink);
   return pipeline.Run();
@@ -449,7 +459,8 @@ Status BrickFileReader::ReadRecords(uint64_t first, uint64_t count, const Record
 }
 
 Result<uint64_t> BrickFileReader::ReadRecordsWhile(uint64_t first, uint64_t max_count,
-                                                   const RecordPredicate& predicate, const RecordSink& sink) const {
+                                                   const RecordPredicate& predicate,
+                                                   const RecordSink& sink) const {
   const RecordRange range{first, max_count, true};
   return ReadRanges({&range, 1}, predicate, sink);
 }

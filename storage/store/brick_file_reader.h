@@ -15,8 +15,8 @@
 // Reads in flight: unless the file is mapped, a reader keeps up to
 // BrickReaderOptions::requests_in_flight requests outstanding (its own I/O threads issue them
 // into per-request aligned buffers and verify their chunks' checksums; the calling thread
-// decompresses and hands records to the sink strictly in file-request order), within one range and, through ReadRanges(), across
-// ranges. Prefix continuations are not issued speculatively, so bytes read stay what a
+// decompresses and hands records to the sink strictly in file-request order), within one range and, through
+// ReadRanges(), across ranges. Prefix continuations are not issued speculatively, so bytes read stay what a
 // synchronous read would fetch.
 // Ownership: the reader owns its ReadableFile and its I/O threads (joined by the destructor).
 // Records passed to a sink are valid only during the call. Thread safety: every const method may

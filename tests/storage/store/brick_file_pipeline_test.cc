@@ -23,7 +23,8 @@ constexpr uint32_t kRecordBytes = 735;  // 89 records per 64 KiB chunk
 std::string MakeRecords(uint64_t count) {
   std::string out(count * kRecordBytes, '\0');
   for (uint64_t i = 0; i < count; ++i) {
-    for (uint32_t j = 8; j < kRecordBytes; ++j) out[i * kRecordBytes + j] = static_cast<char>((i * 31 + j) % 251);
+    for (uint32_t j = 8; j < kRecordBytes; ++j)
+      out[i * kRecordBytes + j] = static_cast<char>((i * 31 + j) % 251);
     StoreLE<uint64_t>(out.data() + i * kRecordBytes, i);
   }
   return out;
@@ -46,17 +47,21 @@ class FailNthReadFileSystem final : public FileSystem {
   explicit FailNthReadFileSystem(FileSystem* base) : base_(base) {}
   void FailReadsCovering(uint64_t offset) { fail_at_ = offset; }
 
-  Result<std::unique_ptr<ReadableFile>> NewReadableFile(const std::string& path, const FileOptions& options) override {
+  Result<std::unique_ptr<ReadableFile>> NewReadableFile(const std::string& path,
+                                                        const FileOptions& options) override {
     VOXSTORE_ASSIGN_OR_RETURN(auto file, base_->NewReadableFile(path, options));
     return std::unique_ptr<ReadableFile>(new File(std::move(file), this));
   }
-  Result<std::unique_ptr<WritableFile>> NewWritableFile(const std::string& path, const FileOptions& options) override {
+  Result<std::unique_ptr<WritableFile>> NewWritableFile(const std::string& path,
+                                                        const FileOptions& options) override {
     return base_->NewWritableFile(path, options);
   }
   bool FileExists(const std::string& path) override { return base_->FileExists(path); }
   bool IsDirectory(const std::string& path) override { return base_->IsDirectory(path); }
   Result<uint64_t> GetFileSize(const std::string& path) override { return base_->GetFileSize(path); }
-  Status RenameFile(const std::string& from, const std::string& to) override { return base_->RenameFile(from, to); }
+  Status RenameFile(const std::string& from, const std::string& to) override {
+    return base_->RenameFile(from, to);
+  }
   Status RemoveFile(const std::string& path) override { return base_->RemoveFile(path); }
   Status CreateDirs(const std::string& path) override { return base_->CreateDirs(path); }
   Status RemoveDir(const std::string& path) override { return base_->RemoveDir(path); }
@@ -84,8 +89,8 @@ class FailNthReadFileSystem final : public FileSystem {
 };
 
 // Reads `ranges` (prefixes: records whose index is below `stop`), concatenating the records.
-Result<std::string> ReadAll(const BrickFileReader& reader, const std::vector<RecordRange>& ranges, uint64_t stop,
-                            uint64_t* taken) {
+Result<std::string> ReadAll(const BrickFileReader& reader, const std::vector<RecordRange>& ranges,
+                            uint64_t stop, uint64_t* taken) {
   std::string got;
   Result<uint64_t> n = reader.ReadRanges(
       ranges, [&](const char* r) { return LoadLE<uint64_t>(r) < stop; },
@@ -128,7 +133,8 @@ TEST(BrickFilePipelineTest, ReadRangesEqualsTheRecordsOfEveryRangeForAnyDepth) {
           SCOPED_TRACE("depth " + std::to_string(depth) + (direct ? " direct" : " buffered"));
           BrickReaderOptions options;
           options.requests_in_flight = depth;
-          auto reader = BrickFileReader::Open(DefaultFileSystem(), path, FileOptions{.direct_io = direct}, options);
+          auto reader =
+              BrickFileReader::Open(DefaultFileSystem(), path, FileOptions{.direct_io = direct}, options);
           ASSERT_TRUE(reader.ok()) << reader.status().message();
           (*reader)->ResetStats();
           uint64_t taken = 0;
@@ -204,7 +210,8 @@ TEST(BrickFilePipelineTest, ASinkErrorStopsThePipelineAndIsReturned) {
   testing::ScratchDir dir;
   const std::string records = MakeRecords(8900);
   Write(DefaultFileSystem(), dir.File("bricks"), records, Compression::kNone);
-  auto reader = BrickFileReader::Open(DefaultFileSystem(), dir.File("bricks"), FileOptions{.direct_io = true});
+  auto reader =
+      BrickFileReader::Open(DefaultFileSystem(), dir.File("bricks"), FileOptions{.direct_io = true});
   ASSERT_TRUE(reader.ok());
   int calls = 0;
   Status s = (*reader)->ReadRecords(0, 8900, [&](const char*, size_t) {
