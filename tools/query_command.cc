@@ -8,6 +8,8 @@
 // `mesh.<r>.ply`; rank 0 then writes `mesh.ply.pieces.json` listing them, or with --gather streams
 // the pieces into one `mesh.ply`. RunRank() is one rank's whole run; MakeRankSink() makes the sink
 // its mesh goes to.
+#include <sched.h>
+
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <ostream>
@@ -199,6 +201,15 @@ int RanksOnThisMachine(const Communicator* world, int partitions) {
   return n > 0 ? n : world->size();
 }
 
+// A rank's triangulation threads by default: its share of this machine's cores, and no more than
+// the cores it may run on (mpirun binds each rank of a 1- or 2-rank run to one core).
+int DefaultRankThreads(const Communicator* world, int partitions) {
+  int threads = std::max(1, ResolveThreads(0) / RanksOnThisMachine(world, partitions));
+  cpu_set_t allowed;
+  if (sched_getaffinity(0, sizeof allowed, &allowed) == 0) threads = std::min(threads, std::max(1, CPU_COUNT(&allowed)));
+  return threads;
+}
+
 // Runs `ranks` ranks as threads of this process; the statuses agree, so the first is returned.
 Status RunRanksInProcess(const QueryPlan& plan, int ranks, CommandContext& ctx) {
   auto comms = MakeInProcessCommunicators(ranks, kRankTimeout);
@@ -229,7 +240,7 @@ int RunQuery(const std::vector<std::string>& args, CommandContext& ctx) {
       ("normals", po::bool_switch(&plan.query_options.normals), "write per-vertex normals from the gradient")
       ("io", po::value(&io)->default_value("direct"), "brick reads: direct, mmap or buffered")
       ("drop-cache", po::bool_switch(&plan.drop_cache), "drop the brick file's cached pages before each query (cold cache)")
-      ("threads", po::value(&plan.query_options.threads)->default_value(0), "triangulation threads per rank (0 = all cores, shared by the ranks on this machine)")
+      ("threads", po::value(&plan.query_options.threads)->default_value(0), "triangulation threads per rank (0 = all cores; ranks on one machine share them, and a rank bound to cores uses only those)")
       ("memory-budget", po::value(&budget)->default_value("1G"), "memory for records in flight")
       ("stats", po::bool_switch(&plan.stats), "print per-query statistics (per rank and the load balance when partitioned)")
       ("json", po::bool_switch(&plan.json), "print one JSON object per query");
@@ -283,7 +294,7 @@ int RunQuery(const std::vector<std::string>& args, CommandContext& ctx) {
     return ReportError("query", Status::InvalidArgument("--gather: needs several ranks (a partitioned store or mpirun) and --out"), ctx);
   }
   if (plan.distributed && plan.query_options.threads == 0) {
-    plan.query_options.threads = std::max(1, ResolveThreads(0) / RanksOnThisMachine(world.get(), partitions));
+    plan.query_options.threads = DefaultRankThreads(world.get(), partitions);
   }
   const Status s = world ? RunRank(plan, *world, ctx) : RunRanksInProcess(plan, partitions, ctx);
   if (!s.ok()) {
