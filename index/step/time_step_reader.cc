@@ -24,6 +24,12 @@ Result<TimeStep> OpenTimeStep(FileSystem* fs, const Catalog& catalog, int64_t ti
                             DescribeTimesteps(catalog) + ")");
   }
   const StoreDescription& d = catalog.description();
+  if (d.partitions > 1) {
+    // The top catalog of a partitioned store lists steps but holds no data: each partition does.
+    return Status::InvalidArgument("store " + catalog.dir() + " is split into " + std::to_string(d.partitions) +
+                                   " partitions: query it with voxstore query (one rank per partition), or "
+                                   "open one partition's directory");
+  }
   TimeStep step;
   step.entry = *entry;
   step.grid = MetacellGrid(d.volume.dims, d.metacell_size);

@@ -24,7 +24,8 @@ struct TimeStep {
 };
 
 // Opens `timestep` of `catalog`; "store S: no time step 7 (has 0..3)" when it is not published,
-// and one-line errors naming the file for a damaged index or brick file.
+// and one-line errors naming the file for a damaged index or brick file. A partitioned store's top
+// catalog holds no data (index/step/partitioned_reader.h opens its partitions): one-line error.
 Result<TimeStep> OpenTimeStep(FileSystem* fs, const Catalog& catalog, int64_t timestep,
                               const FileOptions& brick_file_options = {});
 

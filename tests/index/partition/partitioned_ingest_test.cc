@@ -162,6 +162,19 @@ TEST(PartitionedIngestTest, MissingOrForeignPartitionIsOneLineError) {
   EXPECT_TRUE(OpenPartitionTimeStep(fs.get(), *store, 0, 0).ok());
 }
 
+TEST(PartitionedIngestTest, OpeningTheTopCatalogAsAPlainStepNamesThePartitions) {
+  auto fs = NewMemoryFileSystem();
+  MemoryVolumeSource source = MakeVolume({20, 20, 20}, 5);
+  ASSERT_TRUE(IngestPartitionedTimeStep(fs.get(), "/s", 0, &source, NoBlocks(), {.partitions = 2}, nullptr).ok());
+  auto catalog = Catalog::Open(fs.get(), "/s");
+  ASSERT_TRUE(catalog.ok());
+  auto step = OpenTimeStep(fs.get(), *catalog, 0);
+  ASSERT_FALSE(step.ok());
+  EXPECT_EQ(step.status().message(),
+            "store /s is split into 2 partitions: query it with voxstore query (one rank per partition), or open "
+            "one partition's directory");
+}
+
 // Kills a re-ingest of step 0 at every append: each partition then holds the old or the new step,
 // and the reader either sees one ingest everywhere or names a partition of the other one.
 TEST(PartitionedIngestTest, InterruptedReingestNeverMixesTwoIngests) {
