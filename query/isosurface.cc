@@ -67,8 +67,8 @@ double SecondsSince(std::chrono::steady_clock::time_point start) {
 }  // namespace
 
 template <typename T>
-IsosurfaceExtractor<T>::IsosurfaceExtractor(const MetacellGrid& grid, double iso, const IsosurfaceOptions& options,
-                                            MeshSink* sink)
+IsosurfaceExtractor<T>::IsosurfaceExtractor(const MetacellGrid& grid, double iso,
+                                            const IsosurfaceOptions& options, MeshSink* sink)
     : grid_(grid), iso_(iso), options_(options), sink_(sink), merger_(sink) {}
 
 template <typename T>
@@ -83,22 +83,33 @@ Status IsosurfaceExtractor<T>::Validate() const {
 }
 
 template <typename T>
-Status IsosurfaceExtractor<T>::Add(const char* records, size_t count) {
+Status IsosurfaceExtractor<T>::Add(std::span<const RecordSpan> spans) {
   const auto start = std::chrono::steady_clock::now();
   VOXSTORE_RETURN_IF_ERROR(Validate());
   const size_t record_bytes = grid_.RecordBytes(ScalarTypeOf<T>::value);
-  const int64_t per_batch = options_.records_per_batch;
-  const int64_t batches = (static_cast<int64_t>(count) + per_batch - 1) / per_batch;
+  // Work items: pieces of the spans of at most per_item records.
+  size_t count = 0;
+  for (const RecordSpan& span : spans) count += span.count;
+  const size_t per_item = static_cast<size_t>(
+      std::clamp<int64_t>(static_cast<int64_t>(count) / kWorkItemsPerAdd, 1, options_.records_per_batch));
+  std::vector<RecordSpan> items;
+  items.reserve(count / per_item + spans.size());
+  for (const RecordSpan& span : spans) {
+    for (size_t first = 0; first < span.count; first += per_item) {
+      items.push_back({span.records + first * record_bytes, std::min(per_item, span.count - first)});
+    }
+  }
+  const int64_t batches = static_cast<int64_t>(items.size());
   const int threads = ResolveThreads(options_.threads);
   BatchSequencer sequencer(&merger_, 2 * static_cast<size_t>(threads) + 2);
   Progress* progress = options_.progress != nullptr ? options_.progress : NoProgress();
   Status status = ParallelFor(batches, 1, threads, [&](int64_t begin, int64_t end) -> Status {
     for (int64_t b = begin; b < end; ++b) {
-      const size_t first = static_cast<size_t>(b * per_batch);
-      const size_t last = std::min(count, first + static_cast<size_t>(per_batch));
+      const RecordSpan& item = items[static_cast<size_t>(b)];
       Status s = progress->Cancelled() ? Status::Cancelled("isosurface extraction cancelled") : Status::Ok();
       std::unique_ptr<MetacellTriangulator<T>> triangulator = TakeTriangulator();
-      for (size_t r = first; s.ok() && r < last; ++r) s = triangulator->Add(records + r * record_bytes);
+      for (size_t r = 0; s.ok() && r < item.count; ++r)
+        s = triangulator->Add(item.records + r * record_bytes);
       BatchMesh batch = triangulator->TakeBatch();
       ReturnTriangulator(std::move(triangulator));
       if (!s.ok()) {
@@ -106,7 +117,7 @@ Status IsosurfaceExtractor<T>::Add(const char* records, size_t count) {
         return s;
       }
       VOXSTORE_RETURN_IF_ERROR(sequencer.Submit(b, std::move(batch)));
-      progress->Advance(last - first);
+      progress->Advance(item.count);
     }
     return Status::Ok();
   });

@@ -13,7 +13,10 @@
 // with distinct ids; inactive records may be included and add nothing.
 // Memory: O(records_per_batch × threads) batches in flight plus the merger's open face vertices.
 // IsosurfaceExtractor accepts the records in several Add() calls (as a query reads them from
-// disk) and keeps its vertex map across them.
+// disk), each of one or several spans of records (the read buffers they arrived in), and keeps
+// its vertex map across them. An Add() of few records is cut into smaller work items (at least
+// kWorkItemsPerAdd where it has that many records), so that a small query still uses every core;
+// the cut depends only on the records, so the output is the same for any thread count.
 // Ownership: borrows the sink and the progress; both must outlive the extractor.
 // Thread safety: one thread drives an extractor; it spreads the work itself.
 #pragma once
@@ -22,6 +25,7 @@
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <span>
 #include <vector>
 
 #include "query/mesh_merger.h"
@@ -33,10 +37,18 @@
 
 namespace voxstore::query {
 
+// `count` records back to back at `records`.
+struct RecordSpan {
+  const char* records = nullptr;
+  size_t count = 0;
+};
+
+inline constexpr int64_t kWorkItemsPerAdd = 8;
+
 struct IsosurfaceOptions {
   bool normals = false;            // emit per-vertex normals (−gradient, normalised)
   int threads = 0;                 // worker threads; 0 = all hardware threads
-  int records_per_batch = 64;      // records per work item
+  int records_per_batch = 64;      // records per work item (at most)
   Progress* progress = nullptr;    // advanced by one per record; Cancelled() stops the extraction
 };
 
@@ -55,7 +67,9 @@ class IsosurfaceExtractor {
   IsosurfaceExtractor(const MetacellGrid& grid, double iso, const IsosurfaceOptions& options, MeshSink* sink);
 
   // Triangulates `count` records starting at `records` and streams the new pieces to the sink.
-  Status Add(const char* records, size_t count);
+  Status Add(const char* records, size_t count) { return Add(std::span<const RecordSpan>({{records, count}})); }
+  // Triangulates the records of every span, in order, as one sequence.
+  Status Add(std::span<const RecordSpan> spans);
   // Finishes the sink. Call once, after the last Add(), only when every Add() succeeded.
   Status Finish();
 

@@ -19,14 +19,22 @@ double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-// Batches of records from the reader thread to the triangulating thread. Bounded: the reader
-// blocks while `capacity` batches wait. Either side may close it (end of data or failure).
+// Records handed from the reader thread to the triangulating thread: views of the read buffers,
+// which they keep alive until the batch is dropped (no copy).
+struct Batch {
+  std::vector<RecordView> views;
+  size_t records = 0;
+  size_t pinned_bytes = 0;  // of the buffers the views hold (each counted once)
+};
+
+// Batches from the reader thread to the triangulating thread. Bounded: the reader blocks while
+// `capacity` batches wait. Either side may close it (end of data or failure).
 class BatchQueue {
  public:
   explicit BatchQueue(size_t capacity) : capacity_(capacity) {}
 
   // False when the consumer gave up (the reader should stop).
-  bool Push(std::vector<char> batch) {
+  bool Push(Batch batch) {
     std::unique_lock<std::mutex> lock(mu_);
     not_full_.wait(lock, [&] { return batches_.size() < capacity_ || consumer_gone_; });
     if (consumer_gone_) return false;
@@ -35,7 +43,7 @@ class BatchQueue {
     return true;
   }
   // Waits for a batch; false at the end of the data.
-  bool Pop(std::vector<char>* batch) {
+  bool Pop(Batch* batch) {
     std::unique_lock<std::mutex> lock(mu_);
     not_empty_.wait(lock, [&] { return !batches_.empty() || producer_done_; });
     if (batches_.empty()) return false;
@@ -49,20 +57,6 @@ class BatchQueue {
     producer_done_ = true;
     not_empty_.notify_all();
   }
-  // Gives a consumed batch's buffer back for the reader to refill (spares it fresh pages).
-  void Recycle(std::vector<char> buffer) {
-    std::lock_guard<std::mutex> lock(mu_);
-    buffer.clear();
-    if (spares_.size() < capacity_ + 1) spares_.push_back(std::move(buffer));
-  }
-  // A recycled buffer, or an empty one.
-  std::vector<char> Spare() {
-    std::lock_guard<std::mutex> lock(mu_);
-    if (spares_.empty()) return {};
-    std::vector<char> buffer = std::move(spares_.back());
-    spares_.pop_back();
-    return buffer;
-  }
   void ConsumerGone() {
     std::lock_guard<std::mutex> lock(mu_);
     consumer_gone_ = true;
@@ -73,14 +67,13 @@ class BatchQueue {
   const size_t capacity_;
   std::mutex mu_;
   std::condition_variable not_full_, not_empty_;
-  std::deque<std::vector<char>> batches_;
-  std::vector<std::vector<char>> spares_;
+  std::deque<Batch> batches_;
   bool producer_done_ = false, consumer_gone_ = false;
 };
 
 // The reader thread's work: every range of the query, in file order, cut into batches.
-Status ReadActiveRecords(const index::TimeStep& step, double iso, const QueryOptions& options, BatchQueue* queue,
-                         QueryStats* stats) {
+Status ReadActiveRecords(const index::TimeStep& step, double iso, const QueryOptions& options,
+                         BatchQueue* queue, QueryStats* stats) {
   const auto start = Clock::now();
   std::vector<index::BrickRange> ranges;
   step.tree.Query(iso, &ranges);
@@ -90,20 +83,23 @@ Status ReadActiveRecords(const index::TimeStep& step, double iso, const QueryOpt
   // The first batches are smaller (1/16 of batch_bytes, doubling), so that triangulation starts
   // soon after the first reads even when the whole query is only a few batches.
   size_t limit = std::max<size_t>(1, batch_records / 16);
-  std::vector<char> batch;
-  batch.reserve(batch_records * rb);
+  Batch batch;
   Status stopped = Status::Cancelled("query stopped by its consumer");
-  auto sink = [&](const char* records, size_t n) -> Status {
-    stats->active_metacells += n;
-    while (n > 0) {
-      const size_t take = std::min(n, limit - batch.size() / rb);
-      batch.insert(batch.end(), records, records + take * rb);
-      records += take * rb;
-      n -= take;
-      if (batch.size() == limit * rb) {
+  auto sink = [&](RecordView view) -> Status {
+    stats->active_metacells += view.count;
+    while (view.count > 0) {
+      const size_t take = std::min(view.count, limit - batch.records);
+      if (batch.views.empty() || batch.views.back().owner != view.owner)
+        batch.pinned_bytes += view.owner_bytes;
+      batch.views.push_back({view.records, take, view.owner, view.owner_bytes});
+      batch.records += take;
+      view.records += take * rb;
+      view.count -= take;
+      // A batch ends at its record limit, or once its views hold twice batch_bytes of buffers
+      // (short prefixes pin whole read buffers).
+      if (batch.records == limit || batch.pinned_bytes >= 2 * options.batch_bytes) {
         if (!queue->Push(std::move(batch))) return stopped;
-        batch = queue->Spare();
-        batch.reserve(batch_records * rb);
+        batch = Batch();
         limit = std::min(batch_records, 2 * limit);
       }
     }
@@ -115,8 +111,8 @@ Status ReadActiveRecords(const index::TimeStep& step, double iso, const QueryOpt
   reads.reserve(ranges.size());
   for (const index::BrickRange& r : ranges) reads.push_back({r.first_record, r.record_count, r.prefix_only});
   // One pipelined read over all ranges: requests stay in flight across range boundaries.
-  VOXSTORE_RETURN_IF_ERROR(step.bricks->ReadRanges(reads, below_iso, sink).status());
-  if (!batch.empty() && !queue->Push(std::move(batch))) return stopped;
+  VOXSTORE_RETURN_IF_ERROR(step.bricks->ReadRangeViews(reads, below_iso, sink).status());
+  if (batch.records > 0 && !queue->Push(std::move(batch))) return stopped;
   stats->retrieval_seconds = SecondsSince(start);
   return Status::Ok();
 }
@@ -130,12 +126,14 @@ Status Triangulate(const index::TimeStep& step, double iso, const QueryOptions& 
   iso_options.normals = options.normals;
   iso_options.threads = options.threads;
   IsosurfaceExtractor<T> extractor(step.grid, iso, iso_options, sink);
-  const size_t rb = step.bricks->record_bytes();
-  std::vector<char> batch;
+  Batch batch;
+  std::vector<RecordSpan> spans;
   Status status;
   while (status.ok() && queue->Pop(&batch)) {
-    status = extractor.Add(batch.data(), batch.size() / rb);
-    queue->Recycle(std::move(batch));
+    spans.clear();
+    for (const RecordView& view : batch.views) spans.push_back({view.records, view.count});
+    status = extractor.Add(spans);
+    batch = Batch();  // lets go of the read buffers
   }
   queue->ConsumerGone();
   if (status.ok() && read_status->ok()) status = extractor.Finish();
@@ -146,7 +144,8 @@ Status Triangulate(const index::TimeStep& step, double iso, const QueryOptions& 
 }  // namespace
 
 Status ValidateIsovalue(double iso, ScalarType type) {
-  if (std::isnan(iso) || !std::isfinite(iso)) return Status::InvalidArgument("isovalue " + std::to_string(iso) + ": expected a finite number");
+  if (std::isnan(iso) || !std::isfinite(iso))
+    return Status::InvalidArgument("isovalue " + std::to_string(iso) + ": expected a finite number");
   const double lo = ScalarTypeLowest(type), hi = ScalarTypeMax(type);
   if (iso < lo || iso > hi) {
     char buf[160];
@@ -157,8 +156,8 @@ Status ValidateIsovalue(double iso, ScalarType type) {
   return Status::Ok();
 }
 
-Status RunIsosurfaceQuery(const index::TimeStep& step, double iso, const QueryOptions& options, MeshSink* sink,
-                          QueryStats* stats) {
+Status RunIsosurfaceQuery(const index::TimeStep& step, double iso, const QueryOptions& options,
+                          MeshSink* sink, QueryStats* stats) {
   const auto start = Clock::now();
   *stats = QueryStats();
   VOXSTORE_RETURN_IF_ERROR(ValidateIsovalue(iso, step.type));
@@ -177,8 +176,8 @@ Status RunIsosurfaceQuery(const index::TimeStep& step, double iso, const QueryOp
       return Triangulate<T>(step, iso, options, sink, &queue, &read_status, &iso_stats);
     });
   } else {
-    std::vector<char> discarded;
-    while (queue.Pop(&discarded)) queue.Recycle(std::move(discarded));
+    Batch discarded;
+    while (queue.Pop(&discarded)) discarded = Batch();
   }
   reader.join();
   // A read failure is the root cause when both failed (the consumer then just stopped).

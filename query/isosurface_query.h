@@ -6,8 +6,10 @@
 // requests in flight: whole ranges for case 1, prefixes cut at the first record with vmin >= λ
 // for case 2) and hands batches of records through a bounded queue to
 // the calling thread, which feeds them to an IsosurfaceExtractor that spreads the triangulation
-// over all cores. Reads thus overlap with triangulation, and memory stays at queue_batches ×
-// batch_bytes plus the extractor's own (query/isosurface.h).
+// over all cores. Records are not copied: a batch is a list of views of the read buffers
+// (BrickFileReader::ReadRangeViews). Reads thus overlap with triangulation, and memory stays at
+// queue_batches × 2 × batch_bytes of pinned read buffers plus the reader's requests in flight and
+// the extractor's own (query/isosurface.h).
 // Ownership: borrows the step and the sink. Thread safety: several queries may run at once on one
 // TimeStep (its reader is thread-safe); each query has its own sink.
 #pragma once

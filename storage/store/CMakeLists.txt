@@ -6,5 +6,6 @@ target_sources(voxstore_storage PRIVATE
   brick_format.cc
   catalog.cc
   catalog_json.cc
+  read_buffer_pool.cc
 )
 target_link_libraries(voxstore_storage PRIVATE nlohmann_json::nlohmann_json)

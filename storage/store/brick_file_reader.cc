@@ -150,7 +150,7 @@ struct BrickFileReader::Request {
   uint64_t first = 0, end = 0;
   uint64_t grow = 1;                      // chunks of this request when it continues a prefix
   uint64_t byte_start = 0, byte_end = 0;  // the file bytes it asks for
-  AlignedBuffer buffer;
+  std::shared_ptr<AlignedBuffer> buffer;  // null when the file is mapped
   Status status;
   const char* data = nullptr;  // the bytes of chunk `first` onwards, once done
   uint64_t checked_end = 0;    // chunks [first, checked_end) passed their checksums
@@ -227,12 +227,9 @@ void BrickFileReader::IoThreads::Serve() {
 class BrickFileReader::Pipeline {
  public:
   Pipeline(const BrickFileReader& reader, std::span<const RecordRange> ranges,
-           const RecordPredicate& predicate, const RecordSink& sink)
+           const RecordPredicate& predicate, const RecordViewSink& sink)
       : reader_(reader), ranges_(ranges), predicate_(predicate), sink_(sink), io_(reader.io_threads()) {
-    if (reader.compression() == Compression::kZstd) {
-      raw_buffer_.resize(size_t{reader.records_per_chunk()} * reader.record_bytes());
-      dctx_.reset(ZSTD_createDCtx());
-    }
+    if (reader.compression() == Compression::kZstd) dctx_.reset(ZSTD_createDCtx());
   }
   // Requests still in flight own buffers the I/O threads write into: wait for them.
   ~Pipeline() {
@@ -248,7 +245,6 @@ class BrickFileReader::Pipeline {
       reader_.bytes_read_.fetch_add(r->requested, std::memory_order_relaxed);
       VOXSTORE_RETURN_IF_ERROR(r->status);
       VOXSTORE_ASSIGN_OR_RETURN(const bool go_on, Consume(*r));
-      spare_buffers_.push_back(std::move(r->buffer));
       const RecordRange& range = ranges_[r->range];
       const uint64_t range_end = reader_.ChunkRange(range.first, range.count).end;
       if (range.prefix && go_on && r->end < range_end &&
@@ -316,12 +312,6 @@ class BrickFileReader::Pipeline {
   std::unique_ptr<Request> NewRequest(size_t range, uint64_t first, uint64_t end, uint64_t limit) {
     const std::vector<ChunkEntry>& chunks = reader_.chunks_;
     auto r = std::make_unique<Request>();
-    if (!spare_buffers_.empty()) {  // fresh buffers would cost page faults on every request
-      r->buffer = std::move(spare_buffers_.back());
-      spare_buffers_.pop_back();
-    } else if (reader_.file_->MappedData() == nullptr) {  // room for any coalesced request
-      r->buffer = AlignedBuffer(reader_.options_.max_request_bytes + 2 * reader_.file_->alignment());
-    }
     r->range = range;
     r->first = first;
     r->grow = limit;
@@ -334,6 +324,10 @@ class BrickFileReader::Pipeline {
     r->end = e;
     r->byte_start = start;
     r->byte_end = chunks[e - 1].offset + chunks[e - 1].stored_bytes;
+    if (reader_.file_->MappedData() == nullptr) {
+      const uint64_t a = reader_.file_->alignment();
+      r->buffer = reader_.buffers_->Take(AlignUp(r->byte_end, a) - AlignDown(r->byte_start, a));
+    }
     reader_.requests_.fetch_add(1, std::memory_order_relaxed);
     if (io_ == nullptr) {
       reader_.Fetch(r.get());
@@ -366,8 +360,8 @@ class BrickFileReader::Pipeline {
       window_.push_back(std::move(r));
     }
   }
-  // Checks (and decompresses) the request's chunks and hands their records of the range to the
-  // sink; false when a prefix ended inside it.
+  // Checks (and decompresses) the request's chunks and hands views of their records of the range
+  // to the sink, one per chunk; false when a prefix ended inside it.
   Result<bool> Consume(Request& r) {
     const RecordRange& range = ranges_[r.range];
     const uint64_t range_end = range.first + range.count;
@@ -382,15 +376,20 @@ class BrickFileReader::Pipeline {
         return Status::Corruption(reader_.path() + ": chunk " + std::to_string(k) + " checksum mismatch");
       }
       const char* raw = stored;
+      std::shared_ptr<const void> owner = r.buffer;
+      size_t owner_bytes = r.buffer != nullptr ? r.buffer->size() : 0;
       if (dctx_ != nullptr) {
-        const size_t n =
-            ZSTD_decompressDCtx(dctx_.get(), raw_buffer_.data(), chunk.raw_bytes, stored, chunk.stored_bytes);
+        std::shared_ptr<AlignedBuffer> decompressed = reader_.buffers_->Take(chunk.raw_bytes);
+        const size_t n = ZSTD_decompressDCtx(dctx_.get(), decompressed->data(), chunk.raw_bytes, stored,
+                                             chunk.stored_bytes);
         if (ZSTD_isError(n) || n != chunk.raw_bytes) {
           return Status::Corruption(reader_.path() + ": chunk " + std::to_string(k) +
                                     " does not decompress to its " + std::to_string(chunk.raw_bytes) +
                                     " bytes");
         }
-        raw = raw_buffer_.data();
+        raw = decompressed->data();
+        owner_bytes = decompressed->size();
+        owner = std::move(decompressed);
       }
       const uint64_t base = k * per_chunk;
       const uint64_t lo = std::max(range.first, base);
@@ -399,7 +398,10 @@ class BrickFileReader::Pipeline {
       if (range.prefix) {
         for (j = lo; j < hi && predicate_(raw + (j - base) * rb);) ++j;
       }
-      if (j > lo) VOXSTORE_RETURN_IF_ERROR(sink_(raw + (lo - base) * rb, j - lo));
+      if (j > lo) {
+        VOXSTORE_RETURN_IF_ERROR(
+            sink_(RecordView{raw + (lo - base) * rb, j - lo, std::move(owner), owner_bytes}));
+      }
       taken_ += j - lo;
       if (j < hi) return false;
     }
@@ -409,21 +411,19 @@ class BrickFileReader::Pipeline {
   const BrickFileReader& reader_;
   std::span<const RecordRange> ranges_;
   const RecordPredicate& predicate_;
-  const RecordSink& sink_;
+  const RecordViewSink& sink_;
   IoThreads* io_;
   std::deque<std::unique_ptr<Request>> window_;
   size_t next_range_ = 0;
   uint64_t next_chunk_ = 0;  // next chunk to request of ranges_[next_range_] (0: its first)
   uint64_t taken_ = 0;
-  std::vector<AlignedBuffer> spare_buffers_;  // of consumed requests, for the next ones
-  std::vector<char> raw_buffer_;
   std::unique_ptr<ZSTD_DCtx, DCtxFree> dctx_;
 };
 
 // Reads the request's bytes and checks its chunks' checksums up to the first mismatch (on the I/O
 // thread, so that checking runs in parallel with the caller's decoding).
 void BrickFileReader::Fetch(Request* r) const {
-  Result<const char*> got = ReadSpan(*file_, r->byte_start, r->byte_end, &r->buffer, &r->requested);
+  Result<const char*> got = ReadSpan(*file_, r->byte_start, r->byte_end, r->buffer.get(), &r->requested);
   r->status = got.status();
   if (!got.ok()) return;
   r->data = *got;
@@ -436,7 +436,7 @@ void BrickFileReader::Fetch(Request* r) const {
 }
 
 BrickFileReader::BrickFileReader(std::unique_ptr<ReadableFile> file, const BrickReaderOptions& options)
-    : file_(std::move(file)), options_(options) {}
+    : file_(std::move(file)), options_(options), buffers_(ReadBufferPool::Create(options.pooled_bytes)) {}
 
 BrickFileReader::~BrickFileReader() = default;
 
@@ -446,11 +446,18 @@ BrickFileReader::IoThreads* BrickFileReader::io_threads() const {
   return io_.get();
 }
 
-Result<uint64_t> BrickFileReader::ReadRanges(std::span<const RecordRange> ranges,
-                                             const RecordPredicate& predicate, const RecordSink& sink) const {
+Result<uint64_t> BrickFileReader::ReadRangeViews(std::span<const RecordRange> ranges,
+                                                 const RecordPredicate& predicate,
+                                                 const RecordViewSink& sink) const {
   for (const RecordRange& r : ranges) VOXSTORE_RETURN_IF_ERROR(CheckRange(r.first, r.count));
   Pipeline pipeline(*this, ranges, predicate, sink);
   return pipeline.Run();
+}
+
+Result<uint64_t> BrickFileReader::ReadRanges(std::span<const RecordRange> ranges,
+                                             const RecordPredicate& predicate, const RecordSink& sink) const {
+  return ReadRangeViews(ranges, predicate,
+                        [&](const RecordView& view) { return sink(view.records, view.count); });
 }
 
 Status BrickFileReader::ReadRecords(uint64_t first, uint64_t count, const RecordSink& sink) const {

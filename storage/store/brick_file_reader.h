@@ -17,11 +17,13 @@
 // into per-request aligned buffers and verify their chunks' checksums; the calling thread
 // decompresses and hands records to the sink strictly in file-request order), within one range and, through
 // ReadRanges(), across ranges. Prefix continuations are not issued speculatively, so bytes read stay what a
-// synchronous read would fetch.
+// synchronous read would fetch. ReadRangeViews() hands out the records without a copy: views of
+// the read buffers (storage/store/read_buffer_pool.h; decompressed chunks, or the mapping).
 // Ownership: the reader owns its ReadableFile and its I/O threads (joined by the destructor).
-// Records passed to a sink are valid only during the call. Thread safety: every const method may
-// be called from many threads at once (ReadAt is const, buffers are per call, the I/O threads
-// serve all callers, statistics are atomic).
+// Records passed to a sink are valid only during the call; a RecordView's records as long as a
+// copy of its `owner` lives (views of the mapping: as long as the reader). Thread safety: every const method
+// may be called from many threads at once (ReadAt is const, buffers are per call, the I/O threads serve all
+// callers, statistics are atomic).
 #pragma once
 
 #include <atomic>
@@ -36,6 +38,7 @@
 #include "storage/base/status.h"
 #include "storage/file_system.h"
 #include "storage/store/brick_format.h"
+#include "storage/store/read_buffer_pool.h"
 
 namespace voxstore {
 
@@ -45,6 +48,8 @@ struct BrickReaderOptions {
   // Read requests kept in flight (by the reader's own I/O threads, started on first use) when the
   // file is not mapped; 1 reads synchronously on the calling thread.
   int requests_in_flight = 8;
+  // Free read buffers kept for reuse (see ReadRangeViews).
+  size_t pooled_bytes = size_t{64} << 20;
 };
 
 // One range of a batched read (BrickFileReader::ReadRanges): records [first, first + count), or,
@@ -62,6 +67,15 @@ struct BrickReadStats {
   uint64_t chunks = 0;      // chunks checksummed (and decompressed)
 };
 
+// `count` consecutive records at `records`, kept valid by `owner` (null for views of a mapping,
+// valid while the reader lives), which holds `owner_bytes` of memory (views of one read share it).
+struct RecordView {
+  const char* records = nullptr;
+  size_t count = 0;
+  std::shared_ptr<const void> owner;
+  size_t owner_bytes = 0;
+};
+
 // Chunks [first, end) hold a record range.
 struct ChunkSpan {
   uint64_t first = 0;
@@ -75,6 +89,9 @@ class BrickFileReader {
   // stops the read and is returned.
   using RecordSink = std::function<Status(const char* records, size_t n)>;
   using RecordPredicate = std::function<bool(const char* record)>;
+  // Called with consecutive records that it may keep (RecordView::owner); a non-OK Status stops
+  // the read and is returned.
+  using RecordViewSink = std::function<Status(RecordView view)>;
 
   ~BrickFileReader();
 
@@ -111,6 +128,12 @@ class BrickFileReader {
   // On failure the sink has received the records of the requests before the failing one.
   Result<uint64_t> ReadRanges(std::span<const RecordRange> ranges, const RecordPredicate& predicate,
                               const RecordSink& sink) const;
+  // ReadRanges() handing out views of the read buffers instead of records to copy: one view per
+  // request (direct, buffered) or chunk (compressed, mapped) touched, holding its buffer until the
+  // view's owner is released. Buffers come from a pool of the reader, kept up to
+  // BrickReaderOptions::pooled_bytes free.
+  Result<uint64_t> ReadRangeViews(std::span<const RecordRange> ranges, const RecordPredicate& predicate,
+                                  const RecordViewSink& sink) const;
   // Reads every chunk, verifying checksums and decompressed sizes.
   Status VerifyAll() const;
 
@@ -135,6 +158,7 @@ class BrickFileReader {
   BrickReaderOptions options_;
   mutable std::once_flag io_once_;
   mutable std::unique_ptr<IoThreads> io_;
+  std::shared_ptr<ReadBufferPool> buffers_;
   BrickFooter footer_;
   std::vector<ChunkEntry> chunks_;
   mutable std::atomic<uint64_t> bytes_read_{0};

@@ -94,6 +94,32 @@ TEST(IsosurfaceTest, SeveralAddCallsShareVerticesAndEmptyTheFaceMap) {
   EXPECT_GE(extractor.stats().seconds, extractor.stats().output_seconds);
 }
 
+TEST(IsosurfaceTest, AnAddOfSeveralSpansEqualsTheBruteForceMeshForAnyThreadCount) {
+  const Dims dims = {40, 37, 35};
+  const Volume<float> volume = SphereVolume(dims, {19.5, 18.2, 17.1}, 14);
+  const MetacellGrid grid(dims, 4);
+  const Records records = EncodeRecords(volume, 4);
+  // Spans of 1, 2, 3, ... records, as the views of a query's read buffers arrive.
+  std::vector<RecordSpan> spans;
+  for (size_t first = 0, n = 1; first < records.count; first += n, ++n) {
+    spans.push_back({records.record(first), std::min(n, records.count - first)});
+  }
+  Mesh first_mesh;
+  for (int threads : {1, 2, 4}) {
+    SCOPED_TRACE("threads " + std::to_string(threads));
+    MemoryMeshSink sink;
+    IsosurfaceOptions options;
+    options.threads = threads;
+    IsosurfaceExtractor<float> extractor(grid, 0.0, options, &sink);
+    ASSERT_TRUE(extractor.Add(spans).ok());
+    ASSERT_TRUE(extractor.Finish().ok());
+    EXPECT_EQ(extractor.stats().metacells, static_cast<int64_t>(records.count));
+    EXPECT_TRUE(testing::SameMesh(testing::ReferenceMarchingCubes(volume, 0.0), sink.mesh()));
+    if (threads == 1) first_mesh = sink.TakeMesh();
+    else EXPECT_TRUE(sink.mesh().positions == first_mesh.positions && sink.mesh().triangles == first_mesh.triangles);
+  }
+}
+
 TEST(IsosurfaceTest, CountingSinkCountsWhatTheMeshHolds) {
   const Dims dims = {30, 30, 30};
   const Volume<float> volume = SphereVolume(dims, {14.2, 15.1, 14.7}, 11);

@@ -2,6 +2,8 @@
 // ReadRanges across ranges): records arrive in order and equal what was written, bytes read do
 // not grow with the depth (prefix continuations are not speculative), and a failure in the middle
 // of the pipeline names the file (and chunk) after handing over exactly the records before it.
+// ReadRangeViews: views kept after the read (while later reads reuse the pool) still hold the
+// records, in every read mode, and a failure leaves the views handed over before it intact.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -219,6 +221,87 @@ TEST(BrickFilePipelineTest, ASinkErrorStopsThePipelineAndIsReturned) {
   });
   EXPECT_EQ(s.code(), Status::Code::kCancelled);
   EXPECT_EQ(calls, 40);
+}
+
+// Reads `ranges` as views, kept (with their buffers) until the caller drops them.
+Result<std::vector<RecordView>> KeepViews(const BrickFileReader& reader, const std::vector<RecordRange>& ranges,
+                                          uint64_t stop) {
+  std::vector<RecordView> views;
+  Result<uint64_t> n = reader.ReadRangeViews(
+      ranges, [&](const char* r) { return LoadLE<uint64_t>(r) < stop; },
+      [&](RecordView view) {
+        views.push_back(std::move(view));
+        return Status::Ok();
+      });
+  if (!n.ok()) return n.status();
+  return views;
+}
+
+std::string Concatenate(const std::vector<RecordView>& views) {
+  std::string out;
+  for (const RecordView& v : views) out.append(v.records, v.count * kRecordBytes);
+  return out;
+}
+
+TEST(BrickFilePipelineTest, ViewsKeptAfterTheReadHoldTheRecordsWhileLaterReadsRun) {
+  testing::ScratchDir dir;
+  const std::string records = MakeRecords(6000);
+  const std::vector<RecordRange> ranges = {{10, 2000, false}, {2100, 900, true}, {3100, 2900, false}};
+  const uint64_t stop = 2700;  // the prefix range ends inside its 8th chunk
+  const std::string want = records.substr(10 * kRecordBytes, 2000 * kRecordBytes) +
+                           records.substr(2100 * kRecordBytes, 600 * kRecordBytes) +
+                           records.substr(3100 * kRecordBytes, 2900 * kRecordBytes);
+  for (Compression compression : {Compression::kNone, Compression::kZstd}) {
+    const std::string path = dir.File(compression == Compression::kNone ? "raw" : "zstd");
+    Write(DefaultFileSystem(), path, records, compression);
+    for (const FileOptions& file : {FileOptions{}, FileOptions{.direct_io = true}, FileOptions{.use_mmap = true}}) {
+      for (int depth : {1, 8}) {
+        SCOPED_TRACE(path + " depth " + std::to_string(depth) + (file.direct_io ? " direct" : "") +
+                     (file.use_mmap ? " mmap" : ""));
+        BrickReaderOptions options;
+        options.requests_in_flight = depth;
+        auto reader = BrickFileReader::Open(DefaultFileSystem(), path, file, options);
+        ASSERT_TRUE(reader.ok()) << reader.status().message();
+        auto first = KeepViews(**reader, ranges, stop);
+        ASSERT_TRUE(first.ok()) << first.status().message();
+        // A second read over other records while the first one's views are held.
+        auto second = KeepViews(**reader, {{0, 6000, false}}, 0);
+        ASSERT_TRUE(second.ok()) << second.status().message();
+        EXPECT_TRUE(Concatenate(*first) == want);
+        EXPECT_TRUE(Concatenate(*second) == records);
+        for (const RecordView& v : *first) {
+          EXPECT_EQ(v.owner == nullptr, file.use_mmap && compression == Compression::kNone);
+          if (v.owner != nullptr) {
+            EXPECT_GE(v.owner_bytes, v.count * kRecordBytes);
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST(BrickFilePipelineTest, AShortReadLeavesTheViewsBeforeItIntact) {
+  auto memory = NewMemoryFileSystem();
+  ASSERT_TRUE(memory->CreateDirs("/s").ok());
+  const std::string records = MakeRecords(8900);
+  Write(memory.get(), "/s/bricks", records, Compression::kNone);
+  FailNthReadFileSystem fs(memory.get());
+  BrickReaderOptions options;
+  options.max_request_bytes = 4 * 65536;  // 356 records per request
+  options.requests_in_flight = 6;
+  auto reader = BrickFileReader::Open(&fs, "/s/bricks", {}, options);
+  ASSERT_TRUE(reader.ok()) << reader.status().message();
+  fs.FailReadsCovering((*reader)->chunks()[4 * 9].offset + 100);  // the 10th request
+  std::vector<RecordView> views;
+  Result<uint64_t> n = (*reader)->ReadRangeViews(std::vector<RecordRange>{{0, 8900, false}}, {}, [&](RecordView v) {
+    views.push_back(std::move(v));
+    return Status::Ok();
+  });
+  ASSERT_FALSE(n.ok());
+  EXPECT_EQ(n.status().message().rfind("/s/bricks: short read at offset ", 0), 0u) << n.status().message();
+  fs.FailReadsCovering(~uint64_t{0});
+  ASSERT_TRUE((*reader)->VerifyAll().ok());  // reuses the pool's free buffers
+  EXPECT_TRUE(Concatenate(views) == records.substr(0, 9 * 356 * kRecordBytes));
 }
 
 }  // namespace
