@@ -1,11 +1,12 @@
 // voxstore bench io: the raw sequential read bandwidth of the device a store lives on (direct
 // I/O, 1 MiB requests, queue depth 8, on a scratch file of the step's data size) against the
 // retrieval bandwidth of real queries over an isovalue sweep, read with direct I/O (cold: the page
-// cache is bypassed), in one run; and that retrieval with one read request in flight against the
-// brick reader's default (BrickReaderOptions::requests_in_flight) or --query-depth.
+// cache is bypassed), in one run, the raw reads and the queries alternating per repeat; and that
+// retrieval with one read request in flight against the brick reader's default
+// (BrickReaderOptions::requests_in_flight) or --query-depth.
 #include <atomic>
-#include <cstring>
 #include <chrono>
+#include <cstring>
 #include <ostream>
 #include <random>
 #include <thread>
@@ -71,16 +72,15 @@ int RunBenchIo(const std::vector<std::string>& args, CommandContext& ctx) {
   int64_t timestep = 0;
   int repeats = 3, depth = 8, query_depth = BrickReaderOptions().requests_in_flight;
   bool json = false;
-  options.add_options()
-      ("store", po::value(&store)->required(), "store directory")
-      ("timestep", po::value(&timestep)->default_value(0), "time step whose data size and queries are used")
-      ("iso", po::value(&isos), "isovalue sweep A:B:STEP (default: 8 values across the data range)")
-      ("scratch", po::value(&scratch), "directory for the raw-read scratch file (default: the store, same device)")
-      ("repeats", po::value(&repeats)->default_value(3), "runs of each measurement (the median is reported)")
-      ("depth", po::value(&depth)->default_value(8), "raw reads in flight")
-      ("query-depth", po::value(&query_depth)->default_value(query_depth),
-       "brick read requests in flight for the queries")
-      ("json", po::bool_switch(&json), "print JSON pairs");
+  options.add_options()("store", po::value(&store)->required(), "store directory")(
+      "timestep", po::value(&timestep)->default_value(0), "time step whose data size and queries are used")(
+      "iso", po::value(&isos), "isovalue sweep A:B:STEP (default: 8 values across the data range)")(
+      "scratch", po::value(&scratch),
+      "directory for the raw-read scratch file (default: the store, same device)")(
+      "repeats", po::value(&repeats)->default_value(3), "runs of each measurement (the median is reported)")(
+      "depth", po::value(&depth)->default_value(8), "raw reads in flight")(
+      "query-depth", po::value(&query_depth)->default_value(query_depth),
+      "brick read requests in flight for the queries")("json", po::bool_switch(&json), "print JSON pairs");
   po::variables_map vm;
   bool help = false;
   if (!ParseCommandLine("bench io", options, args, ctx, &vm, &help)) return 2;
@@ -108,28 +108,29 @@ int RunBenchIo(const std::vector<std::string>& args, CommandContext& ctx) {
   const std::string path = JoinPath(scratch.empty() ? store : scratch, "bench-io.tmp");
   const uint64_t bytes = std::max<uint64_t>(step->bricks->file_size(), 64 * kRequestBytes);
   std::vector<double> raw, retrieval;
-  Status s = WriteScratchFile(ctx.fs, path, bytes);
-  for (int r = 0; s.ok() && r < repeats; ++r) {
-    auto mbps = ReadBandwidth(ctx.fs, path, depth);
-    if (!mbps.ok()) s = mbps.status(); else raw.push_back(*mbps);
-  }
-  (void)ctx.fs->RemoveFile(path);
-  if (!s.ok()) return ReportError("bench io", s, ctx);
+  auto fail = [&](const Status& why) {
+    (void)ctx.fs->RemoveFile(path);
+    return ReportError("bench io", why, ctx);
+  };
+  if (Status s = WriteScratchFile(ctx.fs, path, bytes); !s.ok()) return fail(s);
 
-  // Retrieval with one request in flight (the synchronous reader) and with the reader's default,
-  // alternating per repeat so that load hits both alike.
+  // Per repeat: the raw reads, then retrieval with one request in flight (the synchronous reader)
+  // and with the reader's default, so that load hits all three alike.
   const int default_depth = std::max(1, query_depth);
   std::vector<double> retrieval_sync;
   query::QueryOptions qo;
   qo.triangulate = false;
   uint64_t bytes_read = 0;
   for (int r = 0; r < repeats; ++r) {
+    auto mbps = ReadBandwidth(ctx.fs, path, depth);
+    if (!mbps.ok()) return fail(mbps.status());
+    raw.push_back(*mbps);
     for (int in_flight : {1, default_depth}) {
       BrickReaderOptions reader_options;
       reader_options.requests_in_flight = in_flight;
       auto reader =
           BrickFileReader::Open(ctx.fs, step->bricks->path(), FileOptions{.direct_io = true}, reader_options);
-      if (!reader.ok()) return ReportError("bench io", reader.status(), ctx);
+      if (!reader.ok()) return fail(reader.status());
       step->bricks = std::move(*reader);
       double seconds = 0;
       bytes_read = 0;
@@ -137,19 +138,21 @@ int RunBenchIo(const std::vector<std::string>& args, CommandContext& ctx) {
         query::QueryStats stats;
         query::CountingMeshSink sink;
         Status q = query::RunIsosurfaceQuery(*step, iso, qo, &sink, &stats);
-        if (!q.ok()) return ReportError("bench io", q, ctx);
+        if (!q.ok()) return fail(q);
         seconds += stats.retrieval_seconds;
         bytes_read += stats.bytes_read;
       }
       (in_flight == 1 ? retrieval_sync : retrieval).push_back(seconds > 0 ? bytes_read / 1e6 / seconds : 0);
     }
   }
+  (void)ctx.fs->RemoveFile(path);
   if (!json) {
     ctx.out << "store " << store << " t=" << timestep << ": data " << FormatBytes(step->bricks->file_size())
             << "; raw reads of a " << FormatBytes(bytes) << " file, " << depth << " x 1 MiB in flight; "
             << sweep.size() << " queries reading " << FormatBytes(bytes_read) << " per sweep (direct I/O)\n";
   }
-  PrintBenchPair({"read bandwidth (raw device vs query retrieval)", Median(raw), Median(retrieval), "MB/s"}, json, ctx);
+  PrintBenchPair({"read bandwidth (raw device vs query retrieval)", Median(raw), Median(retrieval), "MB/s"},
+                 json, ctx);
   PrintBenchPair({"query retrieval (1 vs " + std::to_string(default_depth) + " requests in flight)",
                   Median(retrieval_sync), Median(retrieval), "MB/s"},
                  json, ctx);

@@ -144,19 +144,28 @@ Status BrickFileReader::CheckRange(uint64_t first, uint64_t count) const {
   return Status::Ok();
 }
 
-// One read request: the stored bytes of chunks [first, end) of one range of a ReadRanges call.
-struct BrickFileReader::Request {
-  size_t range = 0;
+// One read: the stored bytes of chunks [first, end).
+struct BrickFileReader::Part {
   uint64_t first = 0, end = 0;
-  uint64_t grow = 1;                      // chunks of this request when it continues a prefix
   uint64_t byte_start = 0, byte_end = 0;  // the file bytes it asks for
   std::shared_ptr<AlignedBuffer> buffer;  // null when the file is mapped
+  const char* data = nullptr;             // the bytes of chunk `first` onwards, once read
+  uint64_t checked_end = 0;               // chunks [first, checked_end) passed their checksums
+};
+
+// One entry of the pipeline's window, for one range of a ReadRanges call: a read, and for a prefix
+// of an uncompressed file the continuations its I/O thread chained on while every record held
+// the predicate (up to kChainBytes; each a read of twice the chunks of the one before).
+struct BrickFileReader::Request {
+  const RecordRange* range = nullptr;
+  uint64_t range_end = 0;  // the range's chunk end
+  const RecordPredicate* predicate = nullptr;
+  std::vector<Part> parts;
+  uint64_t grow = 1;  // chunks of the last part when it continues a prefix
   Status status;
-  const char* data = nullptr;  // the bytes of chunk `first` onwards, once done
-  uint64_t checked_end = 0;    // chunks [first, checked_end) passed their checksums
   uint64_t requested = 0;
+  uint64_t chained_bytes = 0;
   bool done = false;
-  bool continued = false;  // prefix: its continuation was decided before it reached the front
 };
 
 // Runs read requests on a few threads so that several are in flight; shared by every caller of
@@ -184,16 +193,6 @@ class BrickFileReader::IoThreads {
   void Wait(Request* request) {
     std::unique_lock<std::mutex> lock(mu_);
     done_.wait(lock, [&] { return request->done; });
-  }
-  // Waits until `ready` (evaluated under the lock that guards every request's `done`) holds.
-  template <typename Ready>
-  void WaitUntil(const Ready& ready) {
-    std::unique_lock<std::mutex> lock(mu_);
-    done_.wait(lock, ready);
-  }
-  bool IsDone(const Request* request) {
-    std::lock_guard<std::mutex> lock(mu_);
-    return request->done;
   }
 
  private:
@@ -241,15 +240,15 @@ class BrickFileReader::Pipeline {
     while (!window_.empty()) {
       std::unique_ptr<Request> r = std::move(window_.front());
       window_.pop_front();
-      WaitFront(r.get());
+      Wait(r.get());
       reader_.bytes_read_.fetch_add(r->requested, std::memory_order_relaxed);
+      // A failed read is the request's last part: the records of the parts before it go out first.
+      const size_t good = r->status.ok() ? r->parts.size() : r->parts.size() - 1;
+      VOXSTORE_ASSIGN_OR_RETURN(const bool go_on, Consume(*r, good));
       VOXSTORE_RETURN_IF_ERROR(r->status);
-      VOXSTORE_ASSIGN_OR_RETURN(const bool go_on, Consume(*r));
-      const RecordRange& range = ranges_[r->range];
-      const uint64_t range_end = reader_.ChunkRange(range.first, range.count).end;
-      if (range.prefix && go_on && r->end < range_end &&
-          !r->continued) {  // the prefix goes on: next request first
-        window_.push_front(NewRequest(r->range, r->end, range_end, 2 * r->grow));
+      const uint64_t end = r->parts.back().end;
+      if (r->range->prefix && go_on && end < r->range_end) {  // the prefix goes on: next request first
+        window_.push_front(NewRequest(r->range - ranges_.data(), end, r->range_end, 2 * r->grow));
       }
       Refill();
     }
@@ -260,75 +259,15 @@ class BrickFileReader::Pipeline {
   void Wait(Request* r) {
     if (io_ != nullptr) io_->Wait(r);
   }
-  // Waits for `front` (just taken from the window); meanwhile, whenever a later prefix request
-  // completes, decides at once whether its prefix goes on and issues the continuation, so that
-  // dependent prefix reads overlap with the rest of the window.
-  void WaitFront(Request* front) {
-    if (io_ == nullptr) return;
-    for (;;) {
-      io_->WaitUntil([&] {
-        return front->done || std::any_of(window_.begin(), window_.end(),
-                                          [&](const auto& r) { return r->done && Undecided(*r); });
-      });
-      ContinueFinishedPrefixes();
-      if (io_->IsDone(front)) return;
-    }
-  }
-  // A prefix request whose continuation can be decided early: raw records (no decompression).
-  bool Undecided(const Request& r) const {
-    return ranges_[r.range].prefix && !r.continued && reader_.compression() == Compression::kNone;
-  }
-  void ContinueFinishedPrefixes() {
-    for (size_t i = 0; i < window_.size(); ++i) {
-      Request& r = *window_[i];
-      if (!Undecided(r) || !io_->IsDone(&r)) continue;
-      r.continued = true;
-      if (!r.status.ok() || r.checked_end < r.end) continue;  // reported when it reaches the front
-      const RecordRange& range = ranges_[r.range];
-      const uint64_t range_end = reader_.ChunkRange(range.first, range.count).end;
-      if (r.end == range_end || !AllHold(r)) continue;
-      window_.insert(window_.begin() + static_cast<std::ptrdiff_t>(i) + 1,
-                     NewRequest(r.range, r.end, range_end, 2 * r.grow));
-    }
-  }
-  // Whether the predicate holds for every record of the range in the (uncompressed) request.
-  bool AllHold(const Request& r) const {
-    const RecordRange& range = ranges_[r.range];
-    const uint64_t per_chunk = reader_.records_per_chunk();
-    const size_t rb = reader_.record_bytes();
-    for (uint64_t k = r.first; k < r.end; ++k) {
-      const char* raw = r.data + (reader_.chunks_[k].offset - r.byte_start);
-      const uint64_t base = k * per_chunk;
-      const uint64_t lo = std::max(range.first, base),
-                     hi = std::min(range.first + range.count, base + per_chunk);
-      for (uint64_t j = lo; j < hi; ++j) {
-        if (!predicate_(raw + (j - base) * rb)) return false;
-      }
-    }
-    return true;
-  }
   // A request for chunks from `first` (at most `limit` of them, coalesced up to
   // max_request_bytes), issued at once.
   std::unique_ptr<Request> NewRequest(size_t range, uint64_t first, uint64_t end, uint64_t limit) {
-    const std::vector<ChunkEntry>& chunks = reader_.chunks_;
     auto r = std::make_unique<Request>();
-    r->range = range;
-    r->first = first;
+    r->range = &ranges_[range];
+    r->range_end = end;
+    r->predicate = &predicate_;
     r->grow = limit;
-    const uint64_t start = chunks[first].offset;
-    uint64_t e = first + 1;
-    while (e < end && e - first < limit &&
-           chunks[e].offset + chunks[e].stored_bytes - start <= reader_.options_.max_request_bytes) {
-      ++e;
-    }
-    r->end = e;
-    r->byte_start = start;
-    r->byte_end = chunks[e - 1].offset + chunks[e - 1].stored_bytes;
-    if (reader_.file_->MappedData() == nullptr) {
-      const uint64_t a = reader_.file_->alignment();
-      r->buffer = reader_.buffers_->Take(AlignUp(r->byte_end, a) - AlignDown(r->byte_start, a));
-    }
-    reader_.requests_.fetch_add(1, std::memory_order_relaxed);
+    r->parts.push_back(reader_.NewPart(first, end, limit));
     if (io_ == nullptr) {
       reader_.Fetch(r.get());
       r->done = true;
@@ -351,33 +290,39 @@ class BrickFileReader::Pipeline {
       const uint64_t first = std::max(span.first, next_chunk_);
       auto r =
           NewRequest(next_range_, first, span.end, range.prefix ? 1 : std::numeric_limits<uint64_t>::max());
-      if (range.prefix || r->end == span.end) {
+      if (range.prefix || r->parts.back().end == span.end) {
         ++next_range_;
         next_chunk_ = 0;
       } else {
-        next_chunk_ = r->end;
+        next_chunk_ = r->parts.back().end;
       }
       window_.push_back(std::move(r));
     }
   }
   // Checks (and decompresses) the request's chunks and hands views of their records of the range
   // to the sink, one per chunk; false when a prefix ended inside it.
-  Result<bool> Consume(Request& r) {
-    const RecordRange& range = ranges_[r.range];
+  // Consumes the first `parts` parts of the request.
+  Result<bool> Consume(const Request& r, size_t parts) {
+    for (size_t i = 0; i < parts; ++i) {
+      VOXSTORE_ASSIGN_OR_RETURN(const bool go_on, ConsumePart(*r.range, r.parts[i]));
+      if (!go_on) return false;
+    }
+    return true;
+  }
+  Result<bool> ConsumePart(const RecordRange& range, const Part& p) {
     const uint64_t range_end = range.first + range.count;
     const uint64_t per_chunk = reader_.records_per_chunk();
     const size_t rb = reader_.record_bytes();
-    const uint64_t start = reader_.chunks_[r.first].offset;
-    for (uint64_t k = r.first; k < r.end; ++k) {
+    for (uint64_t k = p.first; k < p.end; ++k) {
       const ChunkEntry& chunk = reader_.chunks_[k];
-      const char* stored = r.data + (chunk.offset - start);
+      const char* stored = p.data + (chunk.offset - p.byte_start);
       reader_.chunks_read_.fetch_add(1, std::memory_order_relaxed);
-      if (k == r.checked_end) {
+      if (k == p.checked_end) {
         return Status::Corruption(reader_.path() + ": chunk " + std::to_string(k) + " checksum mismatch");
       }
       const char* raw = stored;
-      std::shared_ptr<const void> owner = r.buffer;
-      size_t owner_bytes = r.buffer != nullptr ? r.buffer->size() : 0;
+      std::shared_ptr<const void> owner = p.buffer;
+      size_t owner_bytes = p.buffer != nullptr ? p.buffer->size() : 0;
       if (dctx_ != nullptr) {
         std::shared_ptr<AlignedBuffer> decompressed = reader_.buffers_->Take(chunk.raw_bytes);
         const size_t n = ZSTD_decompressDCtx(dctx_.get(), decompressed->data(), chunk.raw_bytes, stored,
@@ -420,18 +365,64 @@ class BrickFileReader::Pipeline {
   std::unique_ptr<ZSTD_DCtx, DCtxFree> dctx_;
 };
 
+BrickFileReader::Part BrickFileReader::NewPart(uint64_t first, uint64_t end, uint64_t limit) const {
+  Part p;
+  p.first = first;
+  const uint64_t start = chunks_[first].offset;
+  uint64_t e = first + 1;
+  while (e < end && e - first < limit &&
+         chunks_[e].offset + chunks_[e].stored_bytes - start <= options_.max_request_bytes) {
+    ++e;
+  }
+  p.end = e;
+  p.byte_start = start;
+  p.byte_end = chunks_[e - 1].offset + chunks_[e - 1].stored_bytes;
+  if (file_->MappedData() == nullptr) {
+    const uint64_t a = file_->alignment();
+    p.buffer = buffers_->Take(AlignUp(p.byte_end, a) - AlignDown(p.byte_start, a));
+  }
+  requests_.fetch_add(1, std::memory_order_relaxed);
+  return p;
+}
+
+bool BrickFileReader::AllHold(const RecordRange& range, const Part& p,
+                              const RecordPredicate& predicate) const {
+  const uint64_t per_chunk = records_per_chunk();
+  const size_t rb = record_bytes();
+  for (uint64_t k = p.first; k < p.end; ++k) {
+    const char* raw = p.data + (chunks_[k].offset - p.byte_start);
+    const uint64_t base = k * per_chunk;
+    const uint64_t lo = std::max(range.first, base),
+                   hi = std::min(range.first + range.count, base + per_chunk);
+    for (uint64_t j = lo; j < hi; ++j) {
+      if (!predicate(raw + (j - base) * rb)) return false;
+    }
+  }
+  return true;
+}
+
 // Reads the request's bytes and checks its chunks' checksums up to the first mismatch (on the I/O
-// thread, so that checking runs in parallel with the caller's decoding).
+// thread, so that checking runs in parallel with the caller's decoding); then, for a prefix of raw
+// records that holds throughout, reads on (no hand-off to the caller between dependent reads).
 void BrickFileReader::Fetch(Request* r) const {
-  Result<const char*> got = ReadSpan(*file_, r->byte_start, r->byte_end, r->buffer.get(), &r->requested);
-  r->status = got.status();
-  if (!got.ok()) return;
-  r->data = *got;
-  r->checked_end = r->first;
-  while (r->checked_end < r->end) {
-    const ChunkEntry& chunk = chunks_[r->checked_end];
-    if (Checksum64(r->data + (chunk.offset - r->byte_start), chunk.stored_bytes) != chunk.checksum) break;
-    ++r->checked_end;
+  for (;;) {
+    Part& p = r->parts.back();
+    Result<const char*> got = ReadSpan(*file_, p.byte_start, p.byte_end, p.buffer.get(), &r->requested);
+    r->status = got.status();
+    if (!got.ok()) return;
+    p.data = *got;
+    p.checked_end = p.first;
+    while (p.checked_end < p.end) {
+      const ChunkEntry& chunk = chunks_[p.checked_end];
+      if (Checksum64(p.data + (chunk.offset - p.byte_start), chunk.stored_bytes) != chunk.checksum) break;
+      ++p.checked_end;
+    }
+    r->chained_bytes += p.byte_end - p.byte_start;
+    const bool chain = r->range->prefix && compression() == Compression::kNone && p.checked_end == p.end &&
+                       p.end < r->range_end && r->chained_bytes < kChainBytes;
+    if (!chain || !AllHold(*r->range, p, *r->predicate)) return;
+    r->grow *= 2;
+    r->parts.push_back(NewPart(p.end, r->range_end, r->grow));
   }
 }
 

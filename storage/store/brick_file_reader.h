@@ -17,7 +17,9 @@
 // into per-request aligned buffers and verify their chunks' checksums; the calling thread
 // decompresses and hands records to the sink strictly in file-request order), within one range and, through
 // ReadRanges(), across ranges. Prefix continuations are not issued speculatively, so bytes read stay what a
-// synchronous read would fetch. ReadRangeViews() hands out the records without a copy: views of
+// synchronous read would fetch; in an uncompressed file the I/O thread that read a prefix's request
+// checks its records and reads on itself while they all hold (up to kChainBytes), so dependent
+// reads do not wait for the calling thread. ReadRangeViews() hands out the records without a copy: views of
 // the read buffers (storage/store/read_buffer_pool.h; decompressed chunks, or the mapping).
 // Ownership: the reader owns its ReadableFile and its I/O threads (joined by the destructor).
 // Records passed to a sink are valid only during the call; a RecordView's records as long as a
@@ -124,7 +126,8 @@ class BrickFileReader {
   // Reads several ranges, handing their records to `sink` range by range, in order, with up to
   // requests_in_flight requests outstanding across range boundaries (a range's next request after
   // a prefix continues is issued only once the prefix is seen to continue). `predicate` is used
-  // for the prefix ranges (may be empty when there are none). Returns the records handed over.
+  // for the prefix ranges (may be empty when there are none); it may be called on the reader's I/O
+  // threads, several at once. Returns the records handed over.
   // On failure the sink has received the records of the requests before the failing one.
   Result<uint64_t> ReadRanges(std::span<const RecordRange> ranges, const RecordPredicate& predicate,
                               const RecordSink& sink) const;
@@ -142,14 +145,23 @@ class BrickFileReader {
 
  private:
   class IoThreads;
+  struct Part;
   struct Request;
   class Pipeline;
+
+  // Bytes of a prefix an I/O thread reads on by itself before handing the request back.
+  static constexpr uint64_t kChainBytes = uint64_t{8} << 20;
 
   BrickFileReader(std::unique_ptr<ReadableFile> file, const BrickReaderOptions& options);
   Status Load();
   Status CheckRange(uint64_t first, uint64_t count) const;
   uint64_t FirstRecordOf(uint64_t chunk) const { return chunk * records_per_chunk(); }
-  // Runs one request: its read and its chunks' checksums.
+  // A read of chunks from `first` (at most `limit` of them, before `end`, coalesced up to
+  // max_request_bytes), with its buffer; counted as a request.
+  Part NewPart(uint64_t first, uint64_t end, uint64_t limit) const;
+  // Whether `predicate` holds for every record of `range` in the (read, raw) part.
+  bool AllHold(const RecordRange& range, const Part& part, const RecordPredicate& predicate) const;
+  // Runs one request: its reads and their chunks' checksums.
   void Fetch(Request* request) const;
   // The I/O threads, started on first use; null when reads are synchronous.
   IoThreads* io_threads() const;

@@ -224,8 +224,8 @@ TEST(BrickFilePipelineTest, ASinkErrorStopsThePipelineAndIsReturned) {
 }
 
 // Reads `ranges` as views, kept (with their buffers) until the caller drops them.
-Result<std::vector<RecordView>> KeepViews(const BrickFileReader& reader, const std::vector<RecordRange>& ranges,
-                                          uint64_t stop) {
+Result<std::vector<RecordView>> KeepViews(const BrickFileReader& reader,
+                                          const std::vector<RecordRange>& ranges, uint64_t stop) {
   std::vector<RecordView> views;
   Result<uint64_t> n = reader.ReadRangeViews(
       ranges, [&](const char* r) { return LoadLE<uint64_t>(r) < stop; },
@@ -254,7 +254,8 @@ TEST(BrickFilePipelineTest, ViewsKeptAfterTheReadHoldTheRecordsWhileLaterReadsRu
   for (Compression compression : {Compression::kNone, Compression::kZstd}) {
     const std::string path = dir.File(compression == Compression::kNone ? "raw" : "zstd");
     Write(DefaultFileSystem(), path, records, compression);
-    for (const FileOptions& file : {FileOptions{}, FileOptions{.direct_io = true}, FileOptions{.use_mmap = true}}) {
+    for (const FileOptions& file :
+         {FileOptions{}, FileOptions{.direct_io = true}, FileOptions{.use_mmap = true}}) {
       for (int depth : {1, 8}) {
         SCOPED_TRACE(path + " depth " + std::to_string(depth) + (file.direct_io ? " direct" : "") +
                      (file.use_mmap ? " mmap" : ""));
@@ -293,15 +294,63 @@ TEST(BrickFilePipelineTest, AShortReadLeavesTheViewsBeforeItIntact) {
   ASSERT_TRUE(reader.ok()) << reader.status().message();
   fs.FailReadsCovering((*reader)->chunks()[4 * 9].offset + 100);  // the 10th request
   std::vector<RecordView> views;
-  Result<uint64_t> n = (*reader)->ReadRangeViews(std::vector<RecordRange>{{0, 8900, false}}, {}, [&](RecordView v) {
-    views.push_back(std::move(v));
-    return Status::Ok();
-  });
+  Result<uint64_t> n =
+      (*reader)->ReadRangeViews(std::vector<RecordRange>{{0, 8900, false}}, {}, [&](RecordView v) {
+        views.push_back(std::move(v));
+        return Status::Ok();
+      });
   ASSERT_FALSE(n.ok());
   EXPECT_EQ(n.status().message().rfind("/s/bricks: short read at offset ", 0), 0u) << n.status().message();
   fs.FailReadsCovering(~uint64_t{0});
   ASSERT_TRUE((*reader)->VerifyAll().ok());  // reuses the pool's free buffers
   EXPECT_TRUE(Concatenate(views) == records.substr(0, 9 * 356 * kRecordBytes));
+}
+
+TEST(BrickFilePipelineTest, AFaultInAChainedPrefixReadHandsOverThePartsBeforeIt) {
+  auto memory = NewMemoryFileSystem();
+  ASSERT_TRUE(memory->CreateDirs("/s").ok());
+  const std::string records = MakeRecords(8900);
+  Write(memory.get(), "/s/bricks", records, Compression::kNone);
+  // A prefix of 8000 records is read as 1, 2, 4, 8, ... chunks: chunks [7, 15) are its 4th read.
+  const std::vector<RecordRange> ranges = {{0, 8900, true}};
+  for (int depth : {1, 6}) {
+    for (bool corrupt : {false, true}) {
+      SCOPED_TRACE("depth " + std::to_string(depth) + (corrupt ? " corrupt" : " short read"));
+      FailNthReadFileSystem short_reads(memory.get());
+      FaultInjectingFileSystem flips(memory.get());
+      auto probe = BrickFileReader::Open(memory.get(), "/s/bricks");
+      ASSERT_TRUE(probe.ok());
+      const ChunkEntry bad = (*probe)->chunks()[9];
+      if (corrupt)
+        flips.FlipBit("/s/bricks", bad.offset + 10, 1);
+      else
+        short_reads.FailReadsCovering((*probe)->chunks()[7].offset + 100);
+      BrickReaderOptions options;
+      options.requests_in_flight = depth;
+      auto reader = BrickFileReader::Open(corrupt ? static_cast<FileSystem*>(&flips) : &short_reads,
+                                          "/s/bricks", {}, options);
+      ASSERT_TRUE(reader.ok()) << reader.status().message();
+      uint64_t taken = 0;
+      std::string got;
+      Result<uint64_t> n = (*reader)->ReadRanges(
+          ranges, [&](const char* r) { return LoadLE<uint64_t>(r) < 8000; },
+          [&](const char* r, size_t count) {
+            got.append(r, count * kRecordBytes);
+            taken += count;
+            return Status::Ok();
+          });
+      ASSERT_FALSE(n.ok());
+      if (corrupt) {
+        EXPECT_EQ(n.status().message(), "/s/bricks: chunk 9 checksum mismatch");
+        EXPECT_EQ(taken, 9u * 89);
+      } else {
+        EXPECT_EQ(n.status().message().rfind("/s/bricks: short read at offset ", 0), 0u)
+            << n.status().message();
+        EXPECT_EQ(taken, 7u * 89);
+      }
+      EXPECT_TRUE(got == records.substr(0, got.size()));
+    }
+  }
 }
 
 }  // namespace
