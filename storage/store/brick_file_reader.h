@@ -49,7 +49,7 @@ struct BrickReaderOptions {
   size_t max_request_bytes = 2 << 20;
   // Read requests kept in flight (by the reader's own I/O threads, started on first use) when the
   // file is not mapped; 1 reads synchronously on the calling thread.
-  int requests_in_flight = 8;
+  int requests_in_flight = 16;
   // Free read buffers kept for reuse (see ReadRangeViews).
   size_t pooled_bytes = size_t{64} << 20;
 };
