@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-#include "index/step/time_step_reader.h"
+#include "index/step/partitioned_reader.h"
 #include "render/block_source.h"
 #include "render/dvr_renderer.h"
 #include "render/gradient.h"
@@ -50,12 +50,11 @@ Result<VolumeOrigin> OpenOrigin(const RenderArgs& a, CommandContext& ctx) {
   if (!a.store.empty()) {
     if (!a.source.input.empty()) return Status::InvalidArgument("--store and --input: give one of them");
     if (a.timestep < 0) return Status::InvalidArgument("--timestep: required with --store");
-    VOXSTORE_ASSIGN_OR_RETURN(Catalog catalog, Catalog::Open(ctx.fs, a.store));
-    auto entry = catalog.Find(a.timestep);
-    if (!entry) {
-      return Status::NotFound("store " + a.store + ": no time step " + std::to_string(a.timestep) + " (has " +
-                              index::DescribeTimesteps(catalog) + ")");
-    }
+    // Every partition of a partitioned store holds the block files of the whole volume: use the first.
+    VOXSTORE_ASSIGN_OR_RETURN(index::PartitionedStore store, index::OpenPartitionedStore(ctx.fs, a.store));
+    VOXSTORE_ASSIGN_OR_RETURN(Catalog catalog, index::OpenPartitionCatalog(ctx.fs, store, 0));
+    VOXSTORE_RETURN_IF_ERROR(index::CheckPartitionStep(store, 0, catalog, a.timestep));
+    const auto entry = catalog.Find(a.timestep);
     origin.info = catalog.description().volume;
     origin.fs = ctx.fs;
     origin.dir = catalog.StepPath(*entry);

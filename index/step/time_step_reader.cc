@@ -8,6 +8,7 @@ namespace voxstore::index {
 std::string DescribeTimesteps(const Catalog& catalog) {
   const auto steps = catalog.timesteps();
   if (steps.empty()) return "none";
+  if (steps.size() == 1) return std::to_string(steps.front());
   if (steps.back() - steps.front() + 1 == static_cast<int64_t>(steps.size())) {
     return std::to_string(steps.front()) + ".." + std::to_string(steps.back());
   }

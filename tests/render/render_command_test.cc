@@ -102,6 +102,28 @@ TEST_F(RenderCommandTest, RepeatRendersTheSameFrameOnAWarmCache) {
   EXPECT_EQ(render::ReadExr(fs_.get(), "thrice.exr")->depth, render::ReadExr(fs_.get(), "once.exr")->depth);
 }
 
+TEST_F(RenderCommandTest, APartitionedStoreRendersLikeAPlainOne) {
+  const std::string input = "v_40x36x32_uint8.raw";
+  ASSERT_EQ(Run({"ingest", "--input", input, "--store", "plain", "--timestep", "0"}), 0) << err_.str();
+  ASSERT_EQ(Run({"ingest", "--input", input, "--store", "split", "--timestep", "0", "--partitions", "2"}), 0)
+      << err_.str();
+  for (const char* store : {"plain", "split"}) {
+    ASSERT_EQ(Run({"render", "--store", store, "--timestep", "0", "--iso", "131.5", "--view", "far", "--size",
+                   "48x40", "--out", std::string(store) + ".exr"}),
+              0)
+        << store << ": " << err_.str();
+  }
+  auto plain = render::ReadExr(fs_.get(), "plain.exr");
+  auto split = render::ReadExr(fs_.get(), "split.exr");
+  ASSERT_TRUE(plain.ok() && split.ok());
+  EXPECT_EQ(split->depth, plain->depth);
+  EXPECT_EQ(split->rgba, plain->rgba);
+  EXPECT_NE(Run({"render", "--store", "split", "--timestep", "3", "--iso", "131.5", "--view", "far", "--out",
+                 "o.png"}),
+            0);
+  EXPECT_EQ(err_.str(), "voxstore render: store split: no time step 3 (has 0)\n");
+}
+
 TEST_F(RenderCommandTest, RejectsBadArgumentsWithOneLine) {
   const std::string input = "v_40x36x32_uint8.raw";
   auto expect_error = [&](std::vector<std::string> args, const std::string& message) {
