@@ -1,6 +1,5 @@
 #include "render/dvr_renderer.h"
 
-#include <atomic>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -36,6 +35,12 @@ Status CheckOptions(const DvrVolume& volume, const TransferFunction& tf, const D
 }
 
 class DvrRenderer {
+  // One thread's memo and counters, on cache lines of its own (no false sharing per ray).
+  struct alignas(64) ThreadState {
+    DvrBlockMemo memo;
+    int64_t visible = 0, resumed = 0, terminated = 0, beyond = 0;
+  };
+
  public:
   DvrRenderer(const DvrVolume& volume, const Camera& camera, const TransferFunction& tf,
               const DvrRenderOptions& options, int threads)
@@ -67,24 +72,29 @@ class DvrRenderer {
       if (tf_.uses_gradient()) spec.prefetch.push_back(&volume_.gradient->cache());
       spec.prefetch.push_back(&volume_.values->cache());
     }
-    memos_.assign(static_cast<size_t>(threads_), DvrBlockMemo());
-    VOXSTORE_RETURN_IF_ERROR(RunFrame(spec, &stats_, [this](int i, int j, const BlockLists* lists, DvrThreadWork* w) {
-      return CastPixel(i, j, lists, w);
-    }));
+    threads_state_ = std::vector<ThreadState>(static_cast<size_t>(threads_));
+    VOXSTORE_RETURN_IF_ERROR(
+        RunFrame(spec, &stats_, [this](int t, int i, int j, const BlockLists* lists, DvrThreadWork* w) {
+          return CastPixel(&threads_state_[static_cast<size_t>(t)], i, j, lists, w);
+        }));
+    int64_t visible = 0;
     for (const DvrThreadWork& w : stats_.per_thread) stats_.composition_steps += w.composition_steps;
-    stats_.rays_without_hit = stats_.rays - visible_.load();
-    stats_.resumed_rays = resumed_.load();
-    stats_.early_terminated = terminated_.load();
-    stats_.composition_steps_beyond_k = beyond_.load();
+    for (const ThreadState& t : threads_state_) {
+      visible += t.visible;
+      stats_.resumed_rays += t.resumed;
+      stats_.early_terminated += t.terminated;
+      stats_.composition_steps_beyond_k += t.beyond;
+    }
+    stats_.rays_without_hit = stats_.rays - visible;
     return DvrRenderResult{std::move(image_), std::move(stats_)};
   }
 
  private:
   // Composites pixel (i, j)'s ray: through its group's list when `lists` is given, then (full list,
   // or no lists) through the BONO tree.
-  Status CastPixel(int i, int j, const BlockLists* lists, DvrThreadWork* work) {
+  Status CastPixel(ThreadState* thread, int i, int j, const BlockLists* lists, DvrThreadWork* work) {
     const Ray ray(rays_.camera().eye, rays_.Direction(i, j));
-    DvrBlockMemo* memo = &memos_[static_cast<size_t>(work - stats_.per_thread.data())];  // this thread's
+    DvrBlockMemo* memo = &thread->memo;
     DvrRayState state;
     DvrRayWork ray_work;
     std::span<const uint32_t> listed;
@@ -102,16 +112,16 @@ class DvrRenderer {
       const int64_t before = ray_work.composition_steps;
       VOXSTORE_RETURN_IF_ERROR(tracer_->TraceVolume(ray, listed, memo, &state, &ray_work));
       if (lists) {
-        resumed_.fetch_add(1, std::memory_order_relaxed);
-        beyond_.fetch_add(ray_work.composition_steps - before, std::memory_order_relaxed);
+        ++thread->resumed;
+        thread->beyond += ray_work.composition_steps - before;
       }
     }
     ++work->rays;
     work->traversal_steps += ray_work.traversal_steps;
     work->composition_steps += ray_work.composition_steps;
-    if (state.done) terminated_.fetch_add(1, std::memory_order_relaxed);
+    if (state.done) ++thread->terminated;
     if (state.alpha > 0) {
-      visible_.fetch_add(1, std::memory_order_relaxed);
+      ++thread->visible;
       const size_t p = image_.Index(i, j);
       for (int c = 0; c < 3; ++c) image_.rgba[4 * p + c] = static_cast<float>(state.rgb[c]);
       image_.rgba[4 * p + 3] = static_cast<float>(state.alpha);
@@ -128,10 +138,9 @@ class DvrRenderer {
   BlockDiscrimination discrimination_;
   std::optional<PreintegratedTransferFunction> preintegrated_;
   std::unique_ptr<DvrTracer> tracer_;
-  std::vector<DvrBlockMemo> memos_;  // one per thread (RunFrame's per_thread order)
+  std::vector<ThreadState> threads_state_;  // indexed by RunFrame's thread index
   Image image_;
   DvrRenderStats stats_;
-  std::atomic<int64_t> visible_{0}, resumed_{0}, terminated_{0}, beyond_{0};
 };
 
 }  // namespace

@@ -78,6 +78,9 @@ void DvrTracer::CompositeSpan(const Ray& ray, const DvrBlockMemo::Slot& slot, do
   const float* vals = slot.block->values.data();
   const float* grads = slot.payload.gradient ? slot.payload.gradient->values.data() : nullptr;
   const Vec3 o = ToVec(grid.Origin(slot.id));
+  const int plane = side * side;
+  const int corner[8] = {0, 1, side, side + 1, plane, plane + 1, plane + side, plane + side + 1};  // cell-relative
+  const float step_f = static_cast<float>(step);
   for (; !state->done; ++i) {
     const double t = static_cast<double>(i) * step;
     if (!(t < t1)) break;
@@ -92,8 +95,9 @@ void DvrTracer::CompositeSpan(const Ray& ray, const DvrBlockMemo::Slot& slot, do
     if (!((slot.payload.visible_leaves >> ((c[0] >> 1) + leaves * ((c[1] >> 1) + leaves * (c[2] >> 1)))) & 1)) continue;
     CellCorners cell;
     double v = 0, g = 0;
+    const int base = c[0] + side * (c[1] + side * c[2]);
     for (int k = 0; k < 8; ++k) {
-      const int at = (c[0] + (k & 1)) + side * ((c[1] + ((k >> 1) & 1)) + side * (c[2] + (k >> 2)));
+      const int at = base + corner[k];
       const double weight = ((k & 1) ? w[0] : 1 - w[0]) * ((k & 2) ? w[1] : 1 - w[1]) * ((k & 4) ? w[2] : 1 - w[2]);
       cell.v[k] = vals[at];
       v += weight * cell.v[k];
@@ -106,7 +110,7 @@ void DvrTracer::CompositeSpan(const Ray& ray, const DvrBlockMemo::Slot& slot, do
     } else {
       const TfSample s = frame_.tf->Evaluate(v, g);
       rgb[0] = s.r, rgb[1] = s.g, rgb[2] = s.b;
-      alpha = s.opacity > 0 ? 1 - std::exp(-static_cast<double>(s.opacity) * step) : 0.0;  // libm's expm1f is slower
+      alpha = s.opacity > 0 ? 1 - std::exp(-s.opacity * step_f) : 0.0;  // float exp: the faster libm path
     }
     state->last_index = i;
     state->last_value = v;

@@ -7,8 +7,11 @@
 // (tile_schedule.h), and the listed blocks are prefetched into the given caches; Phase II hands
 // the groups out dynamically and casts every pixel of a weighted tile whose group's list is
 // non-empty.
-// The cast is `Status cast(int i, int j, const BlockLists* lists, ThreadWork* work)` (lists is
-// null in the baseline); it is called concurrently, each thread with its own `work`. RunFrame
+// The cast is `Status cast(int t, int i, int j, const BlockLists* lists, ThreadWork* work)` with t
+// the thread's index in [0, threads) (lists is null in the baseline); it is called concurrently,
+// each thread with its own `work`, a local of the thread (so per-ray counter updates share no
+// cache line with another thread) copied into stats->per_thread[t] when the thread ends. Callers
+// keep their own per-thread state the same way (indexed by t, padded to a cache line). RunFrame
 // fills the FrameStats fields (frame_stats.h) and the FrameThreadWork times and Phase I counters;
 // it sums rays and traversal_steps over the threads. The caller sums its own counters.
 // The spec is not owned; the caches must outlive the prefetch (BlockCache::Prefetch).
@@ -67,15 +70,16 @@ Status RunBaseline(const FrameSpec& spec, FrameStats<ThreadWork>* stats, CastPix
   ThreadTeam team;
   Status s = team.Run(spec.threads, [&](int t) -> Status {
     const auto thread_start = std::chrono::steady_clock::now();
-    ThreadWork& work = stats->per_thread[t];
+    ThreadWork work{};
     for (int tile; !team.failed() && (tile = next.fetch_add(1)) < tx * ty;) {
       const int x0 = tile % tx * kTileSize, y0 = tile / tx * kTileSize;
       for (int j = y0; j < std::min(y0 + kTileSize, h); ++j)
         for (int i = x0; i < std::min(x0 + kTileSize, w); ++i) {
-          VOXSTORE_RETURN_IF_ERROR(cast(i, j, static_cast<const BlockLists*>(nullptr), &work));
+          VOXSTORE_RETURN_IF_ERROR(cast(t, i, j, static_cast<const BlockLists*>(nullptr), &work));
         }
     }
     work.phase2_seconds = SecondsSince(thread_start);
+    stats->per_thread[t] = work;
     return Status::Ok();
   });
   stats->phase2_seconds = SecondsSince(start);
@@ -99,7 +103,7 @@ Status RunHybrid(const FrameSpec& spec, FrameStats<ThreadWork>* stats, CastPixel
   ThreadTeam team;
   Status s = team.Run(spec.threads, [&](int t) -> Status {
     const auto thread_start = std::chrono::steady_clock::now();
-    ThreadWork& work = stats->per_thread[t];
+    ThreadWork work = stats->per_thread[t];  // Phase I fields
     for (size_t g; !team.failed() && (g = next.fetch_add(1)) < plan.groups.size();) {
       for (int n = plan.groups[g].first; n < plan.groups[g].last; ++n) {
         if (plan.weights[n] == 0) continue;
@@ -107,11 +111,12 @@ Status RunHybrid(const FrameSpec& spec, FrameStats<ThreadWork>* stats, CastPixel
         for (int j = tile.y0; j < std::min(tile.y0 + kTileSize, spec.height); ++j)
           for (int i = tile.x0; i < std::min(tile.x0 + kTileSize, spec.width); ++i) {
             if (plan.lists.List(plan.lists.Group(i, j)).empty()) continue;
-            VOXSTORE_RETURN_IF_ERROR(cast(i, j, &plan.lists, &work));
+            VOXSTORE_RETURN_IF_ERROR(cast(t, i, j, &plan.lists, &work));
           }
       }
     }
     work.phase2_seconds = SecondsSince(thread_start);
+    stats->per_thread[t] = work;
     return Status::Ok();
   });
   stats->phase2_seconds = SecondsSince(start);

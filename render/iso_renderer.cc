@@ -1,6 +1,5 @@
 #include "render/iso_renderer.h"
 
-#include <atomic>
 #include <optional>
 #include <span>
 #include <vector>
@@ -21,6 +20,12 @@ void StoreHit(const Ray& ray, const IsoHit& hit, int i, int j, Image* image) {
 }
 
 class Renderer {
+  // One thread's memo and counters, on cache lines of its own (no false sharing per ray).
+  struct alignas(64) ThreadState {
+    IsoBlockMemo memo;
+    int64_t hits = 0, resumed = 0;
+  };
+
  public:
   Renderer(PagedVolume* volume, const Camera& camera, const IsoRenderOptions& options, int threads)
       : volume_(volume), rays_(camera), options_(options), threads_(threads), tracer_(volume, options.iso),
@@ -31,22 +36,27 @@ class Renderer {
                    [&](BlockLists* lists) { return GenerateBlockLists(*volume_, rays_, options_.iso, threads_, lists); },
                    volume_->grid().total(), {}};
     if (options_.prefetch) spec.prefetch.push_back(&volume_->cache());
-    memos_.assign(static_cast<size_t>(threads_), IsoBlockMemo());
-    VOXSTORE_RETURN_IF_ERROR(RunFrame(spec, &stats_, [this](int i, int j, const BlockLists* lists, RenderThreadWork* w) {
-      return CastPixel(i, j, lists, w);
-    }));
+    threads_state_ = std::vector<ThreadState>(static_cast<size_t>(threads_));
+    VOXSTORE_RETURN_IF_ERROR(
+        RunFrame(spec, &stats_, [this](int t, int i, int j, const BlockLists* lists, RenderThreadWork* w) {
+          return CastPixel(&threads_state_[static_cast<size_t>(t)], i, j, lists, w);
+        }));
+    int64_t hits = 0;
     for (const RenderThreadWork& w : stats_.per_thread) stats_.intersections += w.intersections;
-    stats_.rays_without_hit = stats_.rays - hits_.load();
-    stats_.resumed_rays = resumed_.load();
+    for (const ThreadState& t : threads_state_) {
+      hits += t.hits;
+      stats_.resumed_rays += t.resumed;
+    }
+    stats_.rays_without_hit = stats_.rays - hits;
     return IsoRenderResult{std::move(image_), std::move(stats_)};
   }
 
  private:
   // Casts pixel (i, j)'s ray: through its group's list when `lists` is given, then (full list, or
   // no lists) through the BONO tree.
-  Status CastPixel(int i, int j, const BlockLists* lists, RenderThreadWork* work) {
+  Status CastPixel(ThreadState* thread, int i, int j, const BlockLists* lists, RenderThreadWork* work) {
     const Ray ray(rays_.camera().eye, rays_.Direction(i, j));
-    IsoBlockMemo* memo = &memos_[static_cast<size_t>(work - stats_.per_thread.data())];  // this thread's
+    IsoBlockMemo* memo = &thread->memo;
     RayWork ray_work;
     std::optional<IsoHit> hit;
     bool resumed = false;
@@ -65,9 +75,9 @@ class Renderer {
     ++work->rays;
     work->traversal_steps += ray_work.traversal_steps;
     work->intersections += ray_work.intersections;
-    if (resumed) resumed_.fetch_add(1, std::memory_order_relaxed);
+    if (resumed) ++thread->resumed;
     if (hit) {
-      hits_.fetch_add(1, std::memory_order_relaxed);
+      ++thread->hits;
       StoreHit(ray, *hit, i, j, &image_);
     }
     return Status::Ok();
@@ -78,10 +88,9 @@ class Renderer {
   IsoRenderOptions options_;
   int threads_;
   IsoTracer tracer_;
-  std::vector<IsoBlockMemo> memos_;  // one per thread (RunFrame's per_thread order)
+  std::vector<ThreadState> threads_state_;  // indexed by RunFrame's thread index
   Image image_;
   IsoRenderStats stats_;
-  std::atomic<int64_t> hits_{0}, resumed_{0};
 };
 
 }  // namespace
