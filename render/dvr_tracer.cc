@@ -23,6 +23,16 @@ bool RayMeetsBox(const Ray& ray, const Vec3& lo, const Vec3& hi) {
   return RayBox(ray, lo - slack, hi + slack, &t0, &t1) && t1 >= 0;
 }
 
+// The trilinear interpolant of the cell whose corner k (bits x, y, z) is a[base + corner[k]], at
+// weights w: seven lerps (exact at the corners).
+double Trilinear(const float* a, int base, const int* corner, const double* w) {
+  auto lerp = [](double p, double q, double t) { return p + (q - p) * t; };
+  const float* c = a + base;
+  const double y0 = lerp(lerp(c[corner[0]], c[corner[1]], w[0]), lerp(c[corner[2]], c[corner[3]], w[0]), w[1]);
+  const double y1 = lerp(lerp(c[corner[4]], c[corner[5]], w[0]), lerp(c[corner[6]], c[corner[7]], w[0]), w[1]);
+  return lerp(y0, y1, w[2]);
+}
+
 }  // namespace
 
 BlockClass DvrTracer::ClassifyBonoNode(uint32_t node) const {
@@ -93,16 +103,9 @@ void DvrTracer::CompositeSpan(const Ray& ray, const DvrBlockMemo::Slot& slot, do
       w[a] = std::clamp(local[a] - c[a], 0.0, 1.0);
     }
     if (!((slot.payload.visible_leaves >> ((c[0] >> 1) + leaves * ((c[1] >> 1) + leaves * (c[2] >> 1)))) & 1)) continue;
-    CellCorners cell;
-    double v = 0, g = 0;
     const int base = c[0] + side * (c[1] + side * c[2]);
-    for (int k = 0; k < 8; ++k) {
-      const int at = base + corner[k];
-      const double weight = ((k & 1) ? w[0] : 1 - w[0]) * ((k & 2) ? w[1] : 1 - w[1]) * ((k & 4) ? w[2] : 1 - w[2]);
-      cell.v[k] = vals[at];
-      v += weight * cell.v[k];
-      if (grads) g += weight * grads[at];
-    }
+    const double v = Trilinear(vals, base, corner, w);
+    const double g = grads ? Trilinear(grads, base, corner, w) : 0.0;
     float rgb[3];
     double alpha;
     if (frame_.preintegrated) {
@@ -118,6 +121,8 @@ void DvrTracer::CompositeSpan(const Ray& ray, const DvrBlockMemo::Slot& slot, do
     if (!(alpha > 0)) continue;
     double light = 1;
     if (frame_.shading) {
+      CellCorners cell;
+      for (int k = 0; k < 8; ++k) cell.v[k] = vals[base + corner[k]];
       const Vec3 n = TrilinearGradient(cell, {w[0], w[1], w[2]});
       const double len = Length(n);
       light = kAmbient + (1 - kAmbient) * (len > 0 ? std::abs(Dot(n, ray.dir)) / len : 1.0);
