@@ -5,8 +5,8 @@
 // retrieval with one read request in flight against the brick reader's default
 // (BrickReaderOptions::requests_in_flight) or --query-depth.
 #include <atomic>
-#include <chrono>
 #include <cstring>
+#include <chrono>
 #include <ostream>
 #include <random>
 #include <thread>
@@ -72,15 +72,16 @@ int RunBenchIo(const std::vector<std::string>& args, CommandContext& ctx) {
   int64_t timestep = 0;
   int repeats = 3, depth = 8, query_depth = BrickReaderOptions().requests_in_flight;
   bool json = false;
-  options.add_options()("store", po::value(&store)->required(), "store directory")(
-      "timestep", po::value(&timestep)->default_value(0), "time step whose data size and queries are used")(
-      "iso", po::value(&isos), "isovalue sweep A:B:STEP (default: 8 values across the data range)")(
-      "scratch", po::value(&scratch),
-      "directory for the raw-read scratch file (default: the store, same device)")(
-      "repeats", po::value(&repeats)->default_value(3), "runs of each measurement (the median is reported)")(
-      "depth", po::value(&depth)->default_value(8), "raw reads in flight")(
-      "query-depth", po::value(&query_depth)->default_value(query_depth),
-      "brick read requests in flight for the queries")("json", po::bool_switch(&json), "print JSON pairs");
+  options.add_options()
+      ("store", po::value(&store)->required(), "store directory")
+      ("timestep", po::value(&timestep)->default_value(0), "time step whose data size and queries are used")
+      ("iso", po::value(&isos), "isovalue sweep A:B:STEP (default: 8 values across the data range)")
+      ("scratch", po::value(&scratch), "directory for the raw-read scratch file (default: the store, same device)")
+      ("repeats", po::value(&repeats)->default_value(3), "runs of each measurement (the median is reported)")
+      ("depth", po::value(&depth)->default_value(8), "raw reads in flight")
+      ("query-depth", po::value(&query_depth)->default_value(query_depth),
+       "brick read requests in flight for the queries")
+      ("json", po::bool_switch(&json), "print JSON pairs");
   po::variables_map vm;
   bool help = false;
   if (!ParseCommandLine("bench io", options, args, ctx, &vm, &help)) return 2;
