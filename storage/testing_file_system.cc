@@ -67,6 +67,12 @@ void FaultInjectingFileSystem::ShortReads(const std::string& path_substring, siz
   short_max_bytes_ = max_bytes;
 }
 
+void FaultInjectingFileSystem::ShortReadsCovering(const std::string& path, uint64_t offset) {
+  std::lock_guard<std::mutex> lock(mu_);
+  short_covering_path_ = path;
+  short_covering_offset_ = offset;
+}
+
 void FaultInjectingFileSystem::FlipBit(const std::string& path, uint64_t offset, int bit) {
   std::lock_guard<std::mutex> lock(mu_);
   flips_.push_back({path, offset, bit & 7});
@@ -77,6 +83,7 @@ void FaultInjectingFileSystem::ClearFaults() {
   fail_countdown_ = 0;
   fail_renames_ = false;
   short_reads_ = false;
+  short_covering_offset_.reset();
   flips_.clear();
 }
 
@@ -103,6 +110,10 @@ void FaultInjectingFileSystem::ApplyReadFaults(const std::string& path, uint64_t
                                                size_t* n) const {
   std::lock_guard<std::mutex> lock(mu_);
   if (short_reads_ && path.find(short_substring_) != std::string::npos) *n = std::min(*n, short_max_bytes_);
+  if (short_covering_offset_ && short_covering_path_ == path && *short_covering_offset_ >= offset &&
+      *short_covering_offset_ - offset < *n) {
+    *n /= 2;
+  }
   for (const BitFlip& flip : flips_) {
     if (flip.path == path && flip.offset >= offset && flip.offset - offset < *n) {
       buf[flip.offset - offset] = static_cast<char>(buf[flip.offset - offset] ^ (1 << flip.bit));

@@ -19,6 +19,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,10 @@ class FaultInjectingFileSystem final : public FileSystem {
   // Every ReadAt of a file whose path contains `path_substring` returns at most `max_bytes`
   // bytes, as if the file ended early. Replaces any earlier short-read setting.
   void ShortReads(const std::string& path_substring, size_t max_bytes);
+  // Every ReadAt of the file `path` whose range covers byte `offset` returns half the bytes asked
+  // for (tied to a place in the file, not to a count of calls, so reads in flight may come in any
+  // order). Replaces any earlier setting of this kind.
+  void ShortReadsCovering(const std::string& path, uint64_t offset);
   // Every ReadAt of the file `path` whose range covers byte `offset` returns that byte with bit
   // `bit` (0..7) inverted. The file itself is unchanged. Several flips may be set.
   void FlipBit(const std::string& path, uint64_t offset, int bit = 0);
@@ -90,6 +95,8 @@ class FaultInjectingFileSystem final : public FileSystem {
   bool short_reads_ = false;
   std::string short_substring_;
   size_t short_max_bytes_ = 0;
+  std::string short_covering_path_;
+  std::optional<uint64_t> short_covering_offset_;
   std::vector<BitFlip> flips_;
   std::map<std::string, uint64_t> synced_size_;  // files written through this wrapper
 };

@@ -122,11 +122,7 @@ Result<PartitionedIngestResult> IngestPartitionedTimeStep(FileSystem* fs, const 
   const auto start = std::chrono::steady_clock::now();
   if (progress == nullptr) progress = NoProgress();
   const VolumeInfo& info = source->info();
-  VOXSTORE_RETURN_IF_ERROR(MetacellGrid::Validate(info.dims, options.metacell_size));
-  if (timestep < 0 || timestep > kMaxTimestep) {
-    return Status::InvalidArgument("timestep " + std::to_string(timestep) + ": expected 0.." +
-                                   std::to_string(kMaxTimestep));
-  }
+  VOXSTORE_RETURN_IF_ERROR(ValidateIngestInput(info, timestep, options));
   VOXSTORE_RETURN_IF_ERROR(ValidatePartitionOptions(partition_options));
   const int p = partition_options.partitions;
   const MetacellGrid grid(info.dims, options.metacell_size);

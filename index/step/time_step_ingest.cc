@@ -213,16 +213,21 @@ Result<TimeStepEntry> FinishStepFiles(FileSystem* fs, const StepWriter& step, co
   return entry;
 }
 
-Result<IngestResult> IngestTimeStep(FileSystem* fs, const std::string& store_dir, int64_t timestep,
-                                    VolumeSource* source, const IngestOptions& options, Progress* progress) {
-  const auto start = std::chrono::steady_clock::now();
-  if (progress == nullptr) progress = NoProgress();
-  const VolumeInfo& info = source->info();
+Status ValidateIngestInput(const VolumeInfo& info, int64_t timestep, const IngestOptions& options) {
   VOXSTORE_RETURN_IF_ERROR(MetacellGrid::Validate(info.dims, options.metacell_size));
   if (timestep < 0 || timestep > kMaxTimestep) {
     return Status::InvalidArgument("timestep " + std::to_string(timestep) + ": expected 0.." +
                                    std::to_string(kMaxTimestep));
   }
+  return Status::Ok();
+}
+
+Result<IngestResult> IngestTimeStep(FileSystem* fs, const std::string& store_dir, int64_t timestep,
+                                    VolumeSource* source, const IngestOptions& options, Progress* progress) {
+  const auto start = std::chrono::steady_clock::now();
+  if (progress == nullptr) progress = NoProgress();
+  const VolumeInfo& info = source->info();
+  VOXSTORE_RETURN_IF_ERROR(ValidateIngestInput(info, timestep, options));
   StoreDescription description{info, options.metacell_size, 1, options.compression};
   VOXSTORE_ASSIGN_OR_RETURN(Catalog catalog, Catalog::Create(fs, store_dir, description));
   VOXSTORE_ASSIGN_OR_RETURN(StepWriter step, catalog.BeginStep(timestep));

@@ -66,6 +66,9 @@ Result<IngestResult> IngestTimeStep(FileSystem* fs, const std::string& store_dir
 
 // --- The stages of IngestTimeStep, shared with the partitioned ingest (index/step/partitioned_ingest.h).
 
+// Checks the grid against the metacell size and `timestep` against 0..kMaxTimestep (one-line errors).
+Status ValidateIngestInput(const VolumeInfo& info, int64_t timestep, const IngestOptions& options);
+
 // The stored (non-constant) metacells of one pass over a source.
 struct IngestRecords {
   std::vector<MetacellInterval> intervals;  // in id order

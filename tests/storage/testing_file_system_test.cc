@@ -101,6 +101,22 @@ TEST(FaultInjectingFileSystemTest, ShortReadsAndBitFlipsAffectOnlyWhatIsRead) {
   EXPECT_EQ(buf[10], '\0');
 }
 
+TEST(FaultInjectingFileSystemTest, ShortReadsCoveringAByteHitOnlyReadsOverThatByte) {
+  auto base = NewMemoryFileSystem();
+  ASSERT_TRUE(base->CreateDirs("/d").ok());
+  WriteFile(base.get(), "/d/f", std::string(100, 'a'), true);
+  FaultInjectingFileSystem fs(base.get());
+  fs.ShortReadsCovering("/d/f", 40);
+  auto file = fs.NewReadableFile("/d/f");
+  ASSERT_TRUE(file.ok());
+  std::string buf(100, 'z');
+  EXPECT_EQ((*file)->ReadAt(30, buf.data(), 20).value(), 10u);  // covers byte 40
+  EXPECT_EQ((*file)->ReadAt(0, buf.data(), 40).value(), 40u);   // ends before it
+  EXPECT_EQ((*file)->ReadAt(41, buf.data(), 20).value(), 20u);  // starts after it
+  fs.ClearFaults();
+  EXPECT_EQ((*file)->ReadAt(30, buf.data(), 20).value(), 20u);
+}
+
 void ExpectDropUnsyncedKeepsSyncedBytes(FileSystem* base, const std::string& root) {
   ASSERT_TRUE(base->CreateDirs(root).ok());
   WriteFile(base, JoinPath(root, "before"), "untouched", false);  // not written through the wrapper

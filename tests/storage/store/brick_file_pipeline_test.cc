@@ -7,7 +7,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <atomic>
 #include <random>
 
 #include "storage/base/endian.h"
@@ -40,55 +39,6 @@ void Write(FileSystem* fs, const std::string& path, const std::string& records, 
   ASSERT_TRUE((*writer)->Append(records.data(), records.size() / kRecordBytes).ok());
   ASSERT_TRUE((*writer)->Finish().ok());
 }
-
-// A file system whose readable files answer a ReadAt that covers byte `offset` with a short
-// read of half the bytes asked for (reads in flight reach it in any order, so the fault is tied
-// to a place in the file, not to a count of calls).
-class FailNthReadFileSystem final : public FileSystem {
- public:
-  explicit FailNthReadFileSystem(FileSystem* base) : base_(base) {}
-  void FailReadsCovering(uint64_t offset) { fail_at_ = offset; }
-
-  Result<std::unique_ptr<ReadableFile>> NewReadableFile(const std::string& path,
-                                                        const FileOptions& options) override {
-    VOXSTORE_ASSIGN_OR_RETURN(auto file, base_->NewReadableFile(path, options));
-    return std::unique_ptr<ReadableFile>(new File(std::move(file), this));
-  }
-  Result<std::unique_ptr<WritableFile>> NewWritableFile(const std::string& path,
-                                                        const FileOptions& options) override {
-    return base_->NewWritableFile(path, options);
-  }
-  bool FileExists(const std::string& path) override { return base_->FileExists(path); }
-  bool IsDirectory(const std::string& path) override { return base_->IsDirectory(path); }
-  Result<uint64_t> GetFileSize(const std::string& path) override { return base_->GetFileSize(path); }
-  Status RenameFile(const std::string& from, const std::string& to) override {
-    return base_->RenameFile(from, to);
-  }
-  Status RemoveFile(const std::string& path) override { return base_->RemoveFile(path); }
-  Status CreateDirs(const std::string& path) override { return base_->CreateDirs(path); }
-  Status RemoveDir(const std::string& path) override { return base_->RemoveDir(path); }
-  Result<std::vector<std::string>> ListDir(const std::string& path) override { return base_->ListDir(path); }
-  Status SyncDir(const std::string& path) override { return base_->SyncDir(path); }
-
- private:
-  class File final : public ReadableFile {
-   public:
-    File(std::unique_ptr<ReadableFile> base, FailNthReadFileSystem* fs) : base_(std::move(base)), fs_(fs) {}
-    Result<size_t> ReadAt(uint64_t offset, void* buf, size_t n) const override {
-      const uint64_t at = fs_->fail_at_;
-      return base_->ReadAt(offset, buf, offset <= at && at < offset + n ? n / 2 : n);
-    }
-    uint64_t Size() const override { return base_->Size(); }
-    size_t alignment() const override { return base_->alignment(); }
-    const std::string& path() const override { return base_->path(); }
-
-   private:
-    std::unique_ptr<ReadableFile> base_;
-    FailNthReadFileSystem* fs_;
-  };
-  FileSystem* base_;
-  std::atomic<uint64_t> fail_at_{~uint64_t{0}};
-};
 
 // Reads `ranges` (prefixes: records whose index is below `stop`), concatenating the records.
 Result<std::string> ReadAll(const BrickFileReader& reader, const std::vector<RecordRange>& ranges,
@@ -159,14 +109,14 @@ TEST(BrickFilePipelineTest, AShortReadInTheMiddleNamesTheFileAfterTheRecordsBefo
   ASSERT_TRUE(memory->CreateDirs("/s").ok());
   const std::string records = MakeRecords(8900);  // 100 chunks
   Write(memory.get(), "/s/bricks", records, Compression::kNone);
-  FailNthReadFileSystem fs(memory.get());
+  FaultInjectingFileSystem fs(memory.get());
   BrickReaderOptions options;
   options.max_request_bytes = 4 * 65536;  // 4 chunks (356 records) per request, 25 requests
   options.requests_in_flight = 6;
   auto reader = BrickFileReader::Open(&fs, "/s/bricks", {}, options);
   ASSERT_TRUE(reader.ok()) << reader.status().message();
   for (uint64_t n : {1, 2, 7, 25}) {  // the nth request (chunks 4n - 4 .. 4n - 1) fails
-    fs.FailReadsCovering((*reader)->chunks()[4 * (n - 1)].offset + 100);
+    fs.ShortReadsCovering("/s/bricks", (*reader)->chunks()[4 * (n - 1)].offset + 100);
     std::string got;
     Status s = (*reader)->ReadRecords(0, 8900, [&](const char* r, size_t count) {
       got.append(r, count * kRecordBytes);
@@ -286,13 +236,13 @@ TEST(BrickFilePipelineTest, AShortReadLeavesTheViewsBeforeItIntact) {
   ASSERT_TRUE(memory->CreateDirs("/s").ok());
   const std::string records = MakeRecords(8900);
   Write(memory.get(), "/s/bricks", records, Compression::kNone);
-  FailNthReadFileSystem fs(memory.get());
+  FaultInjectingFileSystem fs(memory.get());
   BrickReaderOptions options;
   options.max_request_bytes = 4 * 65536;  // 356 records per request
   options.requests_in_flight = 6;
   auto reader = BrickFileReader::Open(&fs, "/s/bricks", {}, options);
   ASSERT_TRUE(reader.ok()) << reader.status().message();
-  fs.FailReadsCovering((*reader)->chunks()[4 * 9].offset + 100);  // the 10th request
+  fs.ShortReadsCovering("/s/bricks", (*reader)->chunks()[4 * 9].offset + 100);  // the 10th request
   std::vector<RecordView> views;
   Result<uint64_t> n =
       (*reader)->ReadRangeViews(std::vector<RecordRange>{{0, 8900, false}}, {}, [&](RecordView v) {
@@ -301,7 +251,7 @@ TEST(BrickFilePipelineTest, AShortReadLeavesTheViewsBeforeItIntact) {
       });
   ASSERT_FALSE(n.ok());
   EXPECT_EQ(n.status().message().rfind("/s/bricks: short read at offset ", 0), 0u) << n.status().message();
-  fs.FailReadsCovering(~uint64_t{0});
+  fs.ClearFaults();
   ASSERT_TRUE((*reader)->VerifyAll().ok());  // reuses the pool's free buffers
   EXPECT_TRUE(Concatenate(views) == records.substr(0, 9 * 356 * kRecordBytes));
 }
@@ -316,7 +266,7 @@ TEST(BrickFilePipelineTest, AFaultInAChainedPrefixReadHandsOverThePartsBeforeIt)
   for (int depth : {1, 6}) {
     for (bool corrupt : {false, true}) {
       SCOPED_TRACE("depth " + std::to_string(depth) + (corrupt ? " corrupt" : " short read"));
-      FailNthReadFileSystem short_reads(memory.get());
+      FaultInjectingFileSystem short_reads(memory.get());
       FaultInjectingFileSystem flips(memory.get());
       auto probe = BrickFileReader::Open(memory.get(), "/s/bricks");
       ASSERT_TRUE(probe.ok());
@@ -324,7 +274,7 @@ TEST(BrickFilePipelineTest, AFaultInAChainedPrefixReadHandsOverThePartsBeforeIt)
       if (corrupt)
         flips.FlipBit("/s/bricks", bad.offset + 10, 1);
       else
-        short_reads.FailReadsCovering((*probe)->chunks()[7].offset + 100);
+        short_reads.ShortReadsCovering("/s/bricks", (*probe)->chunks()[7].offset + 100);
       BrickReaderOptions options;
       options.requests_in_flight = depth;
       auto reader = BrickFileReader::Open(corrupt ? static_cast<FileSystem*>(&flips) : &short_reads,
