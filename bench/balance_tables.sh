@@ -19,6 +19,8 @@ data=${2:?usage: balance_tables.sh BUILD_DIR DATA_DIR [SCRATCH_PARENT]}
 scratch=$(mktemp -d "${3:-${TMPDIR:-/tmp}}/voxstore-balance.XXXXXX")
 trap 'rm -rf "$scratch"' EXIT
 voxstore=$build/tools/voxstore
+# shellcheck source=bench/shared_datasets.sh
+source "$(dirname "$0")/shared_datasets.sh"
 detailed=(rmi ctbunny vhf_head_ct)
 # Isovalue sweeps where the default (11 across the stored range) would mostly probe padding:
 # ctbunny's field of view is padded with 63536, its data is 0..4095 (its README).
@@ -55,16 +57,7 @@ measure() {  # name store
   summary "$1" "$scratch/$1.json" "$("$voxstore" info --store "$2" --json | jq -r .type)"
 }
 
-for dir in "$data"/*/; do
-  name=$(basename "$dir")
-  t=0
-  for input in "$dir"*.raw.zst; do
-    "$voxstore" ingest --input "$input" --store "$scratch/$name" --timestep "$t" --no-blocks >/dev/null
-    t=$((t + 1))
-  done
-  measure "$name" "$scratch/$name"
-  rm -rf "${scratch:?}/$name"
-done
+for_each_shared_dataset measure
 
 # RMI: step 250 of 270 (the dissertation's §4.7.3 step) at 512x512x480, a quarter of its resolution per axis.
 "$voxstore" synth --kind rmi --dims 512,512,480 --timestep 250 --out "$scratch/rmi.raw" >/dev/null

@@ -20,6 +20,8 @@ data=${2:?usage: store_table41.sh BUILD_DIR DATA_DIR [SCRATCH_PARENT]}
 scratch=$(mktemp -d "${3:-${TMPDIR:-/tmp}}/voxstore-table41.XXXXXX")
 trap 'rm -rf "$scratch"' EXIT
 voxstore=$build/tools/voxstore
+# shellcheck source=bench/shared_datasets.sh
+source "$(dirname "$0")/shared_datasets.sh"
 
 echo "machine: $(nproc) cores, $(awk '/MemTotal/ { printf "%.0f GiB", $2 / 1048576 }' /proc/meminfo); $(date -u +%F)"
 echo "voxstore: $(git -C "$(dirname "$0")" rev-parse --short HEAD 2>/dev/null || echo unknown)"
@@ -38,16 +40,7 @@ rows() {
     | "| \($name) | \($s.dims | map(tostring) | join("×")) | \($s.type) | \(.timestep) | \($grid) | \(.metacells) | \(.distinct_intervals) | \(.distinct_endpoints) | \(.standard_index_bytes) | \(.index_bytes) | \(if .index_bytes > 0 then (.standard_index_bytes / .index_bytes * 10 | round / 10) else "-" end) | \(.data_bytes) | \(.raw_bytes) | \($volume) |"'
 }
 
-for dir in "$data"/*/; do
-  name=$(basename "$dir")
-  t=0
-  for input in "$dir"*.raw.zst; do
-    "$voxstore" ingest --input "$input" --store "$scratch/$name" --timestep "$t" --no-blocks >/dev/null
-    t=$((t + 1))
-  done
-  rows "$name" "$scratch/$name"
-  rm -rf "${scratch:?}/$name"
-done
+for_each_shared_dataset rows
 
 # 2. The largest rmi step the scratch file system can hold (raw + store, with a margin).
 big_dims=2048,2048,1920
