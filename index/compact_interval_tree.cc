@@ -10,9 +10,16 @@
 
 namespace voxstore::index {
 
-CompactIntervalTree CompactIntervalTree::Build(std::vector<MetacellInterval> intervals, ScalarType type) {
+uint64_t CompactIntervalTree::BoundaryCount(uint64_t position, uint64_t count, uint32_t records_per_chunk) {
+  if (records_per_chunk == 0 || count == 0) return 0;
+  return (position + count - 1) / records_per_chunk - position / records_per_chunk;
+}
+
+CompactIntervalTree CompactIntervalTree::Build(std::vector<MetacellInterval> intervals, ScalarType type,
+                                               uint32_t records_per_chunk) {
   CompactIntervalTree tree;
   tree.type_ = type;
+  tree.records_per_chunk_ = records_per_chunk;
   tree.records_ = intervals.size();
   tree.record_order_.reserve(intervals.size());
   SpanSpacePartition partition(intervals);
@@ -45,12 +52,16 @@ CompactIntervalTree CompactIntervalTree::Build(std::vector<MetacellInterval> int
     });
     for (size_t i = 0; i < pn.intervals.size();) {
       const RankedInterval& first = pn.intervals[i];
-      Entry entry{values[first.hi], values[first.lo], tree.record_order_.size(), 0};
+      Entry entry{values[first.hi], values[first.lo], tree.record_order_.size(), 0, tree.boundary_vmins_.size()};
       uint32_t previous_lo = first.lo;
       tree.distinct_intervals_ += 1;
       for (; i < pn.intervals.size() && pn.intervals[i].hi == first.hi; ++i) {
         if (pn.intervals[i].lo != previous_lo) ++tree.distinct_intervals_;
         previous_lo = pn.intervals[i].lo;
+        const uint64_t position = tree.record_order_.size();
+        if (records_per_chunk != 0 && entry.count > 0 && position % records_per_chunk == 0) {
+          tree.boundary_vmins_.push_back(values[pn.intervals[i].lo]);
+        }
         tree.record_order_.push_back(pn.intervals[i].id);
         ++entry.count;
       }
@@ -74,16 +85,28 @@ void CompactIntervalTree::Query(double lambda, std::vector<BrickRange>* out) con
       const Entry* stop = std::partition_point(begin, end, [&](const Entry& e) { return e.vmax >= lambda; });
       if (stop != begin) {
         BrickRange range{begin->position, stop[-1].position + stop[-1].count - begin->position, false,
-                         stop[-1].vmax, begin->smallest_vmin};
+                         false, stop[-1].vmax, begin->smallest_vmin};
         for (const Entry* e = begin; e != stop; ++e) range.smallest_vmin = std::min(range.smallest_vmin, e->smallest_vmin);
         out->push_back(range);
       }
       at = node.right;
     } else {
       // Case 2 (λ <= split, or NaN): all kept intervals have vmax >= λ; read each brick's prefix
-      // with vmin < λ, skipping bricks whose smallest vmin is not below λ.
+      // with vmin < λ, skipping bricks whose smallest vmin is not below λ; with the chunk summary,
+      // cut before the first chunk of the brick that starts at a record with vmin >= λ.
       for (const Entry* e = begin; e != end; ++e) {
-        if (e->smallest_vmin < lambda) out->push_back({e->position, e->count, true, e->vmax, e->smallest_vmin});
+        if (!(e->smallest_vmin < lambda)) continue;
+        BrickRange range{e->position, e->count, true, records_per_chunk_ != 0, e->vmax, e->smallest_vmin};
+        if (range.bounded) {
+          const double* first = boundary_vmins_.data() + e->first_boundary;
+          const double* last = first + BoundaryCount(e->position, e->count, records_per_chunk_);
+          const uint64_t below = static_cast<uint64_t>(
+              std::partition_point(first, last, [&](double vmin) { return vmin < lambda; }) - first);
+          if (first + below != last) {
+            range.record_count = (e->position / records_per_chunk_ + below + 1) * records_per_chunk_ - e->position;
+          }
+        }
+        out->push_back(range);
       }
       at = lambda < node.split ? node.left : -1;
     }

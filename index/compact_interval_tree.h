@@ -6,7 +6,10 @@
 // to the left (vmax < split) or right (vmin > split) subtree. A node's intervals are grouped by
 // distinct vmax into BRICKS, bricks in decreasing vmax, the metacells of a brick in increasing vmin
 // (ties: increasing id). The node stores one index entry per brick: (vmax, smallest vmin, position,
-// count). Nothing per metacell is stored in the index.
+// count). Nothing per metacell is stored in the index except, when built for a brick file with
+// records_per_chunk R, the CHUNK SUMMARY: the vmin of every record of a brick whose position is a
+// multiple of R (the first record of each data-file chunk that starts inside the brick), so that a
+// case-2 prefix is known, before any read, to the chunk holding its last record.
 //
 // GLOBAL RECORD ORDER (how the ingest lays records out in the data file, RecordOrder()): nodes in
 // pre-order (node, left subtree, right subtree), within a node its bricks in decreasing vmax, within
@@ -20,7 +23,8 @@
 //     one whole range; the walk continues right (left intervals have vmax < s < λ).
 //   λ <= s (case 2): every kept interval has vmax >= s >= λ, so a metacell is active iff vmin < λ: a
 //     prefix of each brick whose smallest vmin is < λ (bricks whose smallest vmin >= λ are skipped
-//     without I/O). The walk continues left when λ < s and stops when λ == s (left intervals have
+//     without I/O); with the chunk summary each prefix range is cut to the chunks holding its
+//     active records. The walk continues left when λ < s and stops when λ == s (left intervals have
 //     vmax < s = λ, right ones vmin > s = λ: none active). A NaN λ returns nothing.
 //
 // Thread safety: immutable after Build/Deserialize; Query may be called concurrently.
@@ -45,6 +49,10 @@ struct BrickRange {
   // are the leading records with vmin < λ; read from first_record while vmin < λ (case 2).
   uint64_t record_count = 0;
   bool prefix_only = false;
+  // prefix_only and the tree has the chunk summary: record_count is cut at the end of the chunk
+  // (of records_per_chunk() records, counted from record 0) holding the last active record, so
+  // every record of the range outside its last chunk is active.
+  bool bounded = false;
   // Lower bounds over the range's records: every record has vmax >= vmax and vmin >= smallest_vmin
   // (for a single brick: its vmax and its smallest vmin).
   double vmax = 0;
@@ -73,13 +81,21 @@ class CompactIntervalTree {
     double smallest_vmin = 0;
     uint64_t position = 0;  // index of the brick's first record in the global record order
     uint64_t count = 0;     // records in the brick
+    // The brick's chunk summary is boundary_vmins()[first_boundary, first_boundary +
+    // BoundaryCount(position, count, records_per_chunk())).
+    uint64_t first_boundary = 0;
   };
 
   CompactIntervalTree() = default;  // empty: no intervals, every query returns nothing
 
   // Builds the tree. `type` is the store's sample type: endpoints are serialized at its width.
+  // `records_per_chunk` is that of the brick file the records go to (0: no chunk summary).
   // REQUIRES: vmin <= vmax, no NaN, endpoints representable in `type`, ids distinct.
-  static CompactIntervalTree Build(std::vector<MetacellInterval> intervals, ScalarType type);
+  static CompactIntervalTree Build(std::vector<MetacellInterval> intervals, ScalarType type,
+                                   uint32_t records_per_chunk = 0);
+  // Records at positions that are positive multiples of `records_per_chunk` strictly inside
+  // [position, position + count) (0 when records_per_chunk is 0).
+  static uint64_t BoundaryCount(uint64_t position, uint64_t count, uint32_t records_per_chunk);
 
   // Metacell ids in global record order. Only a built tree knows them (the ids live in the records,
   // not in the index): empty after Deserialize.
@@ -90,7 +106,8 @@ class CompactIntervalTree {
   // active metacell; ranges in increasing first_record, disjoint.
   void Query(double lambda, std::vector<BrickRange>* out) const;
 
-  // Compact little-endian bytes (format in index/README.md); endpoints at the width of type().
+  // Compact little-endian bytes (format version 2 in index/README.md); endpoints at the width of
+  // type(). Deserialize also reads version 1 (no chunk summary; records_per_chunk() is 0).
   std::string Serialize() const;
   // Parses Serialize()'s bytes. Every field is bounds- and consistency-checked; malformed bytes give
   // a one-line Corruption error naming `what`, a type other than `type` an InvalidArgument error.
@@ -99,6 +116,10 @@ class CompactIntervalTree {
   ScalarType type() const { return type_; }
   const std::vector<Node>& nodes() const { return nodes_; }  // pre-order; nodes()[0] is the root
   const std::vector<Entry>& entries() const { return entries_; }
+  // Chunk size the summary was built for; 0 when the tree has none.
+  uint32_t records_per_chunk() const { return records_per_chunk_; }
+  // The chunk summary of every brick, in entry order (see Entry::first_boundary).
+  const std::vector<double>& boundary_vmins() const { return boundary_vmins_; }
   uint64_t record_count() const { return records_; }
   CompactIntervalTreeStats stats() const;
 
@@ -108,6 +129,8 @@ class CompactIntervalTree {
   ScalarType type_ = ScalarType::kUint8;
   std::vector<Node> nodes_;
   std::vector<Entry> entries_;
+  uint32_t records_per_chunk_ = 0;
+  std::vector<double> boundary_vmins_;
   std::vector<uint32_t> record_order_;
   uint64_t records_ = 0;
   uint64_t distinct_intervals_ = 0;

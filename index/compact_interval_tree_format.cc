@@ -12,8 +12,9 @@ namespace voxstore::index {
 namespace {
 
 constexpr char kMagic[4] = {'V', 'C', 'I', 'T'};
-constexpr uint8_t kVersion = 1;
-constexpr size_t kHeaderBytes = 32;  // magic, version, type, reserved u16, u32 nodes, u32 entries, u64 N, u64 n
+constexpr uint8_t kVersion = 2;        // version 1: no records-per-chunk field, no chunk summary
+constexpr size_t kHeaderBytes = 32;    // magic, version, type, reserved u16, u32 nodes, u32 entries, u64 N, u64 n
+constexpr size_t kChunkFieldBytes = 4;  // version 2: u32 records per chunk, after the header
 constexpr size_t kFooterBytes = 8;   // u64 Checksum64 of all preceding bytes
 constexpr uint8_t kHasLeft = 1, kHasRight = 2;
 constexpr uint64_t kMaxRecords = uint64_t{1} << 32;  // metacell ids are uint32
@@ -119,8 +120,35 @@ Status ParseNodes(Reader* in, uint32_t node_count, uint32_t entry_count, std::ve
     return Status::Corruption(what + ": compact interval tree has " + std::to_string(entries->size()) +
                               " entries; header says " + std::to_string(entry_count));
   }
-  if (in->remaining() != 0) return Status::Corruption(what + ": compact interval tree has trailing bytes");
   *records = position;
+  return Status::Ok();
+}
+
+// Parses the chunk summary (version 2, after the nodes): per brick, the vmins of its records at
+// multiples of records_per_chunk, which must be sorted and within the brick's [smallest vmin, vmax].
+template <typename T>
+Status ParseSummary(Reader* in, uint32_t records_per_chunk, std::vector<Entry>* entries, std::vector<double>* vmins,
+                    const std::string& what) {
+  for (size_t j = 0; j < entries->size(); ++j) {
+    Entry& e = (*entries)[j];
+    e.first_boundary = vmins->size();
+    const uint64_t n = CompactIntervalTree::BoundaryCount(e.position, e.count, records_per_chunk);
+    if (n > in->remaining() / sizeof(T)) {
+      return Status::Corruption(what + ": compact interval tree chunk summary truncated at brick " + std::to_string(j));
+    }
+    double previous = e.smallest_vmin;
+    for (uint64_t i = 0; i < n; ++i) {
+      T raw{};
+      in->Read(&raw);
+      const double v = static_cast<double>(raw);
+      if (!(previous <= v && v <= e.vmax)) {
+        return Status::Corruption(what + ": compact interval tree chunk summary of brick " + std::to_string(j) +
+                                  " not sorted within the brick's [smallest vmin, vmax]");
+      }
+      vmins->push_back(v);
+      previous = v;
+    }
+  }
   return Status::Ok();
 }
 
@@ -128,7 +156,8 @@ Status ParseNodes(Reader* in, uint32_t node_count, uint32_t entry_count, std::ve
 
 uint64_t CompactIntervalTree::SerializedSize() const {
   const size_t t = ScalarSize(type_);
-  return kHeaderBytes + nodes_.size() * NodeBytes(t) + entries_.size() * EntryBytes(t) + kFooterBytes;
+  return kHeaderBytes + kChunkFieldBytes + nodes_.size() * NodeBytes(t) + entries_.size() * EntryBytes(t) +
+         boundary_vmins_.size() * t + kFooterBytes;
 }
 
 std::string CompactIntervalTree::Serialize() const {
@@ -142,6 +171,7 @@ std::string CompactIntervalTree::Serialize() const {
   Append<uint32_t>(&out, static_cast<uint32_t>(entries_.size()));
   Append<uint64_t>(&out, distinct_intervals_);
   Append<uint64_t>(&out, distinct_endpoints_);
+  Append<uint32_t>(&out, records_per_chunk_);
   VisitScalarType(type_, [&]<typename T>() {
     for (const Node& node : nodes_) {
       Append<T>(&out, static_cast<T>(node.split));
@@ -153,6 +183,7 @@ std::string CompactIntervalTree::Serialize() const {
         Append<uint32_t>(&out, static_cast<uint32_t>(entries_[e].count));
       }
     }
+    for (double v : boundary_vmins_) Append<T>(&out, static_cast<T>(v));
   });
   Append<uint64_t>(&out, Checksum64(out.data(), out.size()));
   return out;
@@ -179,7 +210,11 @@ Result<CompactIntervalTree> CompactIntervalTree::Deserialize(std::string_view by
         in.Read(&entry_count) && in.Read(&distinct_intervals) && in.Read(&distinct_endpoints))) {
     return corrupt("compact interval tree header truncated");
   }
-  if (version != kVersion) return corrupt("compact interval tree version " + std::to_string(version) + "; expected 1");
+  if (version != 1 && version != kVersion) {
+    return corrupt("compact interval tree version " + std::to_string(version) + "; expected 1 or 2");
+  }
+  uint32_t records_per_chunk = 0;
+  if (version >= 2 && !in.Read(&records_per_chunk)) return corrupt("compact interval tree header truncated");
   if (type_byte != static_cast<uint8_t>(type)) {
     return Status::InvalidArgument(what + ": compact interval tree of sample type code " + std::to_string(type_byte) +
                                    "; expected " + std::string(ScalarTypeName(type)));
@@ -192,9 +227,13 @@ Result<CompactIntervalTree> CompactIntervalTree::Deserialize(std::string_view by
   tree.type_ = type;
   tree.nodes_.reserve(node_count);
   tree.entries_.reserve(entry_count);
+  tree.records_per_chunk_ = records_per_chunk;
   VOXSTORE_RETURN_IF_ERROR(VisitScalarType(type, [&]<typename T>() {
-    return ParseNodes<T>(&in, node_count, entry_count, &tree.nodes_, &tree.entries_, &tree.records_, what);
+    VOXSTORE_RETURN_IF_ERROR(
+        ParseNodes<T>(&in, node_count, entry_count, &tree.nodes_, &tree.entries_, &tree.records_, what));
+    return ParseSummary<T>(&in, records_per_chunk, &tree.entries_, &tree.boundary_vmins_, what);
   }));
+  if (in.remaining() != 0) return corrupt("compact interval tree has trailing bytes");
   // Each brick holds >= 1 distinct (vmin, vmax) pair, no pair is in two bricks, and the split values
   // are distinct endpoints.
   if (distinct_intervals < entry_count || distinct_intervals > tree.records_ || distinct_endpoints < node_count ||

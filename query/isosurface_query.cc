@@ -109,7 +109,7 @@ Status ReadActiveRecords(const index::TimeStep& step, double iso, const QueryOpt
   auto below_iso = [&](const char* record) { return RecordInterval(record, type).vmin < iso; };
   std::vector<RecordRange> reads;
   reads.reserve(ranges.size());
-  for (const index::BrickRange& r : ranges) reads.push_back({r.first_record, r.record_count, r.prefix_only});
+  for (const index::BrickRange& r : ranges) reads.push_back({r.first_record, r.record_count, r.prefix_only, r.bounded});
   // One pipelined read over all ranges: requests stay in flight across range boundaries.
   VOXSTORE_RETURN_IF_ERROR(step.bricks->ReadRangeViews(reads, below_iso, sink).status());
   if (batch.records > 0 && !queue->Push(std::move(batch))) return stopped;

@@ -250,11 +250,13 @@ Result<IngestResult> IngestTimeStep(FileSystem* fs, const std::string& store_dir
   result.external = !pass.records_fit;
 
   const auto standard = ModelStandardIntervalTree(pass.intervals, type);
-  const CompactIntervalTree tree = CompactIntervalTree::Build(std::move(pass.intervals), type);
+  const BrickFileOptions brick_options = StepBrickFileOptions(options, rb);
+  const CompactIntervalTree tree =
+      CompactIntervalTree::Build(std::move(pass.intervals), type, brick_options.records_per_chunk);
 
   const std::string bricks_path = JoinPath(step.path, kBricksFileName);
-  VOXSTORE_ASSIGN_OR_RETURN(auto writer, BrickFileWriter::Create(fs, bricks_path, static_cast<uint32_t>(rb),
-                                                                 StepBrickFileOptions(options, rb)));
+  VOXSTORE_ASSIGN_OR_RETURN(auto writer,
+                            BrickFileWriter::Create(fs, bricks_path, static_cast<uint32_t>(rb), brick_options));
   const PositionedRecordSink append = [&](uint64_t, const char* records, uint64_t n) {
     return writer->Append(records, n);
   };

@@ -47,6 +47,11 @@ Result<TimeStep> OpenTimeStep(FileSystem* fs, const Catalog& catalog, int64_t ti
                               " records of " + std::to_string(step.bricks->record_bytes()) + " bytes, index expects " +
                               std::to_string(step.tree.record_count()) + " of " + std::to_string(expected_bytes));
   }
+  if (step.tree.records_per_chunk() != 0 && step.tree.records_per_chunk() != step.bricks->records_per_chunk()) {
+    return Status::Corruption(step.bricks->path() + ": chunks of " + std::to_string(step.bricks->records_per_chunk()) +
+                              " records, index " + index_path + " summarizes chunks of " +
+                              std::to_string(step.tree.records_per_chunk()));
+  }
   return step;
 }
 

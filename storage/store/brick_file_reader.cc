@@ -153,12 +153,15 @@ struct BrickFileReader::Part {
   uint64_t checked_end = 0;               // chunks [first, checked_end) passed their checksums
 };
 
-// One entry of the pipeline's window, for one range of a ReadRanges call: a read, and for a prefix
-// of an uncompressed file the continuations its I/O thread chained on while every record held
-// the predicate (up to kChainBytes; each a read of twice the chunks of the one before).
+// One entry of the pipeline's window: a read serving ranges_[first_range, end_range) of a
+// ReadRanges call, and for an unbounded prefix (`chain`, one range) of an uncompressed file the
+// continuations its I/O thread chained on while every record held the predicate (up to
+// kChainBytes; each a read of twice the chunks of the one before).
 struct BrickFileReader::Request {
-  const RecordRange* range = nullptr;
-  uint64_t range_end = 0;  // the range's chunk end
+  const RecordRange* range = nullptr;  // ranges_[first_range]
+  size_t first_range = 0, end_range = 0;
+  bool chain = false;
+  uint64_t range_end = 0;  // chain: the range's chunk end
   const RecordPredicate* predicate = nullptr;
   std::vector<Part> parts;
   uint64_t grow = 1;  // chunks of the last part when it continues a prefix
@@ -244,11 +247,15 @@ class BrickFileReader::Pipeline {
       reader_.bytes_read_.fetch_add(r->requested, std::memory_order_relaxed);
       // A failed read is the request's last part: the records of the parts before it go out first.
       const size_t good = r->status.ok() ? r->parts.size() : r->parts.size() - 1;
-      VOXSTORE_ASSIGN_OR_RETURN(const bool go_on, Consume(*r, good));
+      bool go_on = true;
+      for (size_t i = 0; i < good && go_on; ++i) {
+        VOXSTORE_ASSIGN_OR_RETURN(go_on, ConsumePart(*r, r->parts[i]));
+      }
       VOXSTORE_RETURN_IF_ERROR(r->status);
       const uint64_t end = r->parts.back().end;
-      if (r->range->prefix && go_on && end < r->range_end) {  // the prefix goes on: next request first
-        window_.push_front(NewRequest(r->range - ranges_.data(), end, r->range_end, 2 * r->grow));
+      if (r->chain && go_on && end < r->range_end) {  // the prefix goes on: next request first
+        window_.push_front(Issue(NewRequest(r->first_range, r->first_range + 1, r->range_end, true, 2 * r->grow),
+                                 reader_.NewPart(end, r->range_end, 2 * r->grow)));
       }
       Refill();
     }
@@ -259,15 +266,22 @@ class BrickFileReader::Pipeline {
   void Wait(Request* r) {
     if (io_ != nullptr) io_->Wait(r);
   }
-  // A request for chunks from `first` (at most `limit` of them, coalesced up to
-  // max_request_bytes), issued at once.
-  std::unique_ptr<Request> NewRequest(size_t range, uint64_t first, uint64_t end, uint64_t limit) {
+  ChunkSpan SpanOf(size_t range) const { return reader_.ChunkRange(ranges_[range].first, ranges_[range].count); }
+  std::unique_ptr<Request> NewRequest(size_t first_range, size_t end_range, uint64_t range_end, bool chain,
+                                      uint64_t grow) {
     auto r = std::make_unique<Request>();
-    r->range = &ranges_[range];
-    r->range_end = end;
+    r->range = &ranges_[first_range];
+    r->first_range = first_range;
+    r->end_range = end_range;
+    r->chain = chain;
+    r->range_end = range_end;
     r->predicate = &predicate_;
-    r->grow = limit;
-    r->parts.push_back(reader_.NewPart(first, end, limit));
+    r->grow = grow;
+    return r;
+  }
+  // Starts the request's read `part` at once.
+  std::unique_ptr<Request> Issue(std::unique_ptr<Request> r, Part part) {
+    r->parts.push_back(std::move(part));
     if (io_ == nullptr) {
       reader_.Fetch(r.get());
       r->done = true;
@@ -276,56 +290,81 @@ class BrickFileReader::Pipeline {
     }
     return r;
   }
-  // Issues the next requests in file order while the window has room: every request of a whole
-  // range, the first (one-chunk) request of a prefix.
+  // Issues the next requests in file order while the window has room: the first (one-chunk)
+  // request of an unbounded prefix, or a read of whole ranges and bounded prefixes.
   void Refill() {
     const size_t depth = io_ == nullptr ? 1 : static_cast<size_t>(reader_.options_.requests_in_flight);
     while (window_.size() < depth && next_range_ < ranges_.size()) {
       const RecordRange& range = ranges_[next_range_];
-      const ChunkSpan span = reader_.ChunkRange(range.first, range.count);
+      const ChunkSpan span = SpanOf(next_range_);
       if (span.size() == 0) {
         ++next_range_;
         continue;
       }
-      const uint64_t first = std::max(span.first, next_chunk_);
-      auto r =
-          NewRequest(next_range_, first, span.end, range.prefix ? 1 : std::numeric_limits<uint64_t>::max());
-      if (range.prefix || r->parts.back().end == span.end) {
+      if (range.prefix && !range.bounded) {
+        window_.push_back(Issue(NewRequest(next_range_, next_range_ + 1, span.end, true, 1),
+                                reader_.NewPart(span.first, span.end, 1)));
         ++next_range_;
-        next_chunk_ = 0;
-      } else {
-        next_chunk_ = r->parts.back().end;
+        continue;
       }
-      window_.push_back(std::move(r));
+      window_.push_back(NextSpanRequest());
     }
   }
-  // Checks (and decompresses) the request's chunks and hands views of their records of the range
-  // to the sink, one per chunk; false when a prefix ended inside it.
-  // Consumes the first `parts` parts of the request.
-  Result<bool> Consume(const Request& r, size_t parts) {
-    for (size_t i = 0; i < parts; ++i) {
-      VOXSTORE_ASSIGN_OR_RETURN(const bool go_on, ConsumePart(*r.range, r.parts[i]));
-      if (!go_on) return false;
+  // The read from chunk next_chunk_ of ranges_[next_range_] (a whole range or bounded prefix) on:
+  // up to max_request_bytes, running on into the following such ranges while their chunks continue
+  // it, sharing a chunk or after a gap of at most 1/32 of the bytes so far.
+  std::unique_ptr<Request> NextSpanRequest() {
+    const std::vector<ChunkEntry>& chunks = reader_.chunks_;
+    const size_t a = next_range_;
+    const uint64_t first = std::max(SpanOf(a).first, next_chunk_);
+    uint64_t end = first;  // chunks [first, end) taken so far
+    size_t b = a;
+    for (; b < ranges_.size(); ++b) {
+      const ChunkSpan s = SpanOf(b);
+      if (s.size() == 0) continue;
+      if (b > a) {
+        if (ranges_[b].prefix && !ranges_[b].bounded) break;
+        if (s.first >= end) {
+          const uint64_t taken_end = chunks[end - 1].offset + chunks[end - 1].stored_bytes;
+          const uint64_t gap = chunks[s.first].offset - taken_end;
+          if (gap * 32 > taken_end - chunks[first].offset || !reader_.Fits(first, s.first)) break;
+        }
+      }
+      uint64_t e = std::max(end, s.first);
+      while (e < s.end && (e == first || reader_.Fits(first, e))) ++e;
+      end = e;
+      if (end < s.end) {  // range b goes on in the next request
+        next_range_ = b;
+        next_chunk_ = end;
+        return Issue(NewRequest(a, b + 1, 0, false, 1), reader_.MakePart(first, end));
+      }
     }
-    return true;
+    next_range_ = b;
+    next_chunk_ = 0;
+    return Issue(NewRequest(a, b, 0, false, 1), reader_.MakePart(first, end));
   }
-  Result<bool> ConsumePart(const RecordRange& range, const Part& p) {
-    const uint64_t range_end = range.first + range.count;
+  // Checks (and decompresses) the part's chunks and hands views of the records of the request's
+  // ranges in them to the sink, one per range and chunk; false when a chained prefix ended in it.
+  Result<bool> ConsumePart(const Request& r, const Part& p) {
     const uint64_t per_chunk = reader_.records_per_chunk();
     const size_t rb = reader_.record_bytes();
+    size_t from = r.first_range;  // the request's ranges before it end before the current chunk
     for (uint64_t k = p.first; k < p.end; ++k) {
+      const uint64_t base = k * per_chunk;
+      while (from < r.end_range && ranges_[from].first + ranges_[from].count <= base) ++from;
+      if (from == r.end_range || ranges_[from].first >= base + per_chunk) continue;  // a gap chunk
       const ChunkEntry& chunk = reader_.chunks_[k];
-      const char* stored = p.data + (chunk.offset - p.byte_start);
       reader_.chunks_read_.fetch_add(1, std::memory_order_relaxed);
-      if (k == p.checked_end) {
-        return Status::Corruption(reader_.path() + ": chunk " + std::to_string(k) + " checksum mismatch");
+      if (k >= p.checked_end) {
+        return Status::Corruption(reader_.path() + ": chunk " + std::to_string(p.checked_end) +
+                                  " checksum mismatch");
       }
-      const char* raw = stored;
+      const char* raw = p.data + (chunk.offset - p.byte_start);
       std::shared_ptr<const void> owner = p.buffer;
       size_t owner_bytes = p.buffer != nullptr ? p.buffer->size() : 0;
       if (dctx_ != nullptr) {
         std::shared_ptr<AlignedBuffer> decompressed = reader_.buffers_->Take(chunk.raw_bytes);
-        const size_t n = ZSTD_decompressDCtx(dctx_.get(), decompressed->data(), chunk.raw_bytes, stored,
+        const size_t n = ZSTD_decompressDCtx(dctx_.get(), decompressed->data(), chunk.raw_bytes, raw,
                                              chunk.stored_bytes);
         if (ZSTD_isError(n) || n != chunk.raw_bytes) {
           return Status::Corruption(reader_.path() + ": chunk " + std::to_string(k) +
@@ -336,19 +375,24 @@ class BrickFileReader::Pipeline {
         owner_bytes = decompressed->size();
         owner = std::move(decompressed);
       }
-      const uint64_t base = k * per_chunk;
-      const uint64_t lo = std::max(range.first, base);
-      const uint64_t hi = std::min(range_end, base + per_chunk);
-      uint64_t j = hi;
-      if (range.prefix) {
-        for (j = lo; j < hi && predicate_(raw + (j - base) * rb);) ++j;
+      for (size_t i = from; i < r.end_range && ranges_[i].first < base + per_chunk; ++i) {
+        const RecordRange& range = ranges_[i];
+        const uint64_t lo = std::max(range.first, base);
+        const uint64_t hi = std::min(range.first + range.count, base + per_chunk);
+        uint64_t j = hi;
+        if (range.prefix) {
+          for (j = lo; j < hi && predicate_(raw + (j - base) * rb);) ++j;
+        }
+        if (j > lo) VOXSTORE_RETURN_IF_ERROR(sink_(RecordView{raw + (lo - base) * rb, j - lo, owner, owner_bytes}));
+        taken_ += j - lo;
+        if (j == hi) continue;
+        if (r.chain) return false;
+        if (k + 1 < SpanOf(i).end) {
+          return Status::Corruption(reader_.path() + ": record " + std::to_string(j) + " ends the prefix of records [" +
+                                    std::to_string(range.first) + ", " + std::to_string(range.first + range.count) +
+                                    ") before its last chunk (the index's chunk summary disagrees with the file)");
+        }
       }
-      if (j > lo) {
-        VOXSTORE_RETURN_IF_ERROR(
-            sink_(RecordView{raw + (lo - base) * rb, j - lo, std::move(owner), owner_bytes}));
-      }
-      taken_ += j - lo;
-      if (j < hi) return false;
     }
     return true;
   }
@@ -366,17 +410,17 @@ class BrickFileReader::Pipeline {
 };
 
 BrickFileReader::Part BrickFileReader::NewPart(uint64_t first, uint64_t end, uint64_t limit) const {
+  uint64_t e = first + 1;
+  while (e < end && e - first < limit && Fits(first, e)) ++e;
+  return MakePart(first, e);
+}
+
+BrickFileReader::Part BrickFileReader::MakePart(uint64_t first, uint64_t end) const {
   Part p;
   p.first = first;
-  const uint64_t start = chunks_[first].offset;
-  uint64_t e = first + 1;
-  while (e < end && e - first < limit &&
-         chunks_[e].offset + chunks_[e].stored_bytes - start <= options_.max_request_bytes) {
-    ++e;
-  }
-  p.end = e;
-  p.byte_start = start;
-  p.byte_end = chunks_[e - 1].offset + chunks_[e - 1].stored_bytes;
+  p.end = end;
+  p.byte_start = chunks_[first].offset;
+  p.byte_end = chunks_[end - 1].offset + chunks_[end - 1].stored_bytes;
   if (file_->MappedData() == nullptr) {
     const uint64_t a = file_->alignment();
     p.buffer = buffers_->Take(AlignUp(p.byte_end, a) - AlignDown(p.byte_start, a));
@@ -418,7 +462,7 @@ void BrickFileReader::Fetch(Request* r) const {
       ++p.checked_end;
     }
     r->chained_bytes += p.byte_end - p.byte_start;
-    const bool chain = r->range->prefix && compression() == Compression::kNone && p.checked_end == p.end &&
+    const bool chain = r->chain && compression() == Compression::kNone && p.checked_end == p.end &&
                        p.end < r->range_end && r->chained_bytes < kChainBytes;
     if (!chain || !AllHold(*r->range, p, *r->predicate)) return;
     r->grow *= 2;

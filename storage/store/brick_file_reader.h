@@ -16,7 +16,10 @@
 // BrickReaderOptions::requests_in_flight requests outstanding (its own I/O threads issue them
 // into per-request aligned buffers and verify their chunks' checksums; the calling thread
 // decompresses and hands records to the sink strictly in file-request order), within one range and, through
-// ReadRanges(), across ranges. Prefix continuations are not issued speculatively, so bytes read stay what a
+// ReadRanges(), across ranges: whole ranges and bounded prefixes are read as requests of up to
+// max_request_bytes that run across range boundaries, sharing a chunk two ranges meet in and
+// skipping a gap between ranges of at most 1/32 of the request's bytes so far. Unbounded prefix
+// continuations are not issued speculatively, so bytes read stay what a
 // synchronous read would fetch; in an uncompressed file the I/O thread that read a prefix's request
 // checks its records and reads on itself while they all hold (up to kChainBytes), so dependent
 // reads do not wait for the calling thread. ReadRangeViews() hands out the records without a copy: views of
@@ -55,11 +58,15 @@ struct BrickReaderOptions {
 };
 
 // One range of a batched read (BrickFileReader::ReadRanges): records [first, first + count), or,
-// when `prefix`, only those at its front for which the predicate holds.
+// when `prefix`, only those at its front for which the predicate holds. A `bounded` prefix is
+// known to hold for every record outside the range's last chunk (its length was cut from an index
+// summary): it is read at once like a whole range, and a record failing the predicate before its
+// last chunk is reported as corruption.
 struct RecordRange {
   uint64_t first = 0;
   uint64_t count = 0;
   bool prefix = false;
+  bool bounded = false;
 };
 
 // Cumulative I/O of a reader (all threads), since Open() or ResetStats().
@@ -159,6 +166,12 @@ class BrickFileReader {
   // A read of chunks from `first` (at most `limit` of them, before `end`, coalesced up to
   // max_request_bytes), with its buffer; counted as a request.
   Part NewPart(uint64_t first, uint64_t end, uint64_t limit) const;
+  // A read of exactly chunks [first, end), with its buffer; counted as a request.
+  Part MakePart(uint64_t first, uint64_t end) const;
+  // Whether one request of chunks from `first` through `last` stays within max_request_bytes.
+  bool Fits(uint64_t first, uint64_t last) const {
+    return chunks_[last].offset + chunks_[last].stored_bytes - chunks_[first].offset <= options_.max_request_bytes;
+  }
   // Whether `predicate` holds for every record of `range` in the (read, raw) part.
   bool AllHold(const RecordRange& range, const Part& part, const RecordPredicate& predicate) const;
   // Runs one request: its reads and their chunks' checksums.

@@ -46,13 +46,17 @@ class IntervalsById {
 };
 
 // Reads the query's ranges the way the query engine does (records in RecordOrder(), prefix ranges
-// cut at the first vmin >= lambda) and checks every promise of BrickRange on the way.
+// cut at the first vmin >= lambda) and checks every promise of BrickRange on the way (a bounded
+// prefix: active outside its last chunk).
 std::vector<uint32_t> ReadRanges(const CompactIntervalTree& tree, const IntervalsById& by_id, double lambda,
                                  const std::vector<BrickRange>& ranges) {
   const std::vector<uint32_t>& order = tree.RecordOrder();
   std::vector<uint32_t> ids;
   uint64_t previous_end = 0;
+  const uint64_t per_chunk = tree.records_per_chunk();
   for (const BrickRange& r : ranges) {
+    EXPECT_EQ(r.bounded, r.prefix_only && per_chunk != 0);
+    const uint64_t last_chunk = r.bounded ? (r.first_record + r.record_count - 1) / per_chunk * per_chunk : 0;
     EXPECT_GE(r.first_record, previous_end) << "ranges out of order or overlapping";
     EXPECT_GT(r.record_count, 0u);
     EXPECT_LE(r.first_record + r.record_count, order.size());
@@ -65,8 +69,8 @@ std::vector<uint32_t> ReadRanges(const CompactIntervalTree& tree, const Interval
       const bool active = iv.vmin < lambda && lambda <= iv.vmax;
       if (!r.prefix_only) {
         EXPECT_TRUE(active) << "whole range holds inactive metacell " << iv.id;
-      } else if (k == r.first_record) {
-        EXPECT_TRUE(active) << "range without an active metacell at record " << k;
+      } else if (k == r.first_record || k < last_chunk) {
+        EXPECT_TRUE(active) << "prefix range without an active metacell at record " << k;
       }
       if (r.prefix_only && !(iv.vmin < lambda)) cut = true;
       if (cut) {
@@ -211,8 +215,10 @@ void CheckRoundTrip(const CompactIntervalTree& tree, const std::vector<double>& 
   for (size_t i = 0; i < tree.entries().size(); ++i) {
     const auto &a = tree.entries()[i], &b = back->entries()[i];
     EXPECT_TRUE(a.vmax == b.vmax && a.smallest_vmin == b.smallest_vmin && a.position == b.position &&
-                a.count == b.count) << "entry " << i;
+                a.count == b.count && a.first_boundary == b.first_boundary) << "entry " << i;
   }
+  EXPECT_EQ(back->records_per_chunk(), tree.records_per_chunk());
+  EXPECT_EQ(back->boundary_vmins(), tree.boundary_vmins());
   EXPECT_EQ(back->record_count(), tree.record_count());
   const CompactIntervalTreeStats s = tree.stats(), t = back->stats();
   EXPECT_EQ(t.distinct_intervals, s.distinct_intervals);
@@ -225,17 +231,21 @@ void CheckRoundTrip(const CompactIntervalTree& tree, const std::vector<double>& 
     ASSERT_EQ(got.size(), want.size());
     for (size_t i = 0; i < want.size(); ++i) {
       EXPECT_TRUE(got[i].first_record == want[i].first_record && got[i].record_count == want[i].record_count &&
-                  got[i].prefix_only == want[i].prefix_only);
+                  got[i].prefix_only == want[i].prefix_only && got[i].bounded == want[i].bounded);
     }
   }
 }
 
+// Without a chunk summary and with summaries for chunks of 1, 3 and 16 records.
 void CheckEverything(const std::vector<MetacellInterval>& intervals, ScalarType type, uint32_t seed) {
-  const CompactIntervalTree tree = CompactIntervalTree::Build(intervals, type);
-  CheckLayoutAndStats(tree, intervals);
-  const std::vector<double> isovalues = Isovalues(intervals, tree, type, seed);
-  CheckQueries(tree, intervals, isovalues);
-  CheckRoundTrip(tree, isovalues);
+  for (uint32_t per_chunk : {0u, 1u, 3u, 16u}) {
+    SCOPED_TRACE("records per chunk " + std::to_string(per_chunk));
+    const CompactIntervalTree tree = CompactIntervalTree::Build(intervals, type, per_chunk);
+    CheckLayoutAndStats(tree, intervals);
+    const std::vector<double> isovalues = Isovalues(intervals, tree, type, seed);
+    CheckQueries(tree, intervals, isovalues);
+    CheckRoundTrip(tree, isovalues);
+  }
 }
 
 TEST(CompactIntervalTreeTest, HandBuiltExample) {
@@ -247,7 +257,7 @@ TEST(CompactIntervalTreeTest, HandBuiltExample) {
   EXPECT_EQ(tree.nodes()[1].split, 0);  // left: {0, 1}
   EXPECT_EQ(tree.nodes()[2].split, 6);  // right: {6, 9}
   EXPECT_EQ(tree.RecordOrder(), (std::vector<uint32_t>{0, 1, 2, 3, 4}));
-  EXPECT_EQ(tree.Serialize().size(), 32u + 3 * 6 + 4 * 6 + 8);
+  EXPECT_EQ(tree.Serialize().size(), 36u + 3 * 6 + 4 * 6 + 8);
   auto ranges = [&](double lambda) {
     std::vector<BrickRange> out;
     tree.Query(lambda, &out);
@@ -304,7 +314,7 @@ TEST(CompactIntervalTreeTest, OneByteIndexStaysSmall) {
   EXPECT_EQ(s.distinct_endpoints, 256u);
   EXPECT_LE(s.nodes, 256u);
   EXPECT_LE(s.entries, 9 * 128 + s.nodes);  // <= n/2 + (nodes of the level) entries per level, <= 9 levels
-  EXPECT_EQ(s.serialized_bytes, 40 + 6 * (s.nodes + s.entries));
+  EXPECT_EQ(s.serialized_bytes, 44 + 6 * (s.nodes + s.entries));
 }
 
 // Rewrites the footer checksum so that damage reaches the structural checks.
@@ -316,7 +326,7 @@ TEST(CompactIntervalTreeTest, DeserializeRejectsDamagedBytes) {
   const auto intervals = testing::RandomIntervals(300, 40, 11);
   for (ScalarType type : {ScalarType::kUint8, ScalarType::kFloat32}) {
     SCOPED_TRACE(ScalarTypeName(type));
-    const std::string bytes = CompactIntervalTree::Build(intervals, type).Serialize();
+    const std::string bytes = CompactIntervalTree::Build(intervals, type, 3).Serialize();
     for (size_t n = 0; n < bytes.size(); ++n) {
       Result<CompactIntervalTree> r = CompactIntervalTree::Deserialize(bytes.substr(0, n), type, "t0001/index");
       ASSERT_FALSE(r.ok()) << "truncated to " << n;
@@ -338,7 +348,7 @@ TEST(CompactIntervalTreeTest, DeserializeChecksStructureBehindTheChecksum) {
   const auto intervals = testing::RandomIntervals(300, 40, 12);
   const std::string bytes = CompactIntervalTree::Build(intervals, ScalarType::kUint8).Serialize();
   std::string flags = bytes;
-  flags[32 + 1] = static_cast<char>(0xff);  // the root's child flags (after its one-byte split)
+  flags[36 + 1] = static_cast<char>(0xff);  // the root's child flags (after its one-byte split)
   Reseal(&flags);
   const Result<CompactIntervalTree> r = CompactIntervalTree::Deserialize(flags, ScalarType::kUint8, "idx");
   ASSERT_FALSE(r.ok());
@@ -365,6 +375,60 @@ TEST(CompactIntervalTreeTest, DeserializeChecksStructureBehindTheChecksum) {
     }
   }
   EXPECT_GT(rejected, 1000);
+}
+
+TEST(CompactIntervalTreeTest, ChunkSummaryCutsEachPrefixToTheChunkOfItsLastActiveRecord) {
+  // The root (split 200) keeps everything; its first brick (vmax 255) holds ten records with vmin
+  // 0..9 at positions 0..9, then come one-record bricks [9, 209] .. [9, 200]. Chunks of 4 records:
+  // the summary holds the vmins at positions 4 and 8.
+  std::vector<MetacellInterval> intervals;
+  for (uint32_t i = 0; i < 10; ++i) intervals.push_back({static_cast<double>(i), 255, i});
+  for (uint32_t j = 0; j < 10; ++j) intervals.push_back({9, 200.0 + j, 10 + j});
+  const CompactIntervalTree tree = CompactIntervalTree::Build(intervals, ScalarType::kUint8, 4);
+  EXPECT_EQ(tree.boundary_vmins(), (std::vector<double>{4, 8}));
+  auto count = [&](double lambda) {
+    std::vector<BrickRange> out;
+    tree.Query(lambda, &out);
+    EXPECT_EQ(out.size(), 1u);
+    EXPECT_TRUE(out[0].prefix_only && out[0].bounded);
+    return out[0].record_count;
+  };
+  EXPECT_EQ(count(1), 4u);   // active: record 0, in chunk 0
+  EXPECT_EQ(count(4), 4u);   // records 0..3
+  EXPECT_EQ(count(4.5), 8u); // records 0..4: chunk 1 starts below λ
+  EXPECT_EQ(count(9), 10u);  // records 0..8: up to the brick's end
+}
+
+TEST(CompactIntervalTreeTest, DeserializeRejectsAnUnsortedChunkSummary) {
+  const auto intervals = testing::RandomIntervals(300, 40, 13);
+  std::string bytes = CompactIntervalTree::Build(intervals, ScalarType::kUint8, 3).Serialize();
+  bytes[bytes.size() - 9] = static_cast<char>(0xff);  // the last summary value, above every vmax
+  Reseal(&bytes);
+  const Result<CompactIntervalTree> r = CompactIntervalTree::Deserialize(bytes, ScalarType::kUint8, "t0002/index");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().message().rfind("t0002/index: compact interval tree chunk summary of brick ", 0), 0u)
+      << r.status().message();
+  EXPECT_EQ(r.status().message().find('\n'), std::string::npos);
+}
+
+TEST(CompactIntervalTreeTest, ReadsVersionOneBytesWithoutASummary) {
+  // Version 1 is version 2 without the records-per-chunk field (and without a summary).
+  const auto intervals = testing::RandomIntervals(400, 30, 14);
+  const CompactIntervalTree tree = CompactIntervalTree::Build(intervals, ScalarType::kUint8);
+  std::string v1 = tree.Serialize();
+  v1.erase(32, 4);
+  v1[4] = 1;
+  Reseal(&v1);
+  const Result<CompactIntervalTree> back = CompactIntervalTree::Deserialize(v1, ScalarType::kUint8, "old/index");
+  ASSERT_TRUE(back.ok()) << back.status().message();
+  EXPECT_EQ(back->records_per_chunk(), 0u);
+  EXPECT_EQ(back->Serialize(), tree.Serialize());
+  std::string v3 = tree.Serialize();
+  v3[4] = 3;
+  Reseal(&v3);
+  const Result<CompactIntervalTree> newer = CompactIntervalTree::Deserialize(v3, ScalarType::kUint8, "new/index");
+  ASSERT_FALSE(newer.ok());
+  EXPECT_EQ(newer.status().message(), "new/index: compact interval tree version 3; expected 1 or 2");
 }
 
 }  // namespace

@@ -6,3 +6,4 @@ voxstore_test(brick_file_pipeline_test brick_file_pipeline_test.cc voxstore_stor
 voxstore_test(catalog_test catalog_test.cc voxstore_storage)
 voxstore_test(catalog_crash_test catalog_crash_test.cc voxstore_storage)
 voxstore_test(read_buffer_pool_test read_buffer_pool_test.cc voxstore_storage)
+voxstore_test(brick_file_coalesced_read_test brick_file_coalesced_read_test.cc voxstore_storage)
