@@ -2,7 +2,8 @@
 
 namespace voxstore::render {
 
-BlockCache::BlockCache(const BlockSource* source, size_t budget_bytes) : source_(source), budget_(budget_bytes) {}
+BlockCache::BlockCache(const BlockSource* source, size_t budget_bytes, const index::SpatialIndexFile* octrees)
+    : source_(source), octrees_(octrees), budget_(budget_bytes) {}
 
 BlockCache::~BlockCache() {
   {
@@ -22,7 +23,11 @@ Result<BlockCache::Entry> BlockCache::Load(uint32_t id) const {
   block->id = id;
   block->values.resize(source_->grid().ValueCount());
   VOXSTORE_RETURN_IF_ERROR(source_->ReadBlock(id, block->values.data()));
-  block->octree = index::BlockOctree::Build(block->values.data(), source_->grid().b(), source_->grid().CellExtent(id));
+  if (octrees_ != nullptr) {
+    VOXSTORE_ASSIGN_OR_RETURN(block->octree, octrees_->ReadOctree(id));
+  } else {
+    block->octree = index::BlockOctree::Build(block->values.data(), source_->grid().b(), source_->grid().CellExtent(id));
+  }
   return Entry(std::move(block));
 }
 

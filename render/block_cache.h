@@ -1,10 +1,12 @@
 // BlockCache: the renderer's blocks in memory, paged in from a BlockSource under a byte budget,
-// least recently used first out; each cached block carries its min/max octree, built on load.
+// least recently used first out; each cached block carries its min/max octree, read on load from the
+// block file's stored spatial index when the cache has one, else built from the block's samples.
 //
 // Get() returns a shared pointer, so a block stays valid for its user even after eviction; the
 // budget bounds what the cache itself keeps (blocks in use, such as those a BlockMemo holds, come on top).
 // Prefetch() pages a list of blocks in on a background thread, in order, until the budget is
-// reached; it replaces any earlier prefetch request. The cache does not own the source.
+// reached; it replaces any earlier prefetch request. The cache owns neither the source nor the
+// spatial index file.
 // Thread safety: all methods may be called from many threads at once.
 #pragma once
 
@@ -19,6 +21,7 @@
 #include <vector>
 
 #include "index/spatial/block_octree.h"
+#include "index/spatial/spatial_index_file.h"
 #include "render/block_source.h"
 
 namespace voxstore::render {
@@ -39,7 +42,8 @@ struct BlockCacheStats {
 
 class BlockCache {
  public:
-  BlockCache(const BlockSource* source, size_t budget_bytes);
+  // `octrees`: the stored octrees of `source`'s blocks, or nullptr to build them on load.
+  BlockCache(const BlockSource* source, size_t budget_bytes, const index::SpatialIndexFile* octrees = nullptr);
   ~BlockCache();
   BlockCache(const BlockCache&) = delete;
   BlockCache& operator=(const BlockCache&) = delete;
@@ -63,6 +67,7 @@ class BlockCache {
   void PrefetchLoop();
 
   const BlockSource* source_;
+  const index::SpatialIndexFile* octrees_;
   const size_t budget_;
   mutable std::mutex mu_;
   std::list<Entry> lru_;  // front: most recently used

@@ -1,5 +1,6 @@
 #include "render/block_source.h"
 
+#include "index/spatial/spatial_index_file.h"
 #include "storage/blocks/block_file_writer.h"
 
 namespace voxstore::render {
@@ -36,9 +37,13 @@ Status BuildBlockDirectory(FileSystem* fs, const std::string& dir, VolumeSource*
                            Progress* progress) {
   VOXSTORE_RETURN_IF_ERROR(fs->CreateDirs(dir));
   for (int b : sizes) {
-    VOXSTORE_ASSIGN_OR_RETURN(auto summary,
-                              BlockFileWriter::Write(fs, JoinPath(dir, BlockFileName(b)), source, b, progress));
+    const std::string path = JoinPath(dir, BlockFileName(b));
+    VOXSTORE_ASSIGN_OR_RETURN(auto summary, BlockFileWriter::Write(fs, path, source, b, progress));
     (void)summary;
+    VOXSTORE_ASSIGN_OR_RETURN(auto reader, BlockFileReader::Open(fs, path));
+    VOXSTORE_ASSIGN_OR_RETURN(auto spatial,
+                              index::WriteSpatialIndexFile(fs, JoinPath(dir, index::SpatialIndexFileName(b)), *reader));
+    (void)spatial;
   }
   return Status::Ok();
 }

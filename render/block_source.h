@@ -42,7 +42,7 @@ std::unique_ptr<BlockSource> NewBlockFileSource(std::unique_ptr<BlockFileReader>
 // Opens `dir`/BlockFileName(b) (storage/blocks/block_format.h).
 Result<std::unique_ptr<BlockSource>> OpenBlockDirectory(FileSystem* fs, const std::string& dir, int b);
 // Writes one block file per size in `sizes` into `dir` (created if missing), reading `source`
-// once per size.
+// once per size, and the spatial index file beside each (index/spatial/spatial_index_file.h).
 Status BuildBlockDirectory(FileSystem* fs, const std::string& dir, VolumeSource* source, std::span<const int> sizes,
                            Progress* progress = NoProgress());
 

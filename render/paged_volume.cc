@@ -13,7 +13,22 @@ index::BonoTree BuildBono(const BlockSource& source) {
 
 }  // namespace
 
-PagedVolume::PagedVolume(std::unique_ptr<BlockSource> source, size_t cache_budget_bytes)
-    : source_(std::move(source)), bono_(BuildBono(*source_)), cache_(source_.get(), cache_budget_bytes) {}
+PagedVolume::PagedVolume(std::unique_ptr<BlockSource> source, size_t cache_budget_bytes,
+                         std::unique_ptr<index::SpatialIndexFile> stored)
+    : source_(std::move(source)),
+      stored_(std::move(stored)),
+      bono_(stored_ ? index::BonoTree() : BuildBono(*source_)),
+      cache_(source_.get(), cache_budget_bytes, stored_.get()) {}
+
+Result<std::unique_ptr<PagedVolume>> OpenPagedVolume(FileSystem* fs, const std::string& dir, int b,
+                                                     size_t cache_budget_bytes) {
+  VOXSTORE_ASSIGN_OR_RETURN(std::unique_ptr<BlockSource> source, OpenBlockDirectory(fs, dir, b));
+  std::unique_ptr<index::SpatialIndexFile> stored;
+  const std::string index_path = JoinPath(dir, index::SpatialIndexFileName(b));
+  if (fs->FileExists(index_path)) {
+    VOXSTORE_ASSIGN_OR_RETURN(stored, index::SpatialIndexFile::Open(fs, index_path, source->grid(), source->type()));
+  }
+  return std::make_unique<PagedVolume>(std::move(source), cache_budget_bytes, std::move(stored));
+}
 
 }  // namespace voxstore::render

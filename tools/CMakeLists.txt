@@ -4,6 +4,7 @@ voxstore_library(voxstore_tools
   bench_command.cc
   bench_io_command.cc
   bench_query_command.cc
+  bench_render_command.cc
   cli_values.cc
   command.cc
   commands.cc
@@ -14,6 +15,7 @@ voxstore_library(voxstore_tools
   query_image.cc
   query_report.cc
   render_command.cc
+  render_volume.cc
   query_command.cc
   source_options.cc
   synth_command.cc

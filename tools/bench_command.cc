@@ -38,6 +38,7 @@ int RunBench(const std::vector<std::string>& args, CommandContext& ctx) {
       {"io", "raw device read bandwidth vs cold-cache query retrieval bandwidth", RunBenchIo},
       {"query", "indexed queries vs a full marching-cubes scan of the same data in memory", RunBenchQuery},
       {"balance", "active metacells per partition for p = 2..16 vs the bound 2*sqrt(N/p) (Tables 4.2, 4.3)", RunBenchBalance},
+      {"render", "hybrid iso ray casting vs the octree ray caster, six views, far and close (Tables 5.5, 5.6, 5.10)", RunBenchRender},
   };
   if (!args.empty()) {
     for (const auto& w : workloads) {

@@ -25,5 +25,6 @@ double Median(std::vector<double> values);
 int RunBenchIo(const std::vector<std::string>& args, CommandContext& ctx);
 int RunBenchQuery(const std::vector<std::string>& args, CommandContext& ctx);
 int RunBenchBalance(const std::vector<std::string>& args, CommandContext& ctx);
+int RunBenchRender(const std::vector<std::string>& args, CommandContext& ctx);
 
 }  // namespace voxstore::tools

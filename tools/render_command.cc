@@ -7,17 +7,17 @@
 #include <utility>
 #include <vector>
 
-#include "index/step/partitioned_reader.h"
 #include "render/block_source.h"
 #include "render/dvr_renderer.h"
 #include "render/gradient.h"
 #include "render/iso_renderer.h"
+#include "render/paged_volume.h"
 #include "render/transfer_function.h"
 #include "storage/base/parallel.h"
-#include "storage/store/catalog.h"
 #include "tools/cli_values.h"
 #include "tools/command.h"
 #include "tools/format.h"
+#include "tools/render_volume.h"
 #include "tools/source_options.h"
 #include "tools/terminal_progress.h"
 
@@ -43,6 +43,7 @@ struct VolumeOrigin {
   std::string dir;
   std::unique_ptr<FileSystem> scratch;  // holds the block files built from --input
   std::unique_ptr<VolumeSource> input;
+  StoreStep step;  // with --store
 };
 
 Result<VolumeOrigin> OpenOrigin(const RenderArgs& a, CommandContext& ctx) {
@@ -50,14 +51,10 @@ Result<VolumeOrigin> OpenOrigin(const RenderArgs& a, CommandContext& ctx) {
   if (!a.store.empty()) {
     if (!a.source.input.empty()) return Status::InvalidArgument("--store and --input: give one of them");
     if (a.timestep < 0) return Status::InvalidArgument("--timestep: required with --store");
-    // Every partition of a partitioned store holds the block files of the whole volume: use the first.
-    VOXSTORE_ASSIGN_OR_RETURN(index::PartitionedStore store, index::OpenPartitionedStore(ctx.fs, a.store));
-    VOXSTORE_ASSIGN_OR_RETURN(Catalog catalog, index::OpenPartitionCatalog(ctx.fs, store, 0));
-    VOXSTORE_RETURN_IF_ERROR(index::CheckPartitionStep(store, 0, catalog, a.timestep));
-    const auto entry = catalog.Find(a.timestep);
-    origin.info = catalog.description().volume;
+    VOXSTORE_ASSIGN_OR_RETURN(origin.step, OpenStoreStep(ctx.fs, a.store, a.timestep));
+    origin.info = origin.step.info;
     origin.fs = ctx.fs;
-    origin.dir = catalog.StepPath(*entry);
+    origin.dir = origin.step.dir;
     return origin;
   }
   VOXSTORE_ASSIGN_OR_RETURN(SourceSpec spec, MakeSourceSpec(a.source));
@@ -123,6 +120,7 @@ nlohmann::json FrameStatsJson(const RenderArgs& a, const render::Camera& camera,
           {"lists_full", s.lists_full},
           {"tile_groups", s.tile_groups},
           {"bono_bytes", volume.bono().SerializedBytes()},
+          {"spatial_index", volume.stored_index() != nullptr ? "stored" : "built"},
           {"cache", {{"hits", cache.hits}, {"misses", cache.misses}, {"prefetched", cache.prefetched},
                      {"evictions", cache.evictions}, {"bytes_read", cache.bytes_read}}},
           {"per_thread", per_thread}};
@@ -322,11 +320,8 @@ int RunRender(const std::vector<std::string>& args, CommandContext& ctx) {
   auto origin = OpenOrigin(a, ctx);
   if (!origin.ok()) return fail(origin.status());
   const VolumeInfo& info = origin->info;
-  if (!dvr && !(a.iso >= ScalarTypeLowest(info.type) && a.iso <= ScalarTypeMax(info.type))) {
-    return fail(Status::InvalidArgument("--iso " + FormatFixed(a.iso, 3) + ": outside the " +
-                                        std::string(ScalarTypeName(info.type)) + " range [" +
-                                        FormatFixed(ScalarTypeLowest(info.type), 0) + ", " +
-                                        FormatFixed(ScalarTypeMax(info.type), 0) + "]"));
+  if (!dvr) {
+    if (Status s = CheckIsoValue(a.iso, info.type); !s.ok()) return fail(s);
   }
   auto camera = MakeCamera(a, info.dims, ctx);
   if (!camera.ok()) return fail(camera.status());
@@ -345,14 +340,10 @@ int RunRender(const std::vector<std::string>& args, CommandContext& ctx) {
     progress.Finish();
     if (!built.ok()) return fail(built);
   }
-  const std::string block_file = JoinPath(origin->dir, BlockFileName(b));
-  if (!origin->input && !origin->fs->FileExists(block_file)) {
-    return fail(Status::NotFound("time step " + std::to_string(a.timestep) + " of store " + a.store +
-                                 ": no block file " + block_file + " (blocks of " + std::to_string(b) + "^3)"));
-  }
-  auto source = render::OpenBlockDirectory(origin->fs, origin->dir, b);
-  if (!source.ok()) return fail(source.status());
-  render::PagedVolume volume(std::move(source).value(), *budget);
+  auto opened = origin->input ? render::OpenPagedVolume(origin->fs, origin->dir, b, *budget)
+                              : OpenStepVolume(origin->fs, origin->step, b, *budget);
+  if (!opened.ok()) return fail(opened.status());
+  render::PagedVolume& volume = **opened;
   if (dvr) return RenderDvr(a, *camera, b, *budget, &volume, ctx);
   const int threads = ResolveThreads(a.threads);
   auto result = RenderFrames<render::IsoRenderResult>(

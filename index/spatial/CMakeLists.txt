@@ -2,4 +2,5 @@
 target_sources(voxstore_index PRIVATE
   block_octree.cc
   bono_tree.cc
+  spatial_index_file.cc
 )

@@ -40,4 +40,12 @@ BlockOctree BlockOctree::Build(const float* values, int b, std::array<int, 3> ce
   return tree;
 }
 
+BlockOctree BlockOctree::FromNodes(int b, std::span<const ValueRange> nodes) {
+  assert((b == 4 || b == 8) && nodes.size() == static_cast<size_t>(NodeCount(b)));
+  BlockOctree tree;
+  tree.b_ = b;
+  std::copy(nodes.begin(), nodes.end(), tree.nodes_.begin());
+  return tree;
+}
+
 }  // namespace voxstore::index

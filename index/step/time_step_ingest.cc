@@ -4,12 +4,16 @@
 #include <chrono>
 #include <cstring>
 #include <limits>
+#include <map>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "index/compact_interval_tree.h"
+#include "index/spatial/spatial_index_file.h"
 #include "index/standard_interval_tree_model.h"
 #include "storage/base/endian.h"
+#include "storage/blocks/block_file_reader.h"
 #include "storage/blocks/block_file_writer.h"
 #include "storage/blocks/block_format.h"
 #include "storage/metacell/metacell_encoder.h"
@@ -185,12 +189,18 @@ Result<TimeStepEntry> FinishStepFiles(FileSystem* fs, const StepWriter& step, co
   VOXSTORE_RETURN_IF_ERROR(WriteBlobFile(fs, JoinPath(step.path, kIndexFileName), kIndexBlobKind, index_bytes));
 
   uint64_t block_bytes = 0;
+  std::map<std::string, double> entry_extra;  // the spatial index sizes (Table 5.3)
   if (options.blocks) {
     SliceBytesProgress block_progress(progress, static_cast<uint64_t>(source->info().SliceBytes()));
     for (int b : {4, 8}) {
-      VOXSTORE_ASSIGN_OR_RETURN(BlockFileSummary blocks,
-                                BlockFileWriter::Write(fs, JoinPath(step.path, BlockFileName(b)), source, b, &block_progress));
+      const std::string block_file = JoinPath(step.path, BlockFileName(b));
+      VOXSTORE_ASSIGN_OR_RETURN(BlockFileSummary blocks, BlockFileWriter::Write(fs, block_file, source, b, &block_progress));
       block_bytes += blocks.file_bytes;
+      VOXSTORE_ASSIGN_OR_RETURN(auto reader, BlockFileReader::Open(fs, block_file));
+      VOXSTORE_ASSIGN_OR_RETURN(index::SpatialIndexSummary spatial,
+                                index::WriteSpatialIndexFile(fs, JoinPath(step.path, index::SpatialIndexFileName(b)), *reader));
+      entry_extra["bono_bytes_" + std::to_string(b)] = static_cast<double>(spatial.bono_bytes);
+      entry_extra["octree_bytes_" + std::to_string(b)] = static_cast<double>(spatial.octree_bytes);
     }
   }
 
@@ -210,6 +220,7 @@ Result<TimeStepEntry> FinishStepFiles(FileSystem* fs, const StepWriter& step, co
   entry.stats.extra["bricks"] = static_cast<double>(tree_stats.entries);
   entry.stats.extra["chunks"] = static_cast<double>(bricks.chunks);
   if (options.blocks) entry.stats.extra["block_file_bytes"] = static_cast<double>(block_bytes);
+  entry.stats.extra.insert(entry_extra.begin(), entry_extra.end());
   return entry;
 }
 

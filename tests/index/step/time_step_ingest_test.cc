@@ -66,7 +66,8 @@ TEST(TimeStepIngestTest, ExternalPathWritesTheSameStoreAsTheInMemoryPath) {
       ASSERT_TRUE(catalog.ok());
       auto names = fs->ListDir(catalog->StepPath(*catalog->Find(0)));
       ASSERT_TRUE(names.ok());
-      EXPECT_EQ(*names, (std::vector<std::string>{"blocks4.vxb", "blocks8.vxb", kBricksFileName, kIndexFileName}));
+      EXPECT_EQ(*names, (std::vector<std::string>{"blocks4.vxb", "blocks8.vxb", kBricksFileName, kIndexFileName,
+                                                   "spatial4.vxs", "spatial8.vxs"}));
     }
   }
 }

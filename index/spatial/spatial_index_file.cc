@@ -1,0 +1,203 @@
+#include "index/spatial/spatial_index_file.h"
+
+#include <algorithm>
+#include <cstring>
+#include <limits>
+#include <vector>
+
+#include "storage/base/checksum.h"
+#include "storage/base/endian.h"
+
+namespace voxstore::index {
+namespace {
+
+constexpr char kMagic[8] = {'V', 'X', 'S', 'P', 'A', 'T', 'L', '1'};
+constexpr char kEndMagic[8] = {'V', 'X', 'S', 'P', 'A', 'E', 'N', 'D'};
+constexpr uint32_t kVersion = 1;
+constexpr size_t kHeaderBytes = 64;
+constexpr size_t kFooterBytes = 16;
+constexpr size_t kChunkTargetBytes = 2048;
+
+struct Header {
+  int b = 8;
+  ScalarType type = ScalarType::kUint8;
+  uint64_t blocks = 0, bono_bytes = 0, per_chunk = 1, chunks = 0;
+};
+
+size_t RecordBytes(int b, ScalarType type) { return BlockOctree::SerializedBytes(b, type); }
+uint64_t PerChunk(int b, ScalarType type) { return std::max<uint64_t>(1, kChunkTargetBytes / RecordBytes(b, type)); }
+
+void EncodeHeader(const Header& h, char* p) {
+  std::memset(p, 0, kHeaderBytes);
+  std::memcpy(p, kMagic, 8);
+  StoreLE<uint32_t>(p + 8, kVersion);
+  StoreLE<uint32_t>(p + 12, static_cast<uint32_t>(h.b));
+  StoreLE<uint32_t>(p + 16, static_cast<uint32_t>(h.type));
+  StoreLE<uint64_t>(p + 24, h.blocks);
+  StoreLE<uint64_t>(p + 32, h.bono_bytes);
+  StoreLE<uint64_t>(p + 40, h.per_chunk);
+  StoreLE<uint64_t>(p + 48, h.chunks);
+  StoreLE<uint64_t>(p + 56, Checksum64(p, 56));
+}
+
+Result<Header> DecodeHeader(const char* p, const std::string& what) {
+  if (std::memcmp(p, kMagic, 8) != 0) return Status::Corruption(what + ": not a spatial index file (bad magic)");
+  if (LoadLE<uint64_t>(p + 56) != Checksum64(p, 56)) return Status::Corruption(what + ": header checksum mismatch");
+  if (LoadLE<uint32_t>(p + 8) != kVersion) {
+    return Status::Unsupported(what + ": spatial index version " + std::to_string(LoadLE<uint32_t>(p + 8)) +
+                               ", expected " + std::to_string(kVersion));
+  }
+  Header h;
+  h.b = static_cast<int>(LoadLE<uint32_t>(p + 12));
+  h.type = static_cast<ScalarType>(LoadLE<uint32_t>(p + 16));
+  h.blocks = LoadLE<uint64_t>(p + 24);
+  h.bono_bytes = LoadLE<uint64_t>(p + 32);
+  h.per_chunk = LoadLE<uint64_t>(p + 40);
+  h.chunks = LoadLE<uint64_t>(p + 48);
+  return h;
+}
+
+template <typename T>
+void EncodeRecord(const BlockOctree& tree, char* p) {
+  for (const ValueRange& r : tree.nodes()) {
+    const bool empty = r.vmin > r.vmax;
+    StoreLE<T>(p, empty ? std::numeric_limits<T>::max() : static_cast<T>(r.vmin));
+    StoreLE<T>(p + sizeof(T), empty ? std::numeric_limits<T>::lowest() : static_cast<T>(r.vmax));
+    p += 2 * sizeof(T);
+  }
+}
+
+template <typename T>
+BlockOctree DecodeRecord(int b, const char* p) {
+  std::array<ValueRange, BlockOctree::kMaxNodes> nodes;
+  const int count = BlockOctree::NodeCount(b);
+  for (int i = 0; i < count; ++i, p += 2 * sizeof(T)) {
+    const T lo = LoadLE<T>(p), hi = LoadLE<T>(p + sizeof(T));
+    if (lo <= hi) nodes[i] = {static_cast<float>(lo), static_cast<float>(hi)};
+  }
+  return BlockOctree::FromNodes(b, {nodes.data(), static_cast<size_t>(count)});
+}
+
+Status ReadExactly(const ReadableFile& file, uint64_t offset, char* out, size_t n) {
+  VOXSTORE_ASSIGN_OR_RETURN(size_t got, file.ReadAt(offset, out, n));
+  if (got != n) return Status::Corruption(file.path() + ": truncated (" + std::to_string(n) + " bytes at " +
+                                          std::to_string(offset) + " expected)");
+  return Status::Ok();
+}
+
+}  // namespace
+
+std::string SpatialIndexFileName(int b) { return "spatial" + std::to_string(b) + ".vxs"; }
+
+Result<SpatialIndexSummary> WriteSpatialIndexFile(FileSystem* fs, const std::string& path,
+                                                  const BlockFileReader& blocks, Progress* progress) {
+  const BlockGrid& grid = blocks.grid();
+  const int b = grid.b();
+  const ScalarType type = blocks.type();
+  const uint64_t count = static_cast<uint64_t>(grid.total());
+  std::vector<ValueRange> ranges(count);
+  for (uint32_t id = 0; id < count; ++id) {
+    ranges[id] = {static_cast<float>(blocks.entry(id).vmin), static_cast<float>(blocks.entry(id).vmax)};
+  }
+  const std::string bono = BonoTree::Build(grid.counts(), ranges).Serialize();
+  Header header{b, type, count, bono.size(), PerChunk(b, type), 0};
+  header.chunks = (count + header.per_chunk - 1) / header.per_chunk;
+
+  const std::string tmp = path + ".tmp";
+  VOXSTORE_ASSIGN_OR_RETURN(auto file, fs->NewWritableFile(tmp));
+  char header_bytes[kHeaderBytes];
+  EncodeHeader(header, header_bytes);
+  VOXSTORE_RETURN_IF_ERROR(file->Append(header_bytes, kHeaderBytes));
+  VOXSTORE_RETURN_IF_ERROR(file->Append(bono.data(), bono.size()));
+
+  const size_t record = RecordBytes(b, type);
+  std::vector<float> values(grid.ValueCount());
+  std::string chunk;
+  std::string table(header.chunks * 8, '\0');
+  progress->Start(count);
+  for (uint64_t c = 0; c < header.chunks; ++c) {
+    const uint64_t first = c * header.per_chunk, last = std::min(count, first + header.per_chunk);
+    chunk.assign((last - first) * record, '\0');
+    for (uint64_t id = first; id < last; ++id) {
+      const uint32_t id32 = static_cast<uint32_t>(id);
+      VOXSTORE_RETURN_IF_ERROR(blocks.ReadBlockAsFloat(id32, values.data()));
+      const BlockOctree tree = BlockOctree::Build(values.data(), b, grid.CellExtent(id32));
+      VisitScalarType(type, [&]<typename T>() { EncodeRecord<T>(tree, &chunk[(id - first) * record]); });
+    }
+    StoreLE<uint64_t>(&table[c * 8], Checksum64(chunk.data(), chunk.size()));
+    VOXSTORE_RETURN_IF_ERROR(file->Append(chunk.data(), chunk.size()));
+    progress->Advance(last - first);
+    if (progress->Cancelled()) return Status::Cancelled(path + ": spatial index writing cancelled");
+  }
+  VOXSTORE_RETURN_IF_ERROR(file->Append(table.data(), table.size()));
+  char footer[kFooterBytes];
+  StoreLE<uint64_t>(footer, Checksum64(table.data(), table.size()));
+  std::memcpy(footer + 8, kEndMagic, 8);
+  VOXSTORE_RETURN_IF_ERROR(file->Append(footer, kFooterBytes));
+  const SpatialIndexSummary summary{bono.size(), count * record, file->Size()};
+  VOXSTORE_RETURN_IF_ERROR(file->Sync());
+  VOXSTORE_RETURN_IF_ERROR(file->Close());
+  VOXSTORE_RETURN_IF_ERROR(fs->RenameFile(tmp, path));
+  VOXSTORE_RETURN_IF_ERROR(fs->SyncDir(ParentDir(path)));
+  return summary;
+}
+
+Result<std::unique_ptr<SpatialIndexFile>> SpatialIndexFile::Open(FileSystem* fs, const std::string& path,
+                                                                 const BlockGrid& grid, ScalarType type) {
+  std::unique_ptr<SpatialIndexFile> f(new SpatialIndexFile());
+  VOXSTORE_ASSIGN_OR_RETURN(f->file_, fs->NewReadableFile(path));
+  const ReadableFile& file = *f->file_;
+  const uint64_t size = file.Size();
+  if (size < kHeaderBytes + kFooterBytes) {
+    return Status::Corruption(path + ": truncated (" + std::to_string(size) + " bytes, not a spatial index file)");
+  }
+  char header_bytes[kHeaderBytes];
+  VOXSTORE_RETURN_IF_ERROR(ReadExactly(file, 0, header_bytes, kHeaderBytes));
+  VOXSTORE_ASSIGN_OR_RETURN(Header h, DecodeHeader(header_bytes, path));
+  if (h.b != grid.b() || h.type != type || h.blocks != static_cast<uint64_t>(grid.total())) {
+    return Status::Corruption(path + ": describes " + std::to_string(h.blocks) + " blocks of " + std::to_string(h.b) +
+                              "^3, expected " + std::to_string(grid.total()) + " blocks of " +
+                              std::to_string(grid.b()) + "^3 of " + std::string(ScalarTypeName(type)));
+  }
+  const uint64_t record = RecordBytes(h.b, h.type);
+  if (h.per_chunk != PerChunk(h.b, h.type) || h.chunks != (h.blocks + h.per_chunk - 1) / h.per_chunk ||
+      size != kHeaderBytes + h.bono_bytes + h.blocks * record + h.chunks * 8 + kFooterBytes) {
+    return Status::Corruption(path + ": holds " + std::to_string(size) + " bytes, which its header does not describe");
+  }
+  std::string bono(h.bono_bytes, '\0');
+  VOXSTORE_RETURN_IF_ERROR(ReadExactly(file, kHeaderBytes, bono.data(), bono.size()));
+  VOXSTORE_ASSIGN_OR_RETURN(f->bono_, BonoTree::Parse(bono, path));
+  if (f->bono_.counts() != grid.counts()) return Status::Corruption(path + ": BONO tree over another block grid");
+
+  f->records_offset_ = kHeaderBytes + h.bono_bytes;
+  std::string table(h.chunks * 8 + kFooterBytes, '\0');
+  VOXSTORE_RETURN_IF_ERROR(ReadExactly(file, f->records_offset_ + h.blocks * record, table.data(), table.size()));
+  const char* footer = table.data() + h.chunks * 8;
+  if (std::memcmp(footer + 8, kEndMagic, 8) != 0 || LoadLE<uint64_t>(footer) != Checksum64(table.data(), h.chunks * 8)) {
+    return Status::Corruption(path + ": chunk table checksum mismatch");
+  }
+  f->chunk_checksums_.resize(h.chunks);
+  for (uint64_t c = 0; c < h.chunks; ++c) f->chunk_checksums_[c] = LoadLE<uint64_t>(table.data() + c * 8);
+  f->b_ = h.b;
+  f->type_ = h.type;
+  f->blocks_ = h.blocks;
+  f->per_chunk_ = h.per_chunk;
+  f->summary_ = {h.bono_bytes, h.blocks * record, size};
+  return f;
+}
+
+Result<BlockOctree> SpatialIndexFile::ReadOctree(uint32_t id) const {
+  const uint64_t record = RecordBytes(b_, type_);
+  const uint64_t c = id / per_chunk_, first = c * per_chunk_, last = std::min(blocks_, first + per_chunk_);
+  char chunk[kChunkTargetBytes + BlockOctree::kMaxNodes * 2 * sizeof(float)];
+  const size_t n = (last - first) * record;
+  VOXSTORE_RETURN_IF_ERROR(ReadExactly(*file_, records_offset_ + first * record, chunk, n));
+  if (Checksum64(chunk, n) != chunk_checksums_[c]) {
+    return Status::Corruption(path() + ": octree chunk " + std::to_string(c) + " (blocks " + std::to_string(first) +
+                              ".." + std::to_string(last - 1) + ") checksum mismatch");
+  }
+  const char* p = chunk + (id - first) * record;
+  return VisitScalarType(type_, [&]<typename T>() { return DecodeRecord<T>(b_, p); });
+}
+
+}  // namespace voxstore::index
