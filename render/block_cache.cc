@@ -1,5 +1,7 @@
 #include "render/block_cache.h"
 
+#include <optional>
+
 namespace voxstore::render {
 
 BlockCache::BlockCache(const BlockSource* source, size_t budget_bytes, const index::SpatialIndexFile* octrees)
@@ -23,11 +25,13 @@ Result<BlockCache::Entry> BlockCache::Load(uint32_t id) const {
   block->id = id;
   block->values.resize(source_->grid().ValueCount());
   VOXSTORE_RETURN_IF_ERROR(source_->ReadBlock(id, block->values.data()));
+  std::optional<index::BlockOctree> stored;
   if (octrees_ != nullptr) {
-    VOXSTORE_ASSIGN_OR_RETURN(block->octree, octrees_->ReadOctree(id));
-  } else {
-    block->octree = index::BlockOctree::Build(block->values.data(), source_->grid().b(), source_->grid().CellExtent(id));
+    VOXSTORE_ASSIGN_OR_RETURN(stored, octrees_->ReadOctree(id));
   }
+  block->octree = stored ? *stored
+                         : index::BlockOctree::Build(block->values.data(), source_->grid().b(),
+                                                     source_->grid().CellExtent(id));
   return Entry(std::move(block));
 }
 

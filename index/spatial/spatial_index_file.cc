@@ -21,11 +21,12 @@ constexpr size_t kChunkTargetBytes = 2048;
 struct Header {
   int b = 8;
   ScalarType type = ScalarType::kUint8;
-  uint64_t blocks = 0, bono_bytes = 0, per_chunk = 1, chunks = 0;
+  uint64_t blocks = 0, bono_bytes = 0, per_chunk = 1, records = 0;
 };
 
 size_t RecordBytes(int b, ScalarType type) { return BlockOctree::SerializedBytes(b, type); }
 uint64_t PerChunk(int b, ScalarType type) { return std::max<uint64_t>(1, kChunkTargetBytes / RecordBytes(b, type)); }
+uint64_t Chunks(const Header& h) { return (h.records + h.per_chunk - 1) / h.per_chunk; }
 
 void EncodeHeader(const Header& h, char* p) {
   std::memset(p, 0, kHeaderBytes);
@@ -36,7 +37,7 @@ void EncodeHeader(const Header& h, char* p) {
   StoreLE<uint64_t>(p + 24, h.blocks);
   StoreLE<uint64_t>(p + 32, h.bono_bytes);
   StoreLE<uint64_t>(p + 40, h.per_chunk);
-  StoreLE<uint64_t>(p + 48, h.chunks);
+  StoreLE<uint64_t>(p + 48, h.records);
   StoreLE<uint64_t>(p + 56, Checksum64(p, 56));
 }
 
@@ -53,7 +54,7 @@ Result<Header> DecodeHeader(const char* p, const std::string& what) {
   h.blocks = LoadLE<uint64_t>(p + 24);
   h.bono_bytes = LoadLE<uint64_t>(p + 32);
   h.per_chunk = LoadLE<uint64_t>(p + 40);
-  h.chunks = LoadLE<uint64_t>(p + 48);
+  h.records = LoadLE<uint64_t>(p + 48);
   return h;
 }
 
@@ -100,8 +101,12 @@ Result<SpatialIndexSummary> WriteSpatialIndexFile(FileSystem* fs, const std::str
     ranges[id] = {static_cast<float>(blocks.entry(id).vmin), static_cast<float>(blocks.entry(id).vmax)};
   }
   const std::string bono = BonoTree::Build(grid.counts(), ranges).Serialize();
-  Header header{b, type, count, bono.size(), PerChunk(b, type), 0};
-  header.chunks = (count + header.per_chunk - 1) / header.per_chunk;
+  std::vector<uint32_t> stored;  // the non-constant blocks, whose octrees are stored
+  for (uint32_t id = 0; id < count; ++id) {
+    if (ranges[id].vmin < ranges[id].vmax) stored.push_back(id);
+  }
+  const Header header{b, type, count, bono.size(), PerChunk(b, type), stored.size()};
+  const uint64_t chunks = Chunks(header);
 
   const std::string tmp = path + ".tmp";
   VOXSTORE_ASSIGN_OR_RETURN(auto file, fs->NewWritableFile(tmp));
@@ -113,16 +118,15 @@ Result<SpatialIndexSummary> WriteSpatialIndexFile(FileSystem* fs, const std::str
   const size_t record = RecordBytes(b, type);
   std::vector<float> values(grid.ValueCount());
   std::string chunk;
-  std::string table(header.chunks * 8, '\0');
-  progress->Start(count);
-  for (uint64_t c = 0; c < header.chunks; ++c) {
-    const uint64_t first = c * header.per_chunk, last = std::min(count, first + header.per_chunk);
+  std::string table(chunks * 8, '\0');
+  progress->Start(stored.size());
+  for (uint64_t c = 0; c < chunks; ++c) {
+    const uint64_t first = c * header.per_chunk, last = std::min<uint64_t>(stored.size(), first + header.per_chunk);
     chunk.assign((last - first) * record, '\0');
-    for (uint64_t id = first; id < last; ++id) {
-      const uint32_t id32 = static_cast<uint32_t>(id);
-      VOXSTORE_RETURN_IF_ERROR(blocks.ReadBlockAsFloat(id32, values.data()));
-      const BlockOctree tree = BlockOctree::Build(values.data(), b, grid.CellExtent(id32));
-      VisitScalarType(type, [&]<typename T>() { EncodeRecord<T>(tree, &chunk[(id - first) * record]); });
+    for (uint64_t r = first; r < last; ++r) {
+      VOXSTORE_RETURN_IF_ERROR(blocks.ReadBlockAsFloat(stored[r], values.data()));
+      const BlockOctree tree = BlockOctree::Build(values.data(), b, grid.CellExtent(stored[r]));
+      VisitScalarType(type, [&]<typename T>() { EncodeRecord<T>(tree, &chunk[(r - first) * record]); });
     }
     StoreLE<uint64_t>(&table[c * 8], Checksum64(chunk.data(), chunk.size()));
     VOXSTORE_RETURN_IF_ERROR(file->Append(chunk.data(), chunk.size()));
@@ -134,7 +138,7 @@ Result<SpatialIndexSummary> WriteSpatialIndexFile(FileSystem* fs, const std::str
   StoreLE<uint64_t>(footer, Checksum64(table.data(), table.size()));
   std::memcpy(footer + 8, kEndMagic, 8);
   VOXSTORE_RETURN_IF_ERROR(file->Append(footer, kFooterBytes));
-  const SpatialIndexSummary summary{bono.size(), count * record, file->Size()};
+  const SpatialIndexSummary summary{bono.size(), stored.size() * record, file->Size()};
   VOXSTORE_RETURN_IF_ERROR(file->Sync());
   VOXSTORE_RETURN_IF_ERROR(file->Close());
   VOXSTORE_RETURN_IF_ERROR(fs->RenameFile(tmp, path));
@@ -160,8 +164,9 @@ Result<std::unique_ptr<SpatialIndexFile>> SpatialIndexFile::Open(FileSystem* fs,
                               std::to_string(grid.b()) + "^3 of " + std::string(ScalarTypeName(type)));
   }
   const uint64_t record = RecordBytes(h.b, h.type);
-  if (h.per_chunk != PerChunk(h.b, h.type) || h.chunks != (h.blocks + h.per_chunk - 1) / h.per_chunk ||
-      size != kHeaderBytes + h.bono_bytes + h.blocks * record + h.chunks * 8 + kFooterBytes) {
+  const uint64_t chunks = Chunks(h);
+  if (h.per_chunk != PerChunk(h.b, h.type) || h.records > h.blocks ||
+      size != kHeaderBytes + h.bono_bytes + h.records * record + chunks * 8 + kFooterBytes) {
     return Status::Corruption(path + ": holds " + std::to_string(size) + " bytes, which its header does not describe");
   }
   std::string bono(h.bono_bytes, '\0');
@@ -170,34 +175,53 @@ Result<std::unique_ptr<SpatialIndexFile>> SpatialIndexFile::Open(FileSystem* fs,
   if (f->bono_.counts() != grid.counts()) return Status::Corruption(path + ": BONO tree over another block grid");
 
   f->records_offset_ = kHeaderBytes + h.bono_bytes;
-  std::string table(h.chunks * 8 + kFooterBytes, '\0');
-  VOXSTORE_RETURN_IF_ERROR(ReadExactly(file, f->records_offset_ + h.blocks * record, table.data(), table.size()));
-  const char* footer = table.data() + h.chunks * 8;
-  if (std::memcmp(footer + 8, kEndMagic, 8) != 0 || LoadLE<uint64_t>(footer) != Checksum64(table.data(), h.chunks * 8)) {
+  std::string table(chunks * 8 + kFooterBytes, '\0');
+  VOXSTORE_RETURN_IF_ERROR(ReadExactly(file, f->records_offset_ + h.records * record, table.data(), table.size()));
+  const char* footer = table.data() + chunks * 8;
+  if (std::memcmp(footer + 8, kEndMagic, 8) != 0 || LoadLE<uint64_t>(footer) != Checksum64(table.data(), chunks * 8)) {
     return Status::Corruption(path + ": chunk table checksum mismatch");
   }
-  f->chunk_checksums_.resize(h.chunks);
-  for (uint64_t c = 0; c < h.chunks; ++c) f->chunk_checksums_[c] = LoadLE<uint64_t>(table.data() + c * 8);
+  f->chunk_checksums_.resize(chunks);
+  for (uint64_t c = 0; c < chunks; ++c) f->chunk_checksums_[c] = LoadLE<uint64_t>(table.data() + c * 8);
+  // The stored (non-constant) blocks, from the BONO leaves' ranges.
+  const size_t groups = (h.blocks + 63) / 64;
+  f->stored_mask_.assign(groups, 0);
+  f->stored_before_.assign(groups, 0);
+  for (const BonoTree::Node& n : f->bono_.nodes()) {
+    if (n.leaf() && n.range.vmin < n.range.vmax) f->stored_mask_[n.first / 64] |= uint64_t{1} << (n.first % 64);
+  }
+  uint64_t before = 0;
+  for (size_t g = 0; g < groups; ++g) {
+    f->stored_before_[g] = before;
+    before += static_cast<uint64_t>(__builtin_popcountll(f->stored_mask_[g]));
+  }
+  if (before != h.records) {
+    return Status::Corruption(path + ": " + std::to_string(h.records) + " octrees stored, its BONO tree has " +
+                              std::to_string(before) + " non-constant blocks");
+  }
   f->b_ = h.b;
   f->type_ = h.type;
-  f->blocks_ = h.blocks;
   f->per_chunk_ = h.per_chunk;
-  f->summary_ = {h.bono_bytes, h.blocks * record, size};
+  f->records_ = h.records;
+  f->summary_ = {h.bono_bytes, h.records * record, size};
   return f;
 }
 
-Result<BlockOctree> SpatialIndexFile::ReadOctree(uint32_t id) const {
+Result<std::optional<BlockOctree>> SpatialIndexFile::ReadOctree(uint32_t id) const {
+  const uint64_t mask = stored_mask_[id / 64], bit = uint64_t{1} << (id % 64);
+  if (!(mask & bit)) return std::optional<BlockOctree>();
+  const uint64_t rank = stored_before_[id / 64] + static_cast<uint64_t>(__builtin_popcountll(mask & (bit - 1)));
   const uint64_t record = RecordBytes(b_, type_);
-  const uint64_t c = id / per_chunk_, first = c * per_chunk_, last = std::min(blocks_, first + per_chunk_);
+  const uint64_t c = rank / per_chunk_, first = c * per_chunk_, last = std::min(records_, first + per_chunk_);
   char chunk[kChunkTargetBytes + BlockOctree::kMaxNodes * 2 * sizeof(float)];
   const size_t n = (last - first) * record;
   VOXSTORE_RETURN_IF_ERROR(ReadExactly(*file_, records_offset_ + first * record, chunk, n));
   if (Checksum64(chunk, n) != chunk_checksums_[c]) {
-    return Status::Corruption(path() + ": octree chunk " + std::to_string(c) + " (blocks " + std::to_string(first) +
-                              ".." + std::to_string(last - 1) + ") checksum mismatch");
+    return Status::Corruption(path() + ": octree chunk " + std::to_string(c) + " (the octree of block " +
+                              std::to_string(id) + ") checksum mismatch");
   }
-  const char* p = chunk + (id - first) * record;
-  return VisitScalarType(type_, [&]<typename T>() { return DecodeRecord<T>(b_, p); });
+  const char* p = chunk + (rank - first) * record;
+  return std::optional<BlockOctree>(VisitScalarType(type_, [&]<typename T>() { return DecodeRecord<T>(b_, p); }));
 }
 
 }  // namespace voxstore::index

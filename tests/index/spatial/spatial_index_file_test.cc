@@ -44,15 +44,21 @@ class SpatialIndexFileTest : public ::testing::Test {
           << "BONO node " << i;
     }
     std::vector<float> values(grid.ValueCount());
+    uint64_t stored_blocks = 0;
     for (uint32_t id = 0; id < ranges.size(); ++id) {
       ASSERT_TRUE(blocks_->ReadBlockAsFloat(id, values.data()).ok());
       auto octree = (*stored)->ReadOctree(id);
       ASSERT_TRUE(octree.ok()) << octree.status().message();
-      EXPECT_EQ(*octree, BlockOctree::Build(values.data(), grid.b(), grid.CellExtent(id))) << "block " << id;
+      // Constant blocks are not stored: the caller builds theirs.
+      EXPECT_EQ(octree->has_value(), !blocks_->entry(id).constant()) << "block " << id;
+      if (*octree) {
+        EXPECT_EQ(**octree, BlockOctree::Build(values.data(), grid.b(), grid.CellExtent(id))) << "block " << id;
+        ++stored_blocks;
+      }
     }
+    EXPECT_GT(stored_blocks, 0u);
     EXPECT_EQ((*stored)->summary().bono_bytes, rebuilt.SerializedBytes());
-    EXPECT_EQ((*stored)->summary().octree_bytes,
-              static_cast<uint64_t>(grid.total()) * BlockOctree::SerializedBytes(grid.b(), blocks_->type()));
+    EXPECT_EQ((*stored)->summary().octree_bytes, stored_blocks * BlockOctree::SerializedBytes(grid.b(), blocks_->type()));
     EXPECT_EQ((*stored)->summary().file_bytes, fs_->GetFileSize("spatial.vxs").value());
   }
   // Replaces the index file by `mutate` applied to its bytes.
@@ -71,6 +77,7 @@ class SpatialIndexFileTest : public ::testing::Test {
   std::unique_ptr<FileSystem> fs_ = NewMemoryFileSystem();
   std::unique_ptr<BlockFileReader> blocks_;
   SpatialIndexSummary summary_;
+  uint32_t first_stored_ = 0;
 };
 
 TEST_F(SpatialIndexFileTest, StoredIndexesEqualRebuiltOnesForEveryTypeAndBlockSize) {
@@ -91,7 +98,9 @@ TEST_F(SpatialIndexFileTest, StoredIndexesEqualRebuiltOnesForEveryTypeAndBlockSi
 
 TEST_F(SpatialIndexFileTest, CorruptOrTruncatedFilesAreOneLineErrorsNamingTheFile) {
   const Dims dims{40, 33, 29};
-  Write(dims, testing::WavyField(dims), 4);
+  Write(dims, testing::WavyField(dims, 9), 4);  // blocks in z < 8 are constant: not stored
+  while (blocks_->entry(first_stored_).constant()) ++first_stored_;
+  ASSERT_GT(first_stored_, 0u);
   const std::string good = ReadFileToString(fs_.get(), "spatial.vxs").value();
   const size_t records = 64 + summary_.bono_bytes;
   struct Case {
@@ -117,7 +126,7 @@ TEST_F(SpatialIndexFileTest, CorruptOrTruncatedFilesAreOneLineErrorsNamingTheFil
   });
   auto opened = Open();
   ASSERT_TRUE(opened.ok()) << opened.status().message();
-  ExpectOneLineNamingTheFile((*opened)->ReadOctree(0).status());
+  ExpectOneLineNamingTheFile((*opened)->ReadOctree(first_stored_).status());
   EXPECT_TRUE((*opened)->ReadOctree(static_cast<uint32_t>(blocks_->grid().total() - 1)).ok());
   // An index file of another block file.
   Mutate([&](std::string& bytes) { bytes = good; });
