@@ -10,6 +10,9 @@
 #include "index/step/time_step_ingest.h"
 #include "query/ply_reader.h"
 #include "query/ply_writer.h"
+#include "storage/base/checksum.h"
+#include "storage/base/endian.h"
+#include "storage/store/blob_file.h"
 #include "storage/testing_file_system.h"
 #include "tests/query/mesh_checks.h"
 #include "tests/query/reference_marching_cubes.h"
@@ -164,6 +167,42 @@ TEST(IsosurfaceQueryTest, CorruptChunkFailsTheQueryAndLeavesNoMesh) {
   auto names = fs.ListDir("/out");
   ASSERT_TRUE(names.ok());
   EXPECT_TRUE(names->empty());
+}
+
+// A store whose index predates the chunk summary (format version 1) reads its prefixes chunk by
+// chunk as before and answers with the same mesh, in as many requests or more.
+TEST(IsosurfaceQueryTest, AnIndexWithoutChunkSummaryGivesTheSameMeshes) {
+  auto fs = NewMemoryFileSystem();
+  const Volume<uint8_t> volume = testing::RandomVolume<uint8_t>({45, 41, 43}, 4, 0, 40, 6);
+  index::TimeStep step = IngestAndOpen(fs.get(), volume, {});
+  ASSERT_NE(step.tree.records_per_chunk(), 0u);
+  auto catalog = Catalog::Open(fs.get(), "/store");
+  ASSERT_TRUE(catalog.ok());
+  const std::string index_path = JoinPath(catalog->StepPath(*catalog->Find(0)), index::kIndexFileName);
+  // Version 1 bytes: no records-per-chunk field after the 32-byte header, no summary at the end.
+  auto bytes = ReadBlobFile(fs.get(), index_path, index::kIndexBlobKind);
+  ASSERT_TRUE(bytes.ok());
+  const size_t summary = step.tree.boundary_vmins().size();  // one byte per uint8 value
+  std::string v1 = bytes->substr(0, 32) + bytes->substr(36, bytes->size() - 36 - summary - 8);
+  v1[4] = 1;
+  char seal[8];
+  StoreLE<uint64_t>(seal, Checksum64(v1.data(), v1.size()));
+  v1.append(seal, 8);
+  ASSERT_TRUE(fs->RemoveFile(index_path).ok());
+  ASSERT_TRUE(WriteBlobFile(fs.get(), index_path, index::kIndexBlobKind, v1).ok());
+  auto old = index::OpenTimeStep(fs.get(), *catalog, 0);
+  ASSERT_TRUE(old.ok()) << old.status().message();
+  EXPECT_EQ(old->tree.records_per_chunk(), 0u);
+  for (double iso : {1.0, 20.0, 60.0, 100.0, 180.0}) {
+    QueryStats with_summary, without;
+    auto a = Query(step, iso, &with_summary);
+    auto b = Query(*old, iso, &without);
+    ASSERT_TRUE(a.ok() && b.ok());
+    EXPECT_TRUE(testing::SameMesh(*a, *b)) << "iso " << iso;
+    EXPECT_TRUE(testing::SameMesh(testing::ReferenceMarchingCubes(volume, iso), *a)) << "iso " << iso;
+    EXPECT_EQ(with_summary.active_metacells, without.active_metacells);
+    EXPECT_LE(with_summary.requests, without.requests) << "iso " << iso;
+  }
 }
 
 }  // namespace
