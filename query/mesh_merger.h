@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "query/default_init_vector.h"
 #include "query/edge_map.h"
 #include "query/mesh_sink.h"
 #include "query/metacell_triangulator.h"
@@ -52,7 +53,7 @@ class MeshMerger {
   static constexpr uint32_t kNew = ~uint32_t{0};
   std::vector<uint32_t> remap_;  // batch vertex → global number, or kNew while unnumbered
   std::vector<float> positions_, normals_;
-  std::vector<uint32_t> triangles_out_;
+  DefaultInitVector<uint32_t> triangles_out_;
   uint64_t vertices_ = 0, triangles_ = 0;
   int64_t metacells_ = 0, active_cells_ = 0;
   double sink_seconds_ = 0;

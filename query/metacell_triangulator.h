@@ -34,6 +34,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "query/default_init_vector.h"
 #include "query/marching_cubes.h"
 #include "storage/base/status.h"
 #include "storage/metacell/metacell_grid.h"
@@ -48,9 +49,9 @@ struct BatchMesh {
     uint32_t vertex = 0;  // index into this batch's vertices
     uint8_t sharers = 0;  // metacells that contain the edge (2 or 4)
   };
-  std::vector<float> positions;      // x, y, z per vertex (voxel space)
-  std::vector<float> normals;        // nx, ny, nz per vertex when normals were asked for
-  std::vector<uint32_t> triangles;   // batch vertex indices, three per triangle
+  DefaultInitVector<float> positions;     // x, y, z per vertex (voxel space)
+  DefaultInitVector<float> normals;       // nx, ny, nz per vertex when normals were asked for
+  DefaultInitVector<uint32_t> triangles;  // batch vertex indices, three per triangle
   std::vector<SharedVertex> shared;  // one per shared vertex produced, in order of creation
   int64_t metacells = 0;
   int64_t active_cells = 0;
