@@ -23,6 +23,8 @@ size_t BlockCache::BlockBytes() const {
 Result<BlockCache::Entry> BlockCache::Load(uint32_t id) const {
   auto block = std::make_shared<CachedBlock>();
   block->id = id;
+  block->origin = source_->grid().Origin(id);
+  block->cells = source_->grid().CellExtent(id);
   block->values.resize(source_->grid().ValueCount());
   VOXSTORE_RETURN_IF_ERROR(source_->ReadBlock(id, block->values.data()));
   std::optional<index::BlockOctree> stored;
@@ -30,8 +32,7 @@ Result<BlockCache::Entry> BlockCache::Load(uint32_t id) const {
     VOXSTORE_ASSIGN_OR_RETURN(stored, octrees_->ReadOctree(id));
   }
   block->octree = stored ? *stored
-                         : index::BlockOctree::Build(block->values.data(), source_->grid().b(),
-                                                     source_->grid().CellExtent(id));
+                         : index::BlockOctree::Build(block->values.data(), source_->grid().b(), block->cells);
   return Entry(std::move(block));
 }
 

@@ -10,6 +10,7 @@
 // Thread safety: all methods may be called from many threads at once.
 #pragma once
 
+#include <array>
 #include <condition_variable>
 #include <cstddef>
 #include <cstdint>
@@ -28,7 +29,9 @@ namespace voxstore::render {
 
 struct CachedBlock {
   uint32_t id = 0;
-  std::vector<float> values;  // (b+1)^3 vertex samples, x fastest
+  std::array<int64_t, 3> origin{};  // BlockGrid::Origin(id), kept for the casters' per-node boxes
+  std::array<int, 3> cells{};       // BlockGrid::CellExtent(id)
+  std::vector<float> values;        // (b+1)^3 vertex samples, x fastest
   index::BlockOctree octree;
 };
 

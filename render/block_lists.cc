@@ -110,7 +110,7 @@ BlockLists::BlockLists(int width, int height, int k)
     : groups_x_((width + kGroupSize - 1) / kGroupSize),
       groups_y_((height + kGroupSize - 1) / kGroupSize),
       k_(k),
-      ids_(static_cast<size_t>(groups_x_) * groups_y_ * k),
+      ids_(std::make_unique_for_overwrite<uint32_t[]>(static_cast<size_t>(groups_x_) * groups_y_ * k)),
       count_(static_cast<size_t>(groups_x_) * groups_y_, 0) {}
 
 std::vector<Phase1ThreadWork> GenerateBlockLists(const PagedVolume& volume, const CameraRays& rays, double iso,

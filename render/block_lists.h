@@ -9,11 +9,12 @@
 // meets is projected onto that pixel's group.
 // Which nodes count is the caller's: isosurfaces keep the nodes active for λ, DVR the nodes that
 // are not transparent (block_discrimination.h).
-// BlockLists is a plain value; GenerateBlockLists runs its own threads.
+// BlockLists is a movable value; GenerateBlockLists runs its own threads.
 #pragma once
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -33,14 +34,14 @@ class BlockLists {
   int k() const { return k_; }
   int Group(int px, int py) const { return px / kGroupSize + groups_x_ * (py / kGroupSize); }
   std::span<const uint32_t> List(int group) const {
-    return {ids_.data() + static_cast<size_t>(group) * k_, count_[group]};
+    return {ids_.get() + static_cast<size_t>(group) * k_, count_[group]};
   }
   bool Full(int group) const { return count_[group] >= static_cast<uint32_t>(k_); }
   void Add(int group, uint32_t id) { ids_[static_cast<size_t>(group) * k_ + count_[group]++] = id; }
 
  private:
   int groups_x_, groups_y_, k_;
-  std::vector<uint32_t> ids_;
+  std::unique_ptr<uint32_t[]> ids_;  // k per group; not zeroed (a list's first count_ entries are set)
   std::vector<uint32_t> count_;
 };
 

@@ -29,24 +29,6 @@ Ray::Ray(const Vec3& o, const Vec3& d) : origin(o), dir(d), inv_dir{1 / d.x, 1 /
   sign_mask = (d.x < 0 ? 1 : 0) | (d.y < 0 ? 2 : 0) | (d.z < 0 ? 4 : 0);
 }
 
-bool RayBox(const Ray& ray, const Vec3& lo, const Vec3& hi, double* t0, double* t1) {
-  double near = -kInf, far = kInf;
-  for (int a = 0; a < 3; ++a) {
-    if (ray.dir[a] == 0) {
-      if (ray.origin[a] < lo[a] || ray.origin[a] > hi[a]) return false;
-      continue;
-    }
-    double ta = (lo[a] - ray.origin[a]) * ray.inv_dir[a];
-    double tb = (hi[a] - ray.origin[a]) * ray.inv_dir[a];
-    if (ta > tb) std::swap(ta, tb);
-    near = std::max(near, ta);
-    far = std::min(far, tb);
-  }
-  *t0 = near;
-  *t1 = far;
-  return near <= far;
-}
-
 bool IsoTracer::MeetsBlock(const Ray& ray, uint32_t id, RayWork* work) const {
   ++work->traversal_steps;
   const BlockGrid& grid = volume_->grid();
@@ -57,14 +39,17 @@ bool IsoTracer::MeetsBlock(const Ray& ray, uint32_t id, RayWork* work) const {
 
 bool IsoTracer::TraceLeafCells(const Ray& ray, const CachedBlock& block, int x, int y, int z, RayWork* work,
                                std::optional<IsoHit>* hit) const {
-  const BlockGrid& grid = volume_->grid();
-  const auto origin = grid.Origin(block.id);
-  const auto cells = grid.CellExtent(block.id);
-  const int side = grid.side();
+  const auto& origin = block.origin;
+  const auto& cells = block.cells;
+  const int side = volume_->grid().side();
   for (int i = 0; i < 8; ++i) {
     const int c = i ^ ray.sign_mask;
     const int cx = 2 * x + (c & 1), cy = 2 * y + ((c >> 1) & 1), cz = 2 * z + (c >> 2);
     if (cx >= cells[0] || cy >= cells[1] || cz >= cells[2]) continue;
+    // The ray meets at most 4 of the 8 cells: test the box before gathering the corners.
+    const Vec3 cell_lo{double(origin[0] + cx), double(origin[1] + cy), double(origin[2] + cz)};
+    double t0, t1;
+    if (!RayBox(ray, cell_lo, cell_lo + Vec3{1, 1, 1}, &t0, &t1) || t1 < 0) continue;
     CellCorners corners;
     double lo = kInf, hi = -kInf;
     for (int k = 0; k < 8; ++k) {
@@ -74,9 +59,6 @@ bool IsoTracer::TraceLeafCells(const Ray& ray, const CachedBlock& block, int x, 
       hi = std::max(hi, v);
     }
     if (!(lo < iso_ && iso_ <= hi)) continue;
-    const Vec3 cell_lo{double(origin[0] + cx), double(origin[1] + cy), double(origin[2] + cz)};
-    double t0, t1;
-    if (!RayBox(ray, cell_lo, cell_lo + Vec3{1, 1, 1}, &t0, &t1) || t1 < 0) continue;
     ++work->intersections;
     const Vec3 p = ray.origin - cell_lo;
     const std::optional<double> t = IntersectTrilinearCell(corners, p, ray.dir, std::max(t0, 0.0), t1, iso_);
@@ -93,10 +75,9 @@ bool IsoTracer::TraceOctree(const Ray& ray, const CachedBlock& block, int level,
                             RayWork* work, std::optional<IsoHit>* hit) const {
   ++work->traversal_steps;
   if (!block.octree.node(level, x, y, z).Active(iso_)) return false;
-  const BlockGrid& grid = volume_->grid();
-  const int s = grid.b() >> level;
-  const auto origin = grid.Origin(block.id);
-  const auto cells = grid.CellExtent(block.id);
+  const int s = block.octree.b() >> level;
+  const auto& origin = block.origin;
+  const auto& cells = block.cells;
   const Vec3 lo{double(origin[0] + x * s), double(origin[1] + y * s), double(origin[2] + z * s)};
   const Vec3 hi{double(origin[0] + std::min(x * s + s, cells[0])), double(origin[1] + std::min(y * s + s, cells[1])),
                 double(origin[2] + std::min(z * s + s, cells[2]))};

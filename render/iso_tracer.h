@@ -9,10 +9,13 @@
 // each thread with its own IsoBlockMemo.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <span>
+#include <utility>
 
 #include "render/block_memo.h"
 #include "render/paged_volume.h"
@@ -27,7 +30,24 @@ struct Ray {
 };
 
 // Ray interval [*t0, *t1] inside the box [lo, hi] (t unrestricted); false when the ray misses it.
-bool RayBox(const Ray& ray, const Vec3& lo, const Vec3& hi, double* t0, double* t1);
+// Inline: the casters call it for every node and cell they visit.
+inline bool RayBox(const Ray& ray, const Vec3& lo, const Vec3& hi, double* t0, double* t1) {
+  double near = -std::numeric_limits<double>::infinity(), far = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < 3; ++a) {
+    if (ray.dir[a] == 0) {
+      if (ray.origin[a] < lo[a] || ray.origin[a] > hi[a]) return false;
+      continue;
+    }
+    double ta = (lo[a] - ray.origin[a]) * ray.inv_dir[a];
+    double tb = (hi[a] - ray.origin[a]) * ray.inv_dir[a];
+    if (ta > tb) std::swap(ta, tb);
+    near = std::max(near, ta);
+    far = std::min(far, tb);
+  }
+  *t0 = near;
+  *t1 = far;
+  return near <= far;
+}
 
 struct RayWork {
   int64_t traversal_steps = 0;  // BONO and octree nodes visited
