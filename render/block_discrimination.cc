@@ -11,9 +11,10 @@ constexpr double kWiden = 1e-9;  // relative widening of each cell against round
 }  // namespace
 
 int BlockDiscrimination::Axis::Bin(double x) const {
-  if (width == 0) return 0;
-  const double f = std::floor((x - lo) / width);
-  return static_cast<int>(std::clamp(f, 0.0, static_cast<double>(bins - 1)));
+  // A product with the reciprocal may round across a bin boundary, which the widened cells cover.
+  const double f = (x - lo) * inv_width;
+  if (!(f > 0)) return 0;  // also width 0 (inv_width 0)
+  return f < last ? static_cast<int>(f) : bins - 1;  // truncation is floor for f > 0
 }
 
 BlockDiscrimination::BlockDiscrimination(const TransferFunction& tf, index::ValueRange value,
@@ -25,6 +26,8 @@ BlockDiscrimination::BlockDiscrimination(const TransferFunction& tf, index::Valu
     a.lo = r.vmin;
     a.bins = r.vmax > r.vmin ? std::max(1, bins) : 1;
     a.width = r.vmax > r.vmin ? (double(r.vmax) - r.vmin) / a.bins : 0.0;
+    a.inv_width = a.width > 0 ? 1 / a.width : 0.0;
+    a.last = a.bins - 1;
     return a;
   };
   v_ = make_axis(value, value_bins);

@@ -39,6 +39,7 @@ class BlockDiscrimination {
  private:
   struct Axis {
     double lo = 0, width = 0;  // 0: one value (a degenerate domain)
+    double inv_width = 0, last = 0;  // 1 / width (0 for width 0), bins − 1
     int bins = 1;
     int Bin(double x) const;
   };

@@ -23,14 +23,21 @@ bool RayMeetsBox(const Ray& ray, const Vec3& lo, const Vec3& hi) {
   return RayBox(ray, lo - slack, hi + slack, &t0, &t1) && t1 >= 0;
 }
 
-// The trilinear interpolant of the cell whose corner k (bits x, y, z) is a[base + corner[k]], at
-// weights w: seven lerps (exact at the corners).
-double Trilinear(const float* a, int base, const int* corner, const double* w) {
-  auto lerp = [](double p, double q, double t) { return p + (q - p) * t; };
-  const float* c = a + base;
-  const double y0 = lerp(lerp(c[corner[0]], c[corner[1]], w[0]), lerp(c[corner[2]], c[corner[3]], w[0]), w[1]);
-  const double y1 = lerp(lerp(c[corner[4]], c[corner[5]], w[0]), lerp(c[corner[6]], c[corner[7]], w[0]), w[1]);
+// The trilinear interpolant of the cell whose corner k (bits x, y, z) is c[corner[k]], at weights
+// w: seven lerps in float (exact at the corners).
+[[gnu::always_inline]] inline float Trilinear(const float* c, const int* corner, const float* w) {
+  auto lerp = [](float p, float q, float t) { return p + (q - p) * t; };
+  const float y0 = lerp(lerp(c[corner[0]], c[corner[1]], w[0]), lerp(c[corner[2]], c[corner[3]], w[0]), w[1]);
+  const float y1 = lerp(lerp(c[corner[4]], c[corner[5]], w[0]), lerp(c[corner[6]], c[corner[7]], w[0]), w[1]);
   return lerp(y0, y1, w[2]);
+}
+
+// The first sample index i >= 0 with i·Δt >= t (t >= 0), exactly as the products compare.
+int64_t FirstSampleAtOrAfter(double t, double step) {
+  int64_t i = static_cast<int64_t>(std::ceil(t / step));
+  while (static_cast<double>(i) * step < t) ++i;
+  while (i > 0 && static_cast<double>(i - 1) * step >= t) --i;
+  return i;
 }
 
 }  // namespace
@@ -61,7 +68,7 @@ Status DvrTracer::TraceBlock(const Ray& ray, uint32_t id, DvrBlockMemo* memo, Dv
   ++work->traversal_steps;
   const BlockGrid& grid = values_->grid();
   const Vec3 lo = ToVec(grid.Origin(id));
-  const auto cells = grid.CellExtent(id);
+  const std::array<int, 3> cells = grid.CellExtent(id);
   double t0, t1;
   if (!RayBox(ray, lo, lo + Vec3{double(cells[0]), double(cells[1]), double(cells[2])}, &t0, &t1) || t1 < 0) {
     return Status::Ok();
@@ -70,54 +77,57 @@ Status DvrTracer::TraceBlock(const Ray& ray, uint32_t id, DvrBlockMemo* memo, Dv
       const DvrBlockMemo::Slot* slot,
       memo->Get(values_->cache(), id, [this](const CachedBlock& b, DvrBlockExtra* e) { return FillExtra(b, e); }));
   if (slot->payload.visible_leaves == 0) return Status::Ok();
-  CompositeSpan(ray, *slot, std::max(t0, 0.0), t1, state, work);
+  CompositeSpan(ray, *slot, lo, cells, std::max(t0, 0.0), t1, state, work);
   return Status::Ok();
 }
 
-void DvrTracer::CompositeSpan(const Ray& ray, const DvrBlockMemo::Slot& slot, double t0, double t1,
-                              DvrRayState* state, DvrRayWork* work) const {
+void DvrTracer::CompositeSpan(const Ray& ray, const DvrBlockMemo::Slot& slot, const Vec3& o,
+                              const std::array<int, 3>& cells, double t0, double t1, DvrRayState* state,
+                              DvrRayWork* work) const {
   const double step = frame_.step;
-  // The first sample index with i·Δt >= t0, exactly as the products compare.
-  int64_t i = static_cast<int64_t>(std::ceil(t0 / step));
-  while (static_cast<double>(i) * step < t0) ++i;
-  while (i > 0 && static_cast<double>(i - 1) * step >= t0) --i;
-  const BlockGrid& grid = values_->grid();
-  const int side = grid.side();
-  const int leaves = grid.b() / 2;  // octree leaves (2 × 2 × 2 cells) per axis
-  const auto cells = grid.CellExtent(slot.id);
+  const int64_t end = FirstSampleAtOrAfter(t1, step);  // the samples i·Δt < t1
+  int64_t i = FirstSampleAtOrAfter(t0, step);
+  if (i >= end || state->done) return;
+  const int side = values_->grid().side();
+  const int leaves = values_->grid().b() / 2;  // octree leaves (2 × 2 × 2 cells) per axis
+  const uint64_t visible = slot.payload.visible_leaves;
   const float* vals = slot.block->values.data();
   const float* grads = slot.payload.gradient ? slot.payload.gradient->values.data() : nullptr;
-  const Vec3 o = ToVec(grid.Origin(slot.id));
   const int plane = side * side;
   const int corner[8] = {0, 1, side, side + 1, plane, plane + 1, plane + side, plane + side + 1};  // cell-relative
-  const float step_f = static_cast<float>(step);
-  for (; !state->done; ++i) {
-    const double t = static_cast<double>(i) * step;
-    if (!(t < t1)) break;
-    const Vec3 local = ray.origin + ray.dir * t - o;
+  const TransferFunction& tf = *frame_.tf;
+  const bool one_d = !tf.two_d() && !tf.points().empty();
+  const PreintegratedTransferFunction* preintegrated = frame_.preintegrated;
+  const double ert = frame_.ert;
+  // The ray's state in locals for the loop (no stores through the pointers per sample).
+  double rgb_sum[3] = {state->rgb[0], state->rgb[1], state->rgb[2]};
+  double opacity_sum = state->alpha, first_t = state->first_t, last_value = state->last_value;
+  int64_t last_index = state->last_index, composited = 0;
+  bool done = false;
+  for (; i < end; ++i) {
+    const Vec3 local = ray.origin + ray.dir * (static_cast<double>(i) * step) - o;
     int c[3];
-    double w[3];
+    float w[3];
     for (int a = 0; a < 3; ++a) {
       // Truncation is floor for local >= 0 and clamps to 0 below it, like floor then clamp.
       c[a] = std::clamp(static_cast<int>(local[a]), 0, cells[a] - 1);
-      w[a] = std::clamp(local[a] - c[a], 0.0, 1.0);
+      w[a] = std::clamp(static_cast<float>(local[a] - c[a]), 0.f, 1.f);
     }
-    if (!((slot.payload.visible_leaves >> ((c[0] >> 1) + leaves * ((c[1] >> 1) + leaves * (c[2] >> 1)))) & 1)) continue;
+    if (!((visible >> ((c[0] >> 1) + leaves * ((c[1] >> 1) + leaves * (c[2] >> 1)))) & 1)) continue;
     const int base = c[0] + side * (c[1] + side * c[2]);
-    const double v = Trilinear(vals, base, corner, w);
-    const double g = grads ? Trilinear(grads, base, corner, w) : 0.0;
+    const double v = Trilinear(vals + base, corner, w);
     float rgb[3];
     double alpha;
-    if (frame_.preintegrated) {
-      frame_.preintegrated->Segment(state->last_index == i - 1 ? state->last_value : v, v, step, rgb, &alpha);
+    if (preintegrated) {
+      preintegrated->Segment(last_index == i - 1 ? last_value : v, v, step, rgb, &alpha);
     } else {
-      const TfSample s = frame_.tf->Evaluate(v, g);
+      const TfSample s = one_d ? tf.Evaluate1D(v) : tf.Evaluate(v, grads ? Trilinear(grads + base, corner, w) : 0.f);
       rgb[0] = s.r, rgb[1] = s.g, rgb[2] = s.b;
-      alpha = s.opacity > 0 ? 1 - std::exp(-s.opacity * step_f) : 0.0;  // float exp: the faster libm path
+      alpha = alpha_(s.opacity);
     }
-    state->last_index = i;
-    state->last_value = v;
-    ++work->composition_steps;
+    last_index = i;
+    last_value = v;
+    ++composited;
     if (!(alpha > 0)) continue;
     double light = 1;
     if (frame_.shading) {
@@ -127,12 +137,22 @@ void DvrTracer::CompositeSpan(const Ray& ray, const DvrBlockMemo::Slot& slot, do
       const double len = Length(n);
       light = kAmbient + (1 - kAmbient) * (len > 0 ? std::abs(Dot(n, ray.dir)) / len : 1.0);
     }
-    if (state->first_t == std::numeric_limits<double>::infinity()) state->first_t = t;
-    const double transmit = (1 - state->alpha) * alpha;
-    for (int ch = 0; ch < 3; ++ch) state->rgb[ch] += transmit * rgb[ch] * light;
-    state->alpha += transmit;
-    if (state->alpha >= frame_.ert) state->done = true;
+    if (first_t == std::numeric_limits<double>::infinity()) first_t = static_cast<double>(i) * step;
+    const double transmit = (1 - opacity_sum) * alpha;
+    for (int ch = 0; ch < 3; ++ch) rgb_sum[ch] += transmit * rgb[ch] * light;
+    opacity_sum += transmit;
+    if (opacity_sum >= ert) {
+      done = true;
+      break;
+    }
   }
+  for (int ch = 0; ch < 3; ++ch) state->rgb[ch] = rgb_sum[ch];
+  state->alpha = opacity_sum;
+  state->first_t = first_t;
+  state->last_index = last_index;
+  state->last_value = last_value;
+  state->done = done;
+  work->composition_steps += composited;
 }
 
 Status DvrTracer::TraceBonoNode(const Ray& ray, uint32_t index, const std::array<int64_t, 3>& origin,

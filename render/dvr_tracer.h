@@ -2,7 +2,7 @@
 // hybrid caster (lists, then BONO continuation) and the k = 0 baseline (BONO traversal only).
 //
 // Sampling follows DESIGN.md ("DVR sampling"): sample i sits at t = i·Δt from the eye; α =
-// 1 − exp(−opacity·Δt); front-to-back C += (1 − A)·α·rgb, A += (1 − A)·α (eqs. 2.2–2.3); a ray
+// 1 − exp(−opacity·Δt) (StepAlphaTable); front-to-back C += (1 − A)·α·rgb, A += (1 − A)·α (eqs. 2.2–2.3); a ray
 // stops once A >= ert. A block owns the samples with t in [t_enter, t_exit) of its exact box, so
 // blocks, which tile space, own disjoint samples and skipping a block never moves a sample.
 // Transparent BONO nodes and blocks (block_discrimination.h) are skipped; inside a block, the
@@ -17,6 +17,7 @@
 // ray states and distinct DvrBlockMemo objects (one per thread).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -70,7 +71,8 @@ class DvrTracer {
  public:
   // `gradient` is the magnitude volume (gradient.h), required when frame.tf uses gradients.
   DvrTracer(PagedVolume* values, PagedVolume* gradient, const DvrFrame& frame)
-      : values_(values), gradient_(gradient), frame_(frame) {}
+      : values_(values), gradient_(gradient), frame_(frame),
+        alpha_(frame.tf->PeakOpacity(), static_cast<float>(frame.step)) {}
 
   // Class of BONO node `node` (same index in both BONO trees).
   BlockClass ClassifyBonoNode(uint32_t node) const;
@@ -84,8 +86,10 @@ class DvrTracer {
  private:
   // Reads block `id`'s gradient block (if any) and classifies its octree leaves.
   Status FillExtra(const CachedBlock& block, DvrBlockExtra* extra) const;
-  // Samples with t in [t0, t1) of the block in `slot` whose cells lie in visible leaves.
-  void CompositeSpan(const Ray& ray, const DvrBlockMemo::Slot& slot, double t0, double t1, DvrRayState* state,
+  // Samples with t in [t0, t1) of the block in `slot` (first vertex `origin`, `cells` real cells
+  // per axis) whose cells lie in visible leaves.
+  void CompositeSpan(const Ray& ray, const DvrBlockMemo::Slot& slot, const Vec3& origin,
+                     const std::array<int, 3>& cells, double t0, double t1, DvrRayState* state,
                      DvrRayWork* work) const;
   Status TraceBonoNode(const Ray& ray, uint32_t node, const std::array<int64_t, 3>& origin,
                        std::span<const uint32_t> skip, DvrBlockMemo* memo, DvrRayState* state,
@@ -94,6 +98,7 @@ class DvrTracer {
   PagedVolume* values_;
   PagedVolume* gradient_;
   DvrFrame frame_;
+  StepAlphaTable alpha_;  // the point model's α for frame_.step
 };
 
 }  // namespace voxstore::render

@@ -6,6 +6,8 @@
 namespace voxstore::render {
 namespace {
 
+constexpr size_t kSegmentBins = 1024;
+
 // Normalised Gaussian falloff in [0, 1] for squared distance r2 (in standard deviations).
 double Falloff(double r2) {
   static const double floor_value = std::exp(-0.5 * kGaussianCutoff * kGaussianCutoff);
@@ -38,6 +40,29 @@ double RectDistance2(const TfWidget& w, const double lo[2], const double hi[2], 
 TransferFunction TransferFunction::OneD(std::vector<TfPoint> points) {
   TransferFunction tf;
   tf.points_ = std::move(points);
+  const std::vector<TfPoint>& p = tf.points_;
+  if (p.empty()) return tf;
+  tf.segments_.resize(p.size() + 1);
+  tf.segments_.front() = {p.front().value, 0, p.front().sample, {}};
+  tf.segments_.back() = {p.back().value, 0, p.back().sample, {}};
+  for (size_t k = 1; k < p.size(); ++k) {
+    const TfSample& a = p[k - 1].sample;
+    const TfSample& b = p[k].sample;
+    // Equal values (a step) leave a segment that the look-up never returns.
+    const double width = p[k].value - p[k - 1].value;
+    tf.segments_[k] = {p[k - 1].value, width > 0 ? 1 / width : 0, a,
+                       {b.r - a.r, b.g - a.g, b.b - a.b, b.opacity - a.opacity}};
+  }
+  if (!(p.back().value > p.front().value)) return tf;  // Evaluate never searches
+  const double first = p.front().value, range = p.back().value - first;
+  tf.bin_scale_ = kSegmentBins / range;
+  tf.segment_at_bin_.resize(kSegmentBins);
+  size_t hi = 1;
+  for (size_t bin = 0; bin < kSegmentBins; ++bin) {
+    const double start = first + range * static_cast<double>(bin) / kSegmentBins;
+    while (hi + 1 < p.size() && !(start < p[hi].value)) ++hi;
+    tf.segment_at_bin_[bin] = static_cast<uint32_t>(hi);
+  }
   return tf;
 }
 
@@ -60,6 +85,24 @@ TfSample TransferFunction::Evaluate2D(double v, double g) const {
   if (weight <= 0) return {};
   return {static_cast<float>(rgb[0] / weight), static_cast<float>(rgb[1] / weight),
           static_cast<float>(rgb[2] / weight), static_cast<float>(max_opacity)};
+}
+
+float TransferFunction::PeakOpacity() const {
+  float peak = 0;
+  for (const TfPoint& p : points_) peak = std::max(peak, p.sample.opacity);
+  for (const TfWidget& w : widgets_) peak = std::max(peak, w.opacity);
+  return peak;
+}
+
+StepAlphaTable::StepAlphaTable(float peak, float step)
+    : step_(step), scale_(peak > 0 ? kEntries / peak : 0.f), alpha_(kEntries + 1) {
+  for (int k = 0; k <= kEntries; ++k) {
+    alpha_[k] = static_cast<float>(-std::expm1(-static_cast<double>(peak) * k / kEntries * step));
+  }
+}
+
+float StepAlphaTable::Exact(float opacity) const {
+  return static_cast<float>(-std::expm1(-static_cast<double>(opacity) * step_));
 }
 
 double TransferFunction::MaxOpacity(double v0, double v1, double g0, double g1) const {

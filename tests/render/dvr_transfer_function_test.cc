@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
+#include <vector>
 
 #include "render/transfer_function_preintegration.h"
 
@@ -21,6 +24,73 @@ TEST(DvrTransferFunctionTest, OneDIsPiecewiseLinearAndConstantBeyondTheEnds) {
   EXPECT_FLOAT_EQ(tf->Evaluate(25, 0).g, 0.5f);
   EXPECT_FLOAT_EQ(tf->Evaluate(99, 0).opacity, 3);
   EXPECT_FLOAT_EQ(tf->Evaluate(99, 0).b, 1);
+}
+
+// The definition of the 1D function, by a linear search over the points.
+TfSample LinearSearchEvaluate(const std::vector<TfPoint>& p, double v) {
+  if (v <= p.front().value) return p.front().sample;
+  if (v >= p.back().value) return p.back().sample;
+  size_t hi = 1;
+  while (!(v < p[hi].value)) ++hi;
+  const double w = (v - p[hi - 1].value) / (p[hi].value - p[hi - 1].value);
+  auto mix = [w](float x, float y) { return static_cast<float>(x + (y - x) * w); };
+  const TfSample& a = p[hi - 1].sample;
+  const TfSample& b = p[hi].sample;
+  return {mix(a.r, b.r), mix(a.g, b.g), mix(a.b, b.b), mix(a.opacity, b.opacity)};
+}
+
+TEST(DvrTransferFunctionTest, OneDBinLookUpEqualsLinearSearch) {
+  // Uneven spacing, a step (equal values), a triple point, a segment far narrower than a bin and
+  // points on bin boundaries of the 1024 bins over [0, 4096].
+  const std::vector<TfPoint> points = {
+      {0, {0, 0, 0, 0}},          {4, {0.1f, 0.2f, 0.3f, 0.05f}}, {1150, {0.9f, 0.8f, 0.65f, 0}},
+      {1150.001, {1, 0, 0, 2}},   {1400, {0.95f, 0.9f, 0.8f, 0.25f}}, {1400, {0, 1, 0, 3}},
+      {1400, {0, 0, 1, 0.5f}},    {2200, {1, 1, 0.95f, 0.6f}},     {4095, {1, 1, 1, 0.8f}},
+      {4096, {0, 0, 0, 0}}};
+  const TransferFunction tf = TransferFunction::OneD(points);
+  std::vector<double> values = {-1, 0, 4, 3.999999, 4.000001, 1150, 1150.0005, 1150.001, 1400, 1399.9999999,
+                                1400.0000001, 4095, 4095.5, 4096, 5000};
+  for (int bin = 0; bin <= 1024; ++bin) {
+    const double start = 4096.0 * bin / 1024;
+    values.insert(values.end(), {start, std::nextafter(start, -1.0), std::nextafter(start, 1e9)});
+  }
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> any(-10, 4110);
+  for (int n = 0; n < 100000; ++n) values.push_back(any(rng));
+  for (const double v : values) {
+    const TfSample want = LinearSearchEvaluate(points, v), got = tf.Evaluate(v, 0);
+    ASSERT_EQ(got.r, want.r) << v;
+    ASSERT_EQ(got.g, want.g) << v;
+    ASSERT_EQ(got.b, want.b) << v;
+    ASSERT_EQ(got.opacity, want.opacity) << v;
+    const TfSample fast = tf.Evaluate1D(v);  // the sampler's float path
+    ASSERT_NEAR(fast.r, want.r, 1e-6) << v;
+    ASSERT_NEAR(fast.g, want.g, 1e-6) << v;
+    ASSERT_NEAR(fast.b, want.b, 1e-6) << v;
+    ASSERT_NEAR(fast.opacity, want.opacity, 1e-6) << v;
+  }
+  EXPECT_EQ(tf.Evaluate(1400, 0).opacity, 0.5f);  // the last of equal points rules at the step
+  const TransferFunction single = TransferFunction::OneD({{3, {1, 1, 1, 2}}});  // one point: constant
+  EXPECT_EQ(single.Evaluate(7, 0).opacity, 2);
+  EXPECT_EQ(single.Evaluate1D(-7).opacity, 2);
+}
+
+TEST(DvrTransferFunctionTest, StepAlphaTableIsOneMinusExp) {
+  for (const float peak : {0.004f, 0.8f, 3.0f, 50.0f}) {
+    for (const float step : {0.1f, 0.5f, 1.0f, 2.0f}) {
+      const StepAlphaTable table(peak, step);
+      double worst = 0;
+      for (int n = 0; n <= 100000; ++n) {
+        const float opacity = peak * static_cast<float>(n) / 100000 * 1.25f;  // also beyond the peak
+        const double exact = -std::expm1(-static_cast<double>(opacity) * static_cast<double>(step));
+        worst = std::max(worst, std::abs(table(opacity) - exact));
+      }
+      const double h = peak / StepAlphaTable::kEntries * step;  // the bound of the header
+      EXPECT_LT(worst, h * h / 8 + 1e-7) << "peak " << peak << " step " << step;
+      EXPECT_EQ(table(0), 0);
+    }
+  }
+  EXPECT_EQ(StepAlphaTable(0, 0.5f)(0), 0);
 }
 
 TEST(DvrTransferFunctionTest, TwoDWidgetsTakeMaxOpacityAndWeightedColour) {
