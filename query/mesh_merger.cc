@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <string>
 
 namespace voxstore::query {
@@ -10,16 +11,15 @@ Status MeshMerger::Merge(const BatchMesh& batch) {
   const size_t count = batch.vertex_count();
   const bool normals = !batch.normals.empty();
   remap_.assign(count, kNew);
-  positions_.clear();
-  normals_.clear();
-  positions_.reserve(3 * count);
-  if (normals) normals_.reserve(3 * count);
+  positions_.resize(3 * count);  // at most every vertex is new; cut to the new ones below
+  normals_.resize(normals ? 3 * count : 0);
   uint64_t next = vertices_;
+  size_t taken = 0;
   auto take = [&](uint32_t v) {  // batch vertex v is new to the mesh: the next number
     remap_[v] = static_cast<uint32_t>(next++);
-    positions_.insert(positions_.end(), batch.positions.data() + 3 * v, batch.positions.data() + 3 * v + 3);
-    if (normals)
-      normals_.insert(normals_.end(), batch.normals.data() + 3 * v, batch.normals.data() + 3 * v + 3);
+    std::memcpy(positions_.data() + 3 * taken, batch.positions.data() + 3 * v, 3 * sizeof(float));
+    if (normals) std::memcpy(normals_.data() + 3 * taken, batch.normals.data() + 3 * v, 3 * sizeof(float));
+    ++taken;
   };
   // Shared vertices first, in batch order: an edge already produced (by an earlier batch or
   // earlier in this one) maps to its vertex; a new edge is numbered now and waits for the others.
@@ -45,6 +45,8 @@ Status MeshMerger::Merge(const BatchMesh& batch) {
     return Status::Unsupported("isosurface: more than " + std::to_string(kMaxVertices) + " vertices");
   }
   vertices_ = next;
+  positions_.resize(3 * taken);
+  normals_.resize(normals ? 3 * taken : 0);
   triangles_out_.resize(batch.triangles.size());
   for (size_t i = 0; i < batch.triangles.size(); ++i) {
     triangles_out_[i] = remap_[batch.triangles[i]];

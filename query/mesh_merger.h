@@ -52,7 +52,7 @@ class MeshMerger {
   EdgeMap<OpenVertex> open_;
   static constexpr uint32_t kNew = ~uint32_t{0};
   std::vector<uint32_t> remap_;  // batch vertex → global number, or kNew while unnumbered
-  std::vector<float> positions_, normals_;
+  DefaultInitVector<float> positions_, normals_;  // the batch's new vertices
   DefaultInitVector<uint32_t> triangles_out_;
   uint64_t vertices_ = 0, triangles_ = 0;
   int64_t metacells_ = 0, active_cells_ = 0;
