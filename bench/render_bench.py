@@ -14,8 +14,12 @@ volumes; the block files are built by ingest before):
   cachegrind  Table 5.9: valgrind --tool=cachegrind on one small frame, octree vs hybrid, 1 thread:
            data reads and D1 / LL read misses of the whole process (the same volume and setup in both,
            so the difference is the frame's).
+  bench    Tables 5.5/5.6/5.10 and Figure 5.4 in one process per volume: `voxstore bench render`
+           (the six views, far and close, octree and hybrid, threads 1 and --threads, the --ks sweep,
+           median of --repeats warm frames), with the load average before and after.
+  sizes    Table 5.3: data, block file, BONO tree and octree bytes of each volume's store.
 
-usage: render_bench.py BUILD_DIR tables|ksweep|scaling|cachegrind [--data DIR] [--volumes a,b]
+usage: render_bench.py BUILD_DIR tables|ksweep|scaling|cachegrind|bench|sizes [--data DIR] [--volumes a,b]
                        [--sizes 512,1024] [--threads 2] [--repeats 1] [--k 22] [--ks 1,4,...]
 Each volume is ingested once into a store under a scratch directory, deleted at the end.
 """
@@ -179,10 +183,44 @@ def cmd_cachegrind(a, tmp, out):
                       f"| {counts['LLd misses']:,} | {100 * counts['D1  misses'] / dr:.2f} % |", flush=True)
 
 
+def load():
+    return subprocess.run(["uptime"], capture_output=True, text=True).stdout.strip()
+
+
+def cmd_bench(a, tmp, out):
+    threads = "1" if a.threads == 1 else f"1,{a.threads}"
+    for name, dims, iso, store in each_volume(a, tmp):
+        print(f"## {name} {dims}, iso {iso} ({load()})\n", flush=True)
+        subprocess.run([a.binary, "bench", "render", "--store", store, "--iso", str(iso), "--sizes", a.sizes,
+                        "--threads", threads, "--k", str(a.k), "--ks", a.ks, "--repeats", str(a.repeats),
+                        "--cache-budget", "8G"], check=True)
+        print(f"\n({load()})\n", flush=True)
+
+
+def cmd_sizes(a, tmp, out):
+    print("| volume | data bytes | b | block file bytes | BONO bytes | octree bytes | spatial index file | "
+          "BONO % of data | octrees % of data |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for name, dims, iso, store in each_volume(a, tmp):
+        info = json.loads(subprocess.run([a.binary, "info", "--store", store, "--json"], check=True,
+                                         capture_output=True, text=True).stdout)
+        step = info["timesteps"][0]
+        data = 2 if info["type"] in ("uint16", "int16") else 4 if info["type"] == "float32" else 1
+        for d in info["dims"]:
+            data *= d
+        directory = os.path.join(store, step["directory"])
+        for b in (4, 8):
+            blocks = os.path.getsize(os.path.join(directory, f"blocks{b}.vxb"))
+            spatial = os.path.getsize(os.path.join(directory, f"spatial{b}.vxs"))
+            bono, octrees = step[f"bono_bytes_{b}"], step[f"octree_bytes_{b}"]
+            print(f"| {name} {dims} {info['type']} | {data} | {b} | {blocks} | {bono} | {octrees} | {spatial} | "
+                  f"{100 * bono / data:.1f} % | {100 * octrees / data:.1f} % |")
+
+
 def main():
     p = argparse.ArgumentParser()
     p.add_argument("build")
-    p.add_argument("what", choices=["tables", "ksweep", "scaling", "cachegrind"])
+    p.add_argument("what", choices=["tables", "ksweep", "scaling", "cachegrind", "bench", "sizes"])
     p.add_argument("--data", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "shared",
                                                   "data"))
     p.add_argument("--volumes", default=",".join(v[0] for v in VOLUMES))
@@ -195,8 +233,8 @@ def main():
     a.binary = os.path.join(a.build, "tools", "voxstore")
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "img.exr")
-        {"tables": cmd_tables, "ksweep": cmd_ksweep, "scaling": cmd_scaling, "cachegrind": cmd_cachegrind}[a.what](
-            a, tmp, out)
+        {"tables": cmd_tables, "ksweep": cmd_ksweep, "scaling": cmd_scaling, "cachegrind": cmd_cachegrind,
+         "bench": cmd_bench, "sizes": cmd_sizes}[a.what](a, tmp, out)
 
 
 if __name__ == "__main__":

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cstring>
+#include <vector>
 
 #include "storage/base/checksum.h"
 #include "storage/base/endian.h"
@@ -10,9 +11,8 @@
 namespace voxstore::index {
 namespace {
 
-constexpr char kMagic[8] = {'V', 'X', 'B', 'O', 'N', 'O', '0', '1'};
-constexpr size_t kHeaderBytes = 48;  // magic, counts x/y/z (int64), node count (uint64), root level (uint64)
-constexpr size_t kNodeBytes = 16;    // vmin, vmax (float32), first (uint32), child_mask, level, 2 zero bytes
+constexpr char kMagic[8] = {'V', 'X', 'B', 'O', 'N', 'O', '0', '2'};
+constexpr size_t kHeaderBytes = 48;  // magic, counts x/y/z (int64), node count (uint64), root level, type (uint32)
 
 bool Inside(const std::array<int64_t, 3>& o, const Dims& g) { return o[0] < g.x && o[1] < g.y && o[2] < g.z; }
 
@@ -58,26 +58,27 @@ void BonoTree::BuildNode(std::span<const ValueRange> ranges, uint32_t self, std:
   nodes_[self].range = range;
 }
 
-size_t BonoTree::SerializedBytes() const { return kHeaderBytes + nodes_.size() * kNodeBytes + 8; }
+size_t BonoTree::SerializedBytes(ScalarType type) const {
+  return kHeaderBytes + nodes_.size() * 2 * ScalarSize(type) + 8;
+}
 
-std::string BonoTree::Serialize() const {
-  std::string out(SerializedBytes(), '\0');
+std::string BonoTree::Serialize(ScalarType type) const {
+  std::string out(SerializedBytes(type), '\0');
   char* p = out.data();
   std::memcpy(p, kMagic, 8);
   StoreLE<int64_t>(p + 8, counts_.x);
   StoreLE<int64_t>(p + 16, counts_.y);
   StoreLE<int64_t>(p + 24, counts_.z);
   StoreLE<uint64_t>(p + 32, nodes_.size());
-  StoreLE<uint64_t>(p + 40, static_cast<uint64_t>(root_level_));
+  StoreLE<uint32_t>(p + 40, static_cast<uint32_t>(root_level_));
+  StoreLE<uint32_t>(p + 44, static_cast<uint32_t>(type));
   p += kHeaderBytes;
-  for (const Node& n : nodes_) {
-    StoreLE<float>(p, n.range.vmin);
-    StoreLE<float>(p + 4, n.range.vmax);
-    StoreLE<uint32_t>(p + 8, n.first);
-    p[12] = static_cast<char>(n.child_mask);
-    p[13] = static_cast<char>(n.level);
-    p += kNodeBytes;
-  }
+  VisitScalarType(type, [&]<typename T>() {
+    for (const Node& n : nodes_) {
+      StoreRangeLE<T>(n.range, p);
+      p += 2 * sizeof(T);
+    }
+  });
   StoreLE<uint64_t>(p, Checksum64(out.data(), out.size() - 8));
   return out;
 }
@@ -90,30 +91,32 @@ Result<BonoTree> BonoTree::Parse(std::string_view bytes, const std::string& what
   if (LoadLE<uint64_t>(p + bytes.size() - 8) != Checksum64(p, bytes.size() - 8)) {
     return Status::Corruption(what + ": BONO tree checksum mismatch");
   }
-  BonoTree tree;
-  tree.counts_ = {LoadLE<int64_t>(p + 8), LoadLE<int64_t>(p + 16), LoadLE<int64_t>(p + 24)};
+  const Dims counts{LoadLE<int64_t>(p + 8), LoadLE<int64_t>(p + 16), LoadLE<int64_t>(p + 24)};
   const uint64_t count = LoadLE<uint64_t>(p + 32);
-  tree.root_level_ = static_cast<int>(LoadLE<uint64_t>(p + 40));
-  if (count == 0 || bytes.size() != kHeaderBytes + count * kNodeBytes + 8 || tree.counts_.x <= 0 ||
-      tree.counts_.y <= 0 || tree.counts_.z <= 0 || tree.root_level_ > 32) {
+  const uint32_t root_level = LoadLE<uint32_t>(p + 40);
+  const uint32_t type_code = LoadLE<uint32_t>(p + 44);
+  const auto type = static_cast<ScalarType>(type_code);
+  const bool type_ok = type_code >= static_cast<uint32_t>(ScalarType::kUint8) &&
+                       type_code <= static_cast<uint32_t>(ScalarType::kFloat32);
+  if (!type_ok || counts.x <= 0 || counts.y <= 0 || counts.z <= 0 || counts.Voxels() > (int64_t{1} << 32) ||
+      count < static_cast<uint64_t>(counts.Voxels()) ||  // a leaf per block: bounds Build's memory by the file's
+      bytes.size() != kHeaderBytes + count * 2 * ScalarSize(type) + 8) {
     return Status::Corruption(what + ": BONO tree header does not match its " + std::to_string(bytes.size()) +
                               " bytes");
   }
-  tree.nodes_.resize(count);
-  p += kHeaderBytes;
-  for (uint64_t i = 0; i < count; ++i, p += kNodeBytes) {
-    Node& n = tree.nodes_[i];
-    n.range = {LoadLE<float>(p), LoadLE<float>(p + 4)};
-    n.first = LoadLE<uint32_t>(p + 8);
-    n.child_mask = static_cast<uint8_t>(p[12]);
-    n.level = static_cast<uint8_t>(p[13]);
-    const uint64_t children = static_cast<uint64_t>(__builtin_popcount(n.child_mask));
-    const bool bad_link = n.leaf() ? n.first >= static_cast<uint64_t>(tree.counts_.Voxels())
-                                   : (n.first <= i || n.first + children > count);
-    if (bad_link || (n.leaf() != (n.level == 0))) {
-      return Status::Corruption(what + ": BONO node " + std::to_string(i) + " is malformed");
-    }
+  // The structure follows from the counts; the ranges are stored in node order.
+  BonoTree tree = Build(counts, std::vector<ValueRange>(static_cast<size_t>(counts.Voxels())));
+  if (tree.nodes_.size() != count || tree.root_level_ != static_cast<int>(root_level)) {
+    return Status::Corruption(what + ": BONO tree of " + std::to_string(count) + " nodes, expected " +
+                              std::to_string(tree.nodes_.size()) + " for its block grid");
   }
+  p += kHeaderBytes;
+  VisitScalarType(type, [&]<typename T>() {
+    for (Node& n : tree.nodes_) {
+      n.range = LoadRangeLE<T>(p);
+      p += 2 * sizeof(T);
+    }
+  });
   return tree;
 }
 

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "index/spatial/value_range.h"
+#include "storage/base/scalar_type.h"
 #include "storage/base/status.h"
 #include "storage/base/volume_info.h"
 
@@ -52,10 +53,13 @@ class BonoTree {
     return {origin[0] + (c & 1) * half, origin[1] + ((c >> 1) & 1) * half, origin[2] + ((c >> 2) & 1) * half};
   }
 
-  // Table 5.3: bytes of Serialize()'s output (a 48-byte header, 16 bytes per node, a checksum).
-  size_t SerializedBytes() const;
-  std::string Serialize() const;
-  // Parses Serialize()'s output, checking magic, checksum and structure; errors name `what`.
+  // Table 5.3: bytes of Serialize(type)'s output: a 48-byte header, each node's (min, max) as two
+  // samples of `type` (StoreRangeLE) in nodes() order, a checksum. The structure is not stored:
+  // it follows from the block counts (Build).
+  size_t SerializedBytes(ScalarType type) const;
+  // REQUIRES: every range holds values of `type` (true of a tree over a volume of that type).
+  std::string Serialize(ScalarType type) const;
+  // Parses Serialize()'s output, checking magic, checksum and size; errors name `what`.
   static Result<BonoTree> Parse(std::string_view bytes, const std::string& what);
 
  private:

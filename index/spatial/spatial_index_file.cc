@@ -61,9 +61,7 @@ Result<Header> DecodeHeader(const char* p, const std::string& what) {
 template <typename T>
 void EncodeRecord(const BlockOctree& tree, char* p) {
   for (const ValueRange& r : tree.nodes()) {
-    const bool empty = r.vmin > r.vmax;
-    StoreLE<T>(p, empty ? std::numeric_limits<T>::max() : static_cast<T>(r.vmin));
-    StoreLE<T>(p + sizeof(T), empty ? std::numeric_limits<T>::lowest() : static_cast<T>(r.vmax));
+    StoreRangeLE<T>(r, p);
     p += 2 * sizeof(T);
   }
 }
@@ -72,10 +70,7 @@ template <typename T>
 BlockOctree DecodeRecord(int b, const char* p) {
   std::array<ValueRange, BlockOctree::kMaxNodes> nodes;
   const int count = BlockOctree::NodeCount(b);
-  for (int i = 0; i < count; ++i, p += 2 * sizeof(T)) {
-    const T lo = LoadLE<T>(p), hi = LoadLE<T>(p + sizeof(T));
-    if (lo <= hi) nodes[i] = {static_cast<float>(lo), static_cast<float>(hi)};
-  }
+  for (int i = 0; i < count; ++i, p += 2 * sizeof(T)) nodes[i] = LoadRangeLE<T>(p);
   return BlockOctree::FromNodes(b, {nodes.data(), static_cast<size_t>(count)});
 }
 
@@ -100,7 +95,7 @@ Result<SpatialIndexSummary> WriteSpatialIndexFile(FileSystem* fs, const std::str
   for (uint32_t id = 0; id < count; ++id) {
     ranges[id] = {static_cast<float>(blocks.entry(id).vmin), static_cast<float>(blocks.entry(id).vmax)};
   }
-  const std::string bono = BonoTree::Build(grid.counts(), ranges).Serialize();
+  const std::string bono = BonoTree::Build(grid.counts(), ranges).Serialize(type);
   std::vector<uint32_t> stored;  // the non-constant blocks, whose octrees are stored
   for (uint32_t id = 0; id < count; ++id) {
     if (ranges[id].vmin < ranges[id].vmax) stored.push_back(id);

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <limits>
 
+#include "storage/base/endian.h"
+
 namespace voxstore::index {
 
 struct ValueRange {
@@ -24,5 +26,19 @@ struct ValueRange {
   }
   bool operator==(const ValueRange&) const = default;
 };
+
+// On-disk form of a range of samples of type T (spatial index files): vmin then vmax as
+// little-endian T, an empty range as (largest, lowest). Exact for ranges of T's values.
+template <typename T>
+void StoreRangeLE(const ValueRange& r, char* p) {
+  const bool empty = r.vmin > r.vmax;
+  StoreLE<T>(p, empty ? std::numeric_limits<T>::max() : static_cast<T>(r.vmin));
+  StoreLE<T>(p + sizeof(T), empty ? std::numeric_limits<T>::lowest() : static_cast<T>(r.vmax));
+}
+template <typename T>
+ValueRange LoadRangeLE(const char* p) {
+  const T lo = LoadLE<T>(p), hi = LoadLE<T>(p + sizeof(T));
+  return lo <= hi ? ValueRange{static_cast<float>(lo), static_cast<float>(hi)} : ValueRange{};
+}
 
 }  // namespace voxstore::index

@@ -78,9 +78,10 @@ TEST(BonoTreeTest, SerializesToItsStatedSizeAndParsesBack) {
   const Dims g{6, 5, 4};
   auto ranges = RandomRanges(g, 7);
   BonoTree t = BonoTree::Build(g, ranges);
-  std::string bytes = t.Serialize();
-  EXPECT_EQ(bytes.size(), t.SerializedBytes());
-  EXPECT_EQ(bytes.size(), 48 + 16 * t.nodes().size() + 8);
+  std::string bytes = t.Serialize(ScalarType::kUint16);  // the ranges are integers in [0, 1000]
+  EXPECT_EQ(bytes.size(), t.SerializedBytes(ScalarType::kUint16));
+  EXPECT_EQ(bytes.size(), 48 + 4 * t.nodes().size() + 8);
+  EXPECT_EQ(t.SerializedBytes(ScalarType::kUint8), 48 + 2 * t.nodes().size() + 8);
   auto parsed = BonoTree::Parse(bytes, "bono");
   ASSERT_TRUE(parsed.ok()) << parsed.status().message();
   EXPECT_EQ(parsed->counts(), g);
@@ -89,6 +90,7 @@ TEST(BonoTreeTest, SerializesToItsStatedSizeAndParsesBack) {
     EXPECT_EQ(parsed->nodes()[i].range, t.nodes()[i].range);
     EXPECT_EQ(parsed->nodes()[i].first, t.nodes()[i].first);
     EXPECT_EQ(parsed->nodes()[i].child_mask, t.nodes()[i].child_mask);
+    EXPECT_EQ(parsed->nodes()[i].level, t.nodes()[i].level);
   }
   bytes[60] ^= 1;
   EXPECT_EQ(BonoTree::Parse(bytes, "t0/bono").status().message(), "t0/bono: BONO tree checksum mismatch");

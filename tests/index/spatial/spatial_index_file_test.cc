@@ -57,7 +57,7 @@ class SpatialIndexFileTest : public ::testing::Test {
       }
     }
     EXPECT_GT(stored_blocks, 0u);
-    EXPECT_EQ((*stored)->summary().bono_bytes, rebuilt.SerializedBytes());
+    EXPECT_EQ((*stored)->summary().bono_bytes, rebuilt.SerializedBytes(blocks_->type()));
     EXPECT_EQ((*stored)->summary().octree_bytes, stored_blocks * BlockOctree::SerializedBytes(grid.b(), blocks_->type()));
     EXPECT_EQ((*stored)->summary().file_bytes, fs_->GetFileSize("spatial.vxs").value());
   }
