@@ -13,7 +13,7 @@ namespace {
 
 constexpr char kMagic[8] = {'V', 'X', 'S', 'P', 'A', 'T', 'L', '1'};
 constexpr char kEndMagic[8] = {'V', 'X', 'S', 'P', 'A', 'E', 'N', 'D'};
-constexpr uint32_t kVersion = 1;
+constexpr uint32_t kVersion = 2;  // 2: the BONO tree as ranges only (VXBONO02)
 constexpr size_t kHeaderBytes = 64;
 constexpr size_t kFooterBytes = 16;
 constexpr size_t kChunkTargetBytes = 2048;
