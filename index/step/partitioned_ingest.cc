@@ -166,15 +166,16 @@ Result<PartitionedIngestResult> IngestPartitionedTimeStep(FileSystem* fs, const 
   top_entry.stats.standard_index_bytes = ModelStandardIntervalTree(pass.intervals, type).bytes;
   std::vector<std::vector<MetacellInterval>> striped = StripeIntervals(pass.intervals, p);
   std::vector<MetacellInterval>().swap(pass.intervals);
+  const BrickFileOptions brick_options = StepBrickFileOptions(options, rb);
   std::vector<CompactIntervalTree> trees;
   std::vector<uint64_t> standard_bytes;
   for (auto& intervals : striped) {
     standard_bytes.push_back(ModelStandardIntervalTree(intervals, type).bytes);
-    trees.push_back(CompactIntervalTree::Build(std::move(intervals), type));
+    trees.push_back(CompactIntervalTree::Build(std::move(intervals), type, brick_options.records_per_chunk));
   }
   striped.clear();
 
-  PartitionBrickWriters writers(fs, steps, static_cast<uint32_t>(rb), StepBrickFileOptions(options, rb));
+  PartitionBrickWriters writers(fs, steps, static_cast<uint32_t>(rb), brick_options);
   if (result.external) {
     // One global order, partition after partition; positions map back to (partition, position).
     std::vector<uint32_t> order;

@@ -81,6 +81,9 @@ TEST(PartitionedIngestTest, PartitionsArePlainStoresHoldingTheStripedShares) {
     auto step = OpenPartitionTimeStep(fs.get(), *store, r, 0);
     ASSERT_TRUE(step.ok()) << step.status().message();
     EXPECT_EQ(IngestToken(step->entry), result->token);
+    // The chunk summary that lets a query read each brick prefix in one request.
+    EXPECT_EQ(step->tree.records_per_chunk(), plain->tree.records_per_chunk());
+    EXPECT_GT(step->tree.records_per_chunk(), 0u);
     const auto records = StepRecords(*step);
     ASSERT_EQ(records.size(), shares[r].size());
     for (const MetacellInterval& iv : shares[r]) EXPECT_TRUE(records.count(iv.id)) << "rank " << r;
