@@ -117,26 +117,28 @@ void MetacellTriangulator<T>::LoadRecord(const char* record) {
   }
 }
 
-// Stage 2: the cube case of every real cell of a row whose bounding vertex rows are not all
-// inside or all outside; keeps the active ones (case neither 0 nor 255).
+// Stage 2: the active cells (case neither 0 nor 255) of the rows whose bounding vertex rows are
+// not all inside or all outside, found from the row masks, and their cube cases.
 template <typename T>
 void MetacellTriangulator<T>::ClassifyCells() {
   active_.clear();
   triangle_count_ = 0;
-  const uint32_t full = LowBits(extent_[0] + 1);
+  const uint32_t full = LowBits(extent_[0] + 1), cells = LowBits(extent_[0]);
   for (int k = 0; k < extent_[2]; ++k) {
     for (int j = 0; j < extent_[1]; ++j) {
       const uint32_t* r = row_inside_.data() + j + side_ * k;
       const uint32_t r00 = r[0], r10 = r[1], r01 = r[side_], r11 = r[side_ + 1];
       if ((r00 | r10 | r01 | r11) == 0 || (r00 & r10 & r01 & r11) == full) continue;
+      // Cell i is active unless its eight corners (bits i, i + 1 of the four rows) agree.
+      const uint32_t any = r00 | r10 | r01 | r11, all = r00 & r10 & r01 & r11;
+      const uint32_t active = (any | any >> 1) & ~(all & all >> 1) & cells;
       const uint32_t row = stride_[1] * static_cast<uint32_t>(j) + stride_[2] * static_cast<uint32_t>(k);
-      for (int i = 0; i < extent_[0]; ++i) {
+      for (uint32_t left = active; left != 0; left &= left - 1) {
+        const int i = std::countr_zero(left);
         const uint32_t cube_case = ((r00 >> i) & 3) | kSwapPair[(r10 >> i) & 3] << 2 | ((r01 >> i) & 3) << 4 |
                                    kSwapPair[(r11 >> i) & 3] << 6;
-        if (cube_case != 0 && cube_case != 255) {
-          active_.push_back({row + static_cast<uint32_t>(i), static_cast<uint8_t>(cube_case)});
-          triangle_count_ += static_cast<uint32_t>(table_[cube_case].count);
-        }
+        active_.push_back({row + static_cast<uint32_t>(i), static_cast<uint8_t>(cube_case)});
+        triangle_count_ += static_cast<uint32_t>(table_[cube_case].count);
       }
     }
   }
