@@ -123,13 +123,13 @@ void FaultInjectingFileSystem::ApplyReadFaults(const std::string& path, uint64_t
 
 Result<std::unique_ptr<ReadableFile>> FaultInjectingFileSystem::NewReadableFile(const std::string& path,
                                                                                 const FileOptions& options) {
-  VOXSTORE_ASSIGN_OR_RETURN(auto file, base_->NewReadableFile(path, options));
+  VOXSTORE_ASSIGN_OR_RETURN(auto file, base()->NewReadableFile(path, options));
   return std::unique_ptr<ReadableFile>(new Readable(this, std::move(file)));
 }
 
 Result<std::unique_ptr<WritableFile>> FaultInjectingFileSystem::NewWritableFile(const std::string& path,
                                                                                 const FileOptions& options) {
-  VOXSTORE_ASSIGN_OR_RETURN(auto file, base_->NewWritableFile(path, options));
+  VOXSTORE_ASSIGN_OR_RETURN(auto file, base()->NewWritableFile(path, options));
   {
     std::lock_guard<std::mutex> lock(mu_);
     synced_size_[path] = 0;
@@ -142,7 +142,7 @@ Status FaultInjectingFileSystem::RenameFile(const std::string& from, const std::
     std::lock_guard<std::mutex> lock(mu_);
     if (fail_renames_) return Status::IOError(from + ": injected rename failure");
   }
-  VOXSTORE_RETURN_IF_ERROR(base_->RenameFile(from, to));
+  VOXSTORE_RETURN_IF_ERROR(base()->RenameFile(from, to));
   std::lock_guard<std::mutex> lock(mu_);
   auto it = synced_size_.find(from);
   if (it == synced_size_.end()) {
@@ -155,7 +155,7 @@ Status FaultInjectingFileSystem::RenameFile(const std::string& from, const std::
 }
 
 Status FaultInjectingFileSystem::RemoveFile(const std::string& path) {
-  VOXSTORE_RETURN_IF_ERROR(base_->RemoveFile(path));
+  VOXSTORE_RETURN_IF_ERROR(base()->RemoveFile(path));
   std::lock_guard<std::mutex> lock(mu_);
   synced_size_.erase(path);
   return Status::Ok();
@@ -168,16 +168,16 @@ Status FaultInjectingFileSystem::DropUnsyncedData() {
     files = synced_size_;
   }
   for (const auto& [path, synced] : files) {
-    if (!base_->FileExists(path)) continue;
-    VOXSTORE_ASSIGN_OR_RETURN(uint64_t size, base_->GetFileSize(path));
+    if (!base()->FileExists(path)) continue;
+    VOXSTORE_ASSIGN_OR_RETURN(uint64_t size, base()->GetFileSize(path));
     if (size <= synced) continue;
     std::string kept(synced, '\0');
     {
-      VOXSTORE_ASSIGN_OR_RETURN(auto in, base_->NewReadableFile(path));
+      VOXSTORE_ASSIGN_OR_RETURN(auto in, base()->NewReadableFile(path));
       VOXSTORE_ASSIGN_OR_RETURN(size_t got, in->ReadAt(0, kept.data(), kept.size()));
       if (got != kept.size()) return Status::IOError(path + ": short read while dropping unsynced data");
     }
-    VOXSTORE_ASSIGN_OR_RETURN(auto out, base_->NewWritableFile(path));
+    VOXSTORE_ASSIGN_OR_RETURN(auto out, base()->NewWritableFile(path));
     VOXSTORE_RETURN_IF_ERROR(out->Append(kept.data(), kept.size()));
     VOXSTORE_RETURN_IF_ERROR(out->Sync());
     VOXSTORE_RETURN_IF_ERROR(out->Close());
@@ -229,7 +229,7 @@ void RecordingFileSystem::Log(ReadRecord record) {
 
 Result<std::unique_ptr<ReadableFile>> RecordingFileSystem::NewReadableFile(const std::string& path,
                                                                            const FileOptions& options) {
-  VOXSTORE_ASSIGN_OR_RETURN(auto file, base_->NewReadableFile(path, options));
+  VOXSTORE_ASSIGN_OR_RETURN(auto file, base()->NewReadableFile(path, options));
   return std::unique_ptr<ReadableFile>(new Readable(this, std::move(file)));
 }
 

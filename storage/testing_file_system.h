@@ -27,9 +27,42 @@
 
 namespace voxstore {
 
-class FaultInjectingFileSystem final : public FileSystem {
+// Forwards every call to `base`; the wrappers below override only what they change (leveldb's
+// EnvWrapper).
+class ForwardingFileSystem : public FileSystem {
  public:
-  explicit FaultInjectingFileSystem(FileSystem* base) : base_(base) {}
+  explicit ForwardingFileSystem(FileSystem* base) : base_(base) {}
+
+  Result<std::unique_ptr<ReadableFile>> NewReadableFile(const std::string& path,
+                                                        const FileOptions& options = {}) override {
+    return base_->NewReadableFile(path, options);
+  }
+  Result<std::unique_ptr<WritableFile>> NewWritableFile(const std::string& path,
+                                                        const FileOptions& options = {}) override {
+    return base_->NewWritableFile(path, options);
+  }
+  bool FileExists(const std::string& path) override { return base_->FileExists(path); }
+  bool IsDirectory(const std::string& path) override { return base_->IsDirectory(path); }
+  Result<uint64_t> GetFileSize(const std::string& path) override { return base_->GetFileSize(path); }
+  Status RenameFile(const std::string& from, const std::string& to) override {
+    return base_->RenameFile(from, to);
+  }
+  Status RemoveFile(const std::string& path) override { return base_->RemoveFile(path); }
+  Status CreateDirs(const std::string& path) override { return base_->CreateDirs(path); }
+  Status RemoveDir(const std::string& path) override { return base_->RemoveDir(path); }
+  Result<std::vector<std::string>> ListDir(const std::string& path) override { return base_->ListDir(path); }
+  Status SyncDir(const std::string& path) override { return base_->SyncDir(path); }
+
+ protected:
+  FileSystem* base() const { return base_; }
+
+ private:
+  FileSystem* base_;
+};
+
+class FaultInjectingFileSystem final : public ForwardingFileSystem {
+ public:
+  explicit FaultInjectingFileSystem(FileSystem* base) : ForwardingFileSystem(base) {}
 
   // Makes the nth (1-based) WritableFile::Append from now on, counting only files whose path
   // contains `path_substring` (empty: every file), fail with an IOError and write nothing.
@@ -62,15 +95,8 @@ class FaultInjectingFileSystem final : public FileSystem {
                                                         const FileOptions& options = {}) override;
   Result<std::unique_ptr<WritableFile>> NewWritableFile(const std::string& path,
                                                         const FileOptions& options = {}) override;
-  bool FileExists(const std::string& path) override { return base_->FileExists(path); }
-  bool IsDirectory(const std::string& path) override { return base_->IsDirectory(path); }
-  Result<uint64_t> GetFileSize(const std::string& path) override { return base_->GetFileSize(path); }
   Status RenameFile(const std::string& from, const std::string& to) override;
   Status RemoveFile(const std::string& path) override;
-  Status CreateDirs(const std::string& path) override { return base_->CreateDirs(path); }
-  Status RemoveDir(const std::string& path) override { return base_->RemoveDir(path); }
-  Result<std::vector<std::string>> ListDir(const std::string& path) override { return base_->ListDir(path); }
-  Status SyncDir(const std::string& path) override { return base_->SyncDir(path); }
 
  private:
   class Readable;
@@ -86,7 +112,6 @@ class FaultInjectingFileSystem final : public FileSystem {
     int bit;
   };
 
-  FileSystem* base_;
   mutable std::mutex mu_;
   uint64_t appends_ = 0;
   uint64_t fail_countdown_ = 0;  // 0: off; else the matching append that fails, counted down
@@ -109,9 +134,9 @@ struct ReadRecord {
   bool operator==(const ReadRecord&) const = default;
 };
 
-class RecordingFileSystem final : public FileSystem {
+class RecordingFileSystem final : public ForwardingFileSystem {
  public:
-  explicit RecordingFileSystem(FileSystem* base) : base_(base) {}
+  explicit RecordingFileSystem(FileSystem* base) : ForwardingFileSystem(base) {}
 
   // Every ReadAt since construction or the last Clear(), in call order.
   std::vector<ReadRecord> reads() const;
@@ -121,27 +146,11 @@ class RecordingFileSystem final : public FileSystem {
 
   Result<std::unique_ptr<ReadableFile>> NewReadableFile(const std::string& path,
                                                         const FileOptions& options = {}) override;
-  Result<std::unique_ptr<WritableFile>> NewWritableFile(const std::string& path,
-                                                        const FileOptions& options = {}) override {
-    return base_->NewWritableFile(path, options);
-  }
-  bool FileExists(const std::string& path) override { return base_->FileExists(path); }
-  bool IsDirectory(const std::string& path) override { return base_->IsDirectory(path); }
-  Result<uint64_t> GetFileSize(const std::string& path) override { return base_->GetFileSize(path); }
-  Status RenameFile(const std::string& from, const std::string& to) override {
-    return base_->RenameFile(from, to);
-  }
-  Status RemoveFile(const std::string& path) override { return base_->RemoveFile(path); }
-  Status CreateDirs(const std::string& path) override { return base_->CreateDirs(path); }
-  Status RemoveDir(const std::string& path) override { return base_->RemoveDir(path); }
-  Result<std::vector<std::string>> ListDir(const std::string& path) override { return base_->ListDir(path); }
-  Status SyncDir(const std::string& path) override { return base_->SyncDir(path); }
 
  private:
   class Readable;
   void Log(ReadRecord record);
 
-  FileSystem* base_;
   mutable std::mutex mu_;
   std::vector<ReadRecord> reads_;
 };
