@@ -66,6 +66,7 @@ Status MetacellTriangulator<T>::Add(const char* record) {
     for (int l = 0; l <= extent_[b]; ++l) {
       const int64_t g = origin_[b] + l;
       on_plane_[b][l] = g % m == 0 && g > 0 && g < dims_[b] - 1;
+      coordinate_[b][l] = static_cast<double>(g);
     }
   }
   LoadRecord(record);
@@ -179,10 +180,10 @@ void MetacellTriangulator<T>::EmitVertices() {
   for (const CrossedRow& row : crossed_) {
     const int axis = row.axis, j = row.j, k = row.k;
     const uint32_t base = stride_[1] * static_cast<uint32_t>(j) + stride_[2] * static_cast<uint32_t>(k);
+    const int row_planes = (axis != 1 && on_plane_[1][j]) + (axis != 2 && on_plane_[2][k]);
     for (uint32_t crossed = row.crossed; crossed != 0; crossed &= crossed - 1) {
       const int i = std::countr_zero(crossed);
-      const int planes =
-          (axis != 0 && on_plane_[0][i]) + (axis != 1 && on_plane_[1][j]) + (axis != 2 && on_plane_[2][k]);
+      const int planes = row_planes + (axis != 0 && on_plane_[0][i]);
       EmitVertex(vertex++, base + static_cast<uint32_t>(i), axis, {i, j, k}, planes);
     }
   }
@@ -206,31 +207,32 @@ void MetacellTriangulator<T>::EmitTriangles() {
 template <typename T>
 void MetacellTriangulator<T>::EmitVertex(uint32_t vertex, uint32_t lower, int axis,
                                          const std::array<int, 3>& local, int planes) {
-  std::array<int64_t, 3> global;
-  for (int b = 0; b < 3; ++b) global[b] = origin_[b] + local[b];
   slot_vertex_[3 * lower + static_cast<uint32_t>(axis)] = vertex;
   if (planes > 0) {
-    const uint64_t edge =
-        3 * static_cast<uint64_t>(global[0] + dims_[0] * (global[1] + dims_[1] * global[2])) +
-        static_cast<uint64_t>(axis);
+    const int64_t x = origin_[0] + local[0], y = origin_[1] + local[1], z = origin_[2] + local[2];
+    const uint64_t edge = 3 * static_cast<uint64_t>(x + dims_[0] * (y + dims_[1] * z)) + static_cast<uint64_t>(axis);
     batch_.shared.push_back({edge, vertex, static_cast<uint8_t>(1 << planes)});
   }
   const uint32_t upper = lower + stride_[axis];
   const double t =
       EdgeCrossing(static_cast<double>(values_[lower]), static_cast<double>(values_[upper]), iso_);
   float* position = batch_.positions.data() + 3 * size_t{vertex};
-  for (int b = 0; b < 3; ++b)
-    position[b] = static_cast<float>(static_cast<double>(global[b]) + (b == axis ? t : 0.0));
-  if (normals_) {
-    std::array<int, 3> upper_local = local;
-    ++upper_local[axis];
-    const std::array<double, 3> g0 = Gradient(lower, local), g1 = Gradient(upper, upper_local);
-    std::array<double, 3> g;
-    for (int b = 0; b < 3; ++b) g[b] = g0[b] + t * (g1[b] - g0[b]);
-    const double length = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
-    float* normal = batch_.normals.data() + 3 * size_t{vertex};
-    for (int b = 0; b < 3; ++b) normal[b] = length > 0 ? static_cast<float>(-g[b] / length) : 0.0f;
-  }
+  for (int b = 0; b < 3; ++b) position[b] = static_cast<float>(coordinate_[b][local[b]]);
+  position[axis] = static_cast<float>(coordinate_[axis][local[axis]] + t);
+  if (normals_) EmitNormal(vertex, lower, upper, axis, local, t);
+}
+
+template <typename T>
+void MetacellTriangulator<T>::EmitNormal(uint32_t vertex, uint32_t lower, uint32_t upper, int axis,
+                                         const std::array<int, 3>& local, double t) {
+  std::array<int, 3> upper_local = local;
+  ++upper_local[axis];
+  const std::array<double, 3> g0 = Gradient(lower, local), g1 = Gradient(upper, upper_local);
+  std::array<double, 3> g;
+  for (int b = 0; b < 3; ++b) g[b] = g0[b] + t * (g1[b] - g0[b]);
+  const double length = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+  float* normal = batch_.normals.data() + 3 * size_t{vertex};
+  for (int b = 0; b < 3; ++b) normal[b] = length > 0 ? static_cast<float>(-g[b] / length) : 0.0f;
 }
 
 // Central differences where both neighbours are real vertices of the record, else one-sided.

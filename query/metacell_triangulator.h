@@ -86,6 +86,9 @@ class MetacellTriangulator {
   // Writes batch vertex `vertex`: the crossing on the edge from local vertex `lower` (coordinates
   // `local`) along `axis`, lying on `planes` planes between metacells; records it in slot_vertex_.
   void EmitVertex(uint32_t vertex, uint32_t lower, int axis, const std::array<int, 3>& local, int planes);
+  // Writes the normal of batch vertex `vertex`, at parameter t on the edge from `lower` to `upper`.
+  void EmitNormal(uint32_t vertex, uint32_t lower, uint32_t upper, int axis, const std::array<int, 3>& local,
+                  double t);
   std::array<double, 3> Gradient(uint32_t vertex, const std::array<int, 3>& local) const;
 
   MetacellGrid grid_;
@@ -101,6 +104,7 @@ class MetacellTriangulator {
   std::array<int64_t, 3> origin_{};
   std::array<int, 3> extent_{};
   std::array<std::array<uint8_t, 17>, 3> on_plane_{};  // [axis][local]: lies on a plane between metacells
+  std::array<std::array<double, 17>, 3> coordinate_{};  // [axis][local]: the global coordinate
   std::vector<T> values_;
   std::vector<uint32_t> row_inside_;  // bit i of row j + side·k: vertex (i, j, k) is inside
   // A vertex row's intersected edges along one axis: bit i set for the edge from vertex (i, j, k).
