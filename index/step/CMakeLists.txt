@@ -2,6 +2,7 @@
 target_sources(voxstore_index PRIVATE
   partitioned_ingest.cc
   partitioned_reader.cc
+  step_blocks.cc
   time_step_ingest.cc
   time_step_reader.cc
 )

@@ -4,18 +4,14 @@
 #include <chrono>
 #include <cstring>
 #include <limits>
-#include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "index/compact_interval_tree.h"
-#include "index/spatial/spatial_index_file.h"
 #include "index/standard_interval_tree_model.h"
+#include "index/step/step_blocks.h"
 #include "storage/base/endian.h"
-#include "storage/blocks/block_file_reader.h"
-#include "storage/blocks/block_file_writer.h"
-#include "storage/blocks/block_format.h"
 #include "storage/metacell/metacell_encoder.h"
 #include "storage/metacell/metacell_record.h"
 #include "storage/store/blob_file.h"
@@ -44,23 +40,6 @@ uint64_t IngestFixedMemoryBytes(const VolumeInfo& info, int metacell_size) {
   const uint64_t per_metacell = sizeof(MetacellInterval) + sizeof(uint32_t);
   return encoder + static_cast<uint64_t>(grid.total()) * per_metacell + kWriterBytes;
 }
-
-namespace {
-
-// Reports a pass that counts slices (the block writers) in bytes, like the metacell passes.
-class SliceBytesProgress final : public Progress {
- public:
-  SliceBytesProgress(Progress* base, uint64_t slice_bytes) : base_(base), slice_bytes_(slice_bytes) {}
-  void Start(uint64_t slices) override { base_->Start(slices * slice_bytes_); }
-  void Advance(uint64_t slices) override { base_->Advance(slices * slice_bytes_); }
-  bool Cancelled() const override { return base_->Cancelled(); }
-
- private:
-  Progress* base_;
-  uint64_t slice_bytes_;
-};
-
-}  // namespace
 
 Status ReadStoredMetacells(VolumeSource* source, const MetacellGrid& grid, ScalarType type, uint64_t record_budget,
                            int threads, Progress* progress, IngestRecords* out) {
@@ -188,20 +167,9 @@ Result<TimeStepEntry> FinishStepFiles(FileSystem* fs, const StepWriter& step, co
   const std::string index_bytes = tree.Serialize();
   VOXSTORE_RETURN_IF_ERROR(WriteBlobFile(fs, JoinPath(step.path, kIndexFileName), kIndexBlobKind, index_bytes));
 
-  uint64_t block_bytes = 0;
-  std::map<std::string, double> entry_extra;  // the spatial index sizes (Table 5.3)
+  StepBlockFiles blocks;
   if (options.blocks) {
-    SliceBytesProgress block_progress(progress, static_cast<uint64_t>(source->info().SliceBytes()));
-    for (int b : {4, 8}) {
-      const std::string block_file = JoinPath(step.path, BlockFileName(b));
-      VOXSTORE_ASSIGN_OR_RETURN(BlockFileSummary blocks, BlockFileWriter::Write(fs, block_file, source, b, &block_progress));
-      block_bytes += blocks.file_bytes;
-      VOXSTORE_ASSIGN_OR_RETURN(auto reader, BlockFileReader::Open(fs, block_file));
-      VOXSTORE_ASSIGN_OR_RETURN(index::SpatialIndexSummary spatial,
-                                index::WriteSpatialIndexFile(fs, JoinPath(step.path, index::SpatialIndexFileName(b)), *reader));
-      entry_extra["bono_bytes_" + std::to_string(b)] = static_cast<double>(spatial.bono_bytes);
-      entry_extra["octree_bytes_" + std::to_string(b)] = static_cast<double>(spatial.octree_bytes);
-    }
+    VOXSTORE_ASSIGN_OR_RETURN(blocks, WriteStepBlockFiles(fs, step.path, source, progress));
   }
 
   const CompactIntervalTreeStats tree_stats = tree.stats();
@@ -219,8 +187,7 @@ Result<TimeStepEntry> FinishStepFiles(FileSystem* fs, const StepWriter& step, co
   entry.stats.extra["tree_nodes"] = static_cast<double>(tree_stats.nodes);
   entry.stats.extra["bricks"] = static_cast<double>(tree_stats.entries);
   entry.stats.extra["chunks"] = static_cast<double>(bricks.chunks);
-  if (options.blocks) entry.stats.extra["block_file_bytes"] = static_cast<double>(block_bytes);
-  entry.stats.extra.insert(entry_extra.begin(), entry_extra.end());
+  if (options.blocks) RecordStepBlockFiles(blocks, &entry.stats);
   return entry;
 }
 
