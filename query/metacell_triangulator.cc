@@ -9,6 +9,10 @@
 
 #include "storage/metacell/metacell_record.h"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace voxstore::query {
 
 namespace {
@@ -30,6 +34,49 @@ uint32_t RowBits(uint32_t mask) {
   return kByteBits[mask & 255] + kByteBits[(mask >> 8) & 255] + kByteBits[mask >> 16];
 }
 
+// Values read past a record's last row by InsideMask16 (the scratch buffer is padded by this).
+constexpr size_t kRowPad = 16;
+
+#if defined(__SSE2__)
+// Bit i set when row[i] >= threshold, for i < 16, sixteen compares at once; reads row[0..15].
+inline uint32_t InsideMask16(const uint8_t* row, uint8_t threshold) {
+  const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row));
+  const __m128i inside = _mm_cmpeq_epi8(_mm_max_epu8(v, _mm_set1_epi8(static_cast<char>(threshold))), v);
+  return static_cast<uint32_t>(_mm_movemask_epi8(inside));
+}
+// 16-bit samples as signed lanes: unsigned ones with the sign bit flipped (order-preserving).
+template <typename T>
+uint32_t InsideMask16Of16Bit(const T* row, T threshold, uint16_t flip) {
+  const __m128i bias = _mm_set1_epi16(static_cast<short>(flip));
+  const __m128i t = _mm_set1_epi16(static_cast<short>(static_cast<uint16_t>(threshold) ^ flip));
+  const __m128i lo = _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(row)), bias);
+  const __m128i hi = _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(row + 8)), bias);
+  const __m128i outside = _mm_packs_epi16(_mm_cmpgt_epi16(t, lo), _mm_cmpgt_epi16(t, hi));
+  return ~static_cast<uint32_t>(_mm_movemask_epi8(outside)) & 0xFFFFu;
+}
+inline uint32_t InsideMask16(const uint16_t* row, uint16_t threshold) {
+  return InsideMask16Of16Bit(row, threshold, 0x8000);
+}
+inline uint32_t InsideMask16(const int16_t* row, int16_t threshold) {
+  return InsideMask16Of16Bit(row, threshold, 0);
+}
+#endif
+
+// Bit i set when row[i] >= threshold, for i < n (n <= 17); may read row[0..15] whatever n is.
+template <typename T, typename Threshold>
+uint32_t InsideMask(const T* row, int n, Threshold threshold) {
+#if defined(__SSE2__)
+  if constexpr (std::is_integral_v<T> && sizeof(T) <= 2) {
+    uint32_t mask = InsideMask16(row, threshold);
+    if (n > 16) mask |= static_cast<uint32_t>(row[16] >= threshold) << 16;
+    return mask & LowBits(n);
+  }
+#endif
+  uint32_t mask = 0;
+  for (int i = 0; i < n; ++i) mask |= static_cast<uint32_t>(row[i] >= threshold) << i;
+  return mask;
+}
+
 }  // namespace
 
 template <typename T>
@@ -47,7 +94,7 @@ MetacellTriangulator<T>::MetacellTriangulator(const MetacellGrid& grid, double i
     const uint32_t offset = corner[0] * stride_[0] + corner[1] * stride_[1] + corner[2] * stride_[2];
     edge_slot_offset_[e] = 3 * offset + static_cast<uint32_t>(kCubeEdgeAxis[e]);
   }
-  values_.resize(grid.ValueCount());
+  values_.resize(grid.ValueCount() + kRowPad);
   row_inside_.resize(s * s);
   slot_vertex_.resize(3 * grid.ValueCount());
 }
@@ -95,14 +142,12 @@ BatchMesh MetacellTriangulator<T>::TakeBatch() {
 // (value >= λ; for integer samples, value >= ⌈λ⌉, compared in the sample type).
 template <typename T>
 void MetacellTriangulator<T>::LoadRecord(const char* record) {
-  RecordValues<T>(record, values_.size(), values_.data());
+  RecordValues<T>(record, values_.size() - kRowPad, values_.data());
   auto fill = [&](auto threshold) {
     for (int k = 0; k <= extent_[2]; ++k) {
       for (int j = 0; j <= extent_[1]; ++j) {
-        const T* row = values_.data() + stride_[1] * j + stride_[2] * k;
-        uint32_t mask = 0;
-        for (int i = 0; i <= extent_[0]; ++i) mask |= static_cast<uint32_t>(row[i] >= threshold) << i;
-        row_inside_[j + side_ * k] = mask;
+        row_inside_[j + side_ * k] =
+            InsideMask(values_.data() + stride_[1] * j + stride_[2] * k, extent_[0] + 1, threshold);
       }
     }
   };
@@ -210,7 +255,8 @@ void MetacellTriangulator<T>::EmitVertex(uint32_t vertex, uint32_t lower, int ax
   slot_vertex_[3 * lower + static_cast<uint32_t>(axis)] = vertex;
   if (planes > 0) {
     const int64_t x = origin_[0] + local[0], y = origin_[1] + local[1], z = origin_[2] + local[2];
-    const uint64_t edge = 3 * static_cast<uint64_t>(x + dims_[0] * (y + dims_[1] * z)) + static_cast<uint64_t>(axis);
+    const uint64_t edge =
+        3 * static_cast<uint64_t>(x + dims_[0] * (y + dims_[1] * z)) + static_cast<uint64_t>(axis);
     batch_.shared.push_back({edge, vertex, static_cast<uint8_t>(1 << planes)});
   }
   const uint32_t upper = lower + stride_[axis];

@@ -52,7 +52,7 @@ struct BatchMesh {
   DefaultInitVector<float> positions;     // x, y, z per vertex (voxel space)
   DefaultInitVector<float> normals;       // nx, ny, nz per vertex when normals were asked for
   DefaultInitVector<uint32_t> triangles;  // batch vertex indices, three per triangle
-  std::vector<SharedVertex> shared;  // one per shared vertex produced, in order of creation
+  std::vector<SharedVertex> shared;       // one per shared vertex produced, in order of creation
   int64_t metacells = 0;
   int64_t active_cells = 0;
 
@@ -103,9 +103,9 @@ class MetacellTriangulator {
   // The metacell being triangulated.
   std::array<int64_t, 3> origin_{};
   std::array<int, 3> extent_{};
-  std::array<std::array<uint8_t, 17>, 3> on_plane_{};  // [axis][local]: lies on a plane between metacells
+  std::array<std::array<uint8_t, 17>, 3> on_plane_{};   // [axis][local]: lies on a plane between metacells
   std::array<std::array<double, 17>, 3> coordinate_{};  // [axis][local]: the global coordinate
-  std::vector<T> values_;
+  std::vector<T> values_;             // the record's samples, then padding that row compares may read
   std::vector<uint32_t> row_inside_;  // bit i of row j + side·k: vertex (i, j, k) is inside
   // A vertex row's intersected edges along one axis: bit i set for the edge from vertex (i, j, k).
   struct CrossedRow {

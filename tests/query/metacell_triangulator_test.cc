@@ -2,12 +2,12 @@
 // oracle on random volumes of every sample type.
 #include "query/metacell_triangulator.h"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <random>
 #include <set>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "query/isosurface.h"
 #include "query/mesh_sink.h"
@@ -26,14 +26,15 @@ using testing::SameMesh;
 using testing::Volume;
 
 // Odd sizes: one-cell-thick grids, partial metacells, a single cell.
-const std::vector<Dims> kDims = {{2, 2, 2}, {2, 7, 3}, {9, 2, 13}, {17, 11, 5}, {13, 13, 13}, {33, 9, 17}, {5, 18, 2}};
+const std::vector<Dims> kDims = {{2, 2, 2},    {2, 7, 3},   {9, 2, 13}, {17, 11, 5},
+                                 {13, 13, 13}, {33, 9, 17}, {5, 18, 2}};
 
 template <typename T>
 Mesh Extract(const Records& records, Dims dims, int m, double iso, IsosurfaceOptions options,
              IsosurfaceStats* stats = nullptr) {
   MemoryMeshSink sink;
-  const Status s = ExtractIsosurface<T>(records.bytes.data(), records.count, MetacellGrid(dims, m), iso, options,
-                                        &sink, stats);
+  const Status s = ExtractIsosurface<T>(records.bytes.data(), records.count, MetacellGrid(dims, m), iso,
+                                        options, &sink, stats);
   EXPECT_TRUE(s.ok()) << s.message();
   EXPECT_TRUE(sink.finished());
   return sink.TakeMesh();
@@ -41,14 +42,16 @@ Mesh Extract(const Records& records, Dims dims, int m, double iso, IsosurfaceOpt
 
 // levels values lo, lo + step, ...; isovalues that hit data values, lie between them and outside.
 template <typename T>
-void CheckAgainstReference(double lo, double step, int levels, const std::vector<double>& isos) {
+void CheckAgainstReference(double lo, double step, int levels, const std::vector<double>& isos,
+                           const std::vector<int>& metacell_sizes = {4, 8}) {
   uint32_t seed = 1;
   for (const Dims& dims : kDims) {
     const Volume<T> volume = RandomVolume<T>(dims, seed++, lo, step, levels);
-    for (int m : {4, 8}) {
+    for (int m : metacell_sizes) {
       const Records records = EncodeRecords(volume, m);
       for (double iso : isos) {
-        SCOPED_TRACE("dims " + DimsToString(dims) + " m " + std::to_string(m) + " iso " + std::to_string(iso));
+        SCOPED_TRACE("dims " + DimsToString(dims) + " m " + std::to_string(m) + " iso " +
+                     std::to_string(iso));
         IsosurfaceOptions options;
         options.threads = 3;
         options.records_per_batch = 2;  // many batches: vertices shared across batches
@@ -77,6 +80,19 @@ TEST(MetacellTriangulatorTest, Int16MatchesBruteForce) {
   CheckAgainstReference<int16_t>(-300, 100, 7, {-300, -100, 0, 50.5, 300});
 }
 
+// The inside masks of vertex rows are built many samples at a time for 8- and 16-bit types:
+// values and isovalues at the ends of each type's range, and 17-vertex rows (m = 16).
+TEST(MetacellTriangulatorTest, RowMasksHoldAtTheEndsOfEveryTypeRangeAndForEveryMetacellSize) {
+  CheckAgainstReference<uint8_t>(250, 1, 6, {250, 252.5, 255}, {4, 8, 16});
+  CheckAgainstReference<uint8_t>(0, 1, 3, {0, 1, 1.5}, {16});
+  CheckAgainstReference<uint16_t>(32766, 1, 4, {32767, 32768, 32768.5}, {8, 16});
+  CheckAgainstReference<uint16_t>(65532, 1, 4, {65532, 65535}, {16});
+  CheckAgainstReference<uint16_t>(0, 1, 3, {0, 1, 2}, {16});
+  CheckAgainstReference<int16_t>(-32768, 16384, 4, {-32768, -1, 0, 16384}, {8, 16});
+  CheckAgainstReference<int16_t>(32764, 1, 4, {32765.5, 32767}, {16});
+  CheckAgainstReference<float>(-1, 0.5, 5, {-1, 0.25, 1}, {16});
+}
+
 TEST(MetacellTriangulatorTest, FloatMatchesBruteForce) {
   CheckAgainstReference<float>(-1, 0.25, 9, {-1, 0, 0.25, 0.1, 1});
 }
@@ -94,11 +110,13 @@ TEST(MetacellTriangulatorTest, ActiveRecordsInAnyOrderGiveTheSameMesh) {
     std::shuffle(order.begin(), order.end(), std::mt19937(3));
     Records shuffled = active;
     for (size_t i = 0; i < order.size(); ++i) {
-      std::copy_n(active.record(order[i]), active.record_bytes, shuffled.bytes.data() + i * active.record_bytes);
+      std::copy_n(active.record(order[i]), active.record_bytes,
+                  shuffled.bytes.data() + i * active.record_bytes);
     }
     IsosurfaceOptions options;
     options.records_per_batch = 3;
-    EXPECT_TRUE(SameMesh(Extract<float>(all, dims, m, 0, options), Extract<float>(shuffled, dims, m, 0, options)));
+    EXPECT_TRUE(
+        SameMesh(Extract<float>(all, dims, m, 0, options), Extract<float>(shuffled, dims, m, 0, options)));
   }
 }
 
@@ -112,7 +130,8 @@ TEST(MetacellTriangulatorTest, OutputDoesNotDependOnThreadCount) {
   one.normals = true;
   IsosurfaceOptions many = one;
   many.threads = 4;
-  const Mesh a = Extract<int16_t>(records, dims, 4, 0.5, one), b = Extract<int16_t>(records, dims, 4, 0.5, many);
+  const Mesh a = Extract<int16_t>(records, dims, 4, 0.5, one),
+             b = Extract<int16_t>(records, dims, 4, 0.5, many);
   EXPECT_EQ(a.positions, b.positions);
   EXPECT_EQ(a.normals, b.normals);
   EXPECT_EQ(a.triangles, b.triangles);
@@ -123,7 +142,8 @@ TEST(MetacellTriangulatorTest, MarksVerticesOnPlanesBetweenMetacellsAsShared) {
   const Volume<uint8_t> volume = RandomVolume<uint8_t>(dims, 5, 0, 1, 2);
   const Records records = EncodeRecords(volume, 8);
   ASSERT_EQ(records.count, 2u);
-  MetacellTriangulator<uint8_t> triangulator(MetacellGrid(dims, 8), 0.5, false);  // vertices at edge midpoints
+  MetacellTriangulator<uint8_t> triangulator(MetacellGrid(dims, 8), 0.5,
+                                             false);  // vertices at edge midpoints
   ASSERT_TRUE(triangulator.Add(records.record(0)).ok());
   const BatchMesh batch = triangulator.TakeBatch();
   ASSERT_FALSE(batch.shared.empty());
