@@ -11,24 +11,70 @@ struct Cubic {
   double operator()(double s) const { return ((c[3] * s + c[2]) * s + c[1]) * s + c[0]; }
 };
 
-// Trilinear interpolant minus λ along q + s·d, as a cubic in s.
+// Trilinear interpolant minus λ along q + s·d, as a cubic in s: the interpolation factored by axis
+// (x edges are linear in s, y faces quadratic, the z interpolation cubic).
 Cubic AlongRay(const CellCorners& cell, const Vec3& q, const Vec3& d, double iso) {
-  Cubic f{{-iso, 0, 0, 0}};
-  for (int corner = 0; corner < 8; ++corner) {
-    // Weight of the corner: product over axes of (α + β s), α + β s = q_a + s d_a or 1 − q_a − s d_a.
-    double a[3], b[3];
-    for (int axis = 0; axis < 3; ++axis) {
-      const bool upper = (corner >> axis) & 1;
-      a[axis] = upper ? q[axis] : 1 - q[axis];
-      b[axis] = upper ? d[axis] : -d[axis];
-    }
-    const double v = cell.v[corner];
-    f.c[0] += v * a[0] * a[1] * a[2];
-    f.c[1] += v * (b[0] * a[1] * a[2] + a[0] * b[1] * a[2] + a[0] * a[1] * b[2]);
-    f.c[2] += v * (b[0] * b[1] * a[2] + b[0] * a[1] * b[2] + a[0] * b[1] * b[2]);
-    f.c[3] += v * b[0] * b[1] * b[2];
+  const double* v = cell.v;
+  // Along x: edge e = v0 + (v1 − v0)(q.x + s d.x) = e0 + e1 s, for the edges (y, z) = 00, 10, 01, 11.
+  double e0[4], e1[4];
+  for (int e = 0; e < 4; ++e) {
+    const double dv = v[2 * e + 1] - v[2 * e];
+    e0[e] = v[2 * e] + dv * q.x;
+    e1[e] = dv * d.x;
   }
-  return f;
+  // Along y: face f = edge(y=0) + (edge(y=1) − edge(y=0))(q.y + s d.y) = f0 + f1 s + f2 s², for z = 0, 1.
+  double f0[2], f1[2], f2[2];
+  for (int z = 0; z < 2; ++z) {
+    const double a0 = e0[2 * z + 1] - e0[2 * z], a1 = e1[2 * z + 1] - e1[2 * z];
+    f0[z] = e0[2 * z] + a0 * q.y;
+    f1[z] = e1[2 * z] + a0 * d.y + a1 * q.y;
+    f2[z] = a1 * d.y;
+  }
+  // Along z: face(z=0) + (face(z=1) − face(z=0))(q.z + s d.z).
+  const double b0 = f0[1] - f0[0], b1 = f1[1] - f1[0], b2 = f2[1] - f2[0];
+  return Cubic{{f0[0] + b0 * q.z - iso, f1[0] + b0 * d.z + b1 * q.z, f2[0] + b1 * d.z + b2 * q.z, b2 * d.z}};
+}
+
+// The cubic's Bernstein coefficients on [0, length] all lie on one side of 0 (inside: >= 0): its values
+// there are convex combinations of them, so it keeps one inside-ness and has no crossing.
+bool NoCrossingOnSegment(const Cubic& f, double length) {
+  const double h = length / 3;
+  const double b0 = f.c[0];
+  const double b1 = b0 + f.c[1] * h;
+  const double b2 = b1 + (f.c[1] + f.c[2] * 3 * h) * h;
+  const double b3 = f(length);
+  const double lo = std::min(std::min(b0, b1), std::min(b2, b3));
+  const double hi = std::max(std::max(b0, b1), std::max(b2, b3));
+  return lo >= 0 || hi < 0;
+}
+
+// The crossing inside a monotone piece [lo, hi] whose ends differ in inside-ness (f_lo, f_hi):
+// Newton's method from the secant point, kept inside the shrinking bracket; a step that would
+// leave it, or is not below half the step before, bisects instead (so it never does worse than
+// bisection). Stops when a step or the bracket is below kRootTolerance.
+double RootInBracket(const Cubic& f, double lo, double hi, double f_lo, double f_hi) {
+  constexpr double kRootTolerance = 1e-12;
+  const bool inside_lo = f_lo >= 0;
+  double s = std::clamp(lo + (hi - lo) * (f_lo / (f_lo - f_hi)), lo, hi);
+  double step_before = hi - lo;
+  for (int it = 0; it < 100; ++it) {
+    const double value = f(s);
+    if (value == 0) return s;
+    ((value >= 0) == inside_lo ? lo : hi) = s;
+    if (hi - lo <= kRootTolerance) break;
+    const double slope = (3 * f.c[3] * s + 2 * f.c[2]) * s + f.c[1];
+    const double next = s - value / slope;  // slope 0 or NaN steps: rejected below
+    double step = std::abs(next - s);
+    if (next > lo && next < hi && step <= 0.5 * step_before) {
+      s = next;
+      if (step <= kRootTolerance) return s;
+    } else {
+      s = 0.5 * (lo + hi);
+      step = 0.5 * (hi - lo);
+    }
+    step_before = step;
+  }
+  return 0.5 * (lo + hi);
 }
 
 }  // namespace
@@ -40,6 +86,7 @@ std::optional<double> IntersectTrilinearCell(const CellCorners& cell, const Vec3
   const Vec3 q = p + d * t0;
   const double length = t1 - t0;
   const Cubic f = AlongRay(cell, q, d, iso);
+  if (NoCrossingOnSegment(f, length)) return std::nullopt;
 
   // Extrema: roots of f' = 3 c3 s^2 + 2 c2 s + c1 inside (0, length), sorted.
   double cuts[4] = {0, 0, 0, 0};
@@ -63,21 +110,11 @@ std::optional<double> IntersectTrilinearCell(const CellCorners& cell, const Vec3
   }
   cuts[n++] = length;
 
+  double f_lo = f(cuts[0]);
   for (int k = 0; k + 1 < n; ++k) {
-    double lo = cuts[k], hi = cuts[k + 1];
-    double f_lo = f(lo);
-    const bool inside_lo = f_lo >= 0;
-    if (inside_lo == (f(hi) >= 0)) continue;
-    // Monotone piece with one crossing: bisect on inside-ness.
-    for (int it = 0; it < 100 && hi - lo > 1e-13 * (1 + length); ++it) {
-      const double mid = 0.5 * (lo + hi);
-      if ((f(mid) >= 0) == inside_lo) {
-        lo = mid;
-      } else {
-        hi = mid;
-      }
-    }
-    return t0 + 0.5 * (lo + hi);
+    const double f_hi = f(cuts[k + 1]);
+    if ((f_lo >= 0) != (f_hi >= 0)) return t0 + RootInBracket(f, cuts[k], cuts[k + 1], f_lo, f_hi);
+    f_lo = f_hi;
   }
   return std::nullopt;
 }

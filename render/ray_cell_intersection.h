@@ -1,8 +1,10 @@
 // Exact intersection of a ray with the isosurface of one trilinear cell (Marmitt et al. 2004):
-// along the ray the trilinear interpolant is a cubic in t; its extrema split the segment into
-// monotone pieces, the first piece whose ends lie on different sides of λ holds the first
-// crossing, which bisection then pins down to ~1e-12 voxel. Not a sampled approximation: every
-// sign change of odd multiplicity is found.
+// along the ray the trilinear interpolant is a cubic in t. A segment whose cubic has all Bernstein
+// coefficients on one side of λ has no crossing (convex hull) and is rejected at once; otherwise the
+// cubic's extrema split the segment into monotone pieces, the first piece whose ends lie on
+// different sides of λ holds the first crossing, and a safeguarded Newton iteration inside that
+// bracket pins it down to ~1e-12 voxel. Not a sampled approximation: every sign change of odd
+// multiplicity is found.
 // "Inside" is value >= λ (DESIGN.md); a crossing is a change of inside-ness along the ray.
 // Pure functions; thread-safe.
 #pragma once
