@@ -20,6 +20,7 @@ voxstore_library(voxstore_render
   transfer_function_json.cc
   transfer_function_preintegration.cc
   transfer_function_presets.cc
+  transfer_function_step_table.cc
 )
 target_link_libraries(voxstore_render PUBLIC voxstore_index voxstore_storage
   PRIVATE PNG::PNG OpenEXR::OpenEXR nlohmann_json::nlohmann_json)

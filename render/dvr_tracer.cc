@@ -23,12 +23,12 @@ bool RayMeetsBox(const Ray& ray, const Vec3& lo, const Vec3& hi) {
   return RayBox(ray, lo - slack, hi + slack, &t0, &t1) && t1 >= 0;
 }
 
-// The trilinear interpolant of the cell whose corner k (bits x, y, z) is c[corner[k]], at weights
+// The trilinear interpolant of the cell with corner values c (corner k: bits x, y, z) at weights
 // w: seven lerps in float (exact at the corners).
-[[gnu::always_inline]] inline float Trilinear(const float* c, const int* corner, const float* w) {
+[[gnu::always_inline]] inline float Trilinear(const float* c, const float* w) {
   auto lerp = [](float p, float q, float t) { return p + (q - p) * t; };
-  const float y0 = lerp(lerp(c[corner[0]], c[corner[1]], w[0]), lerp(c[corner[2]], c[corner[3]], w[0]), w[1]);
-  const float y1 = lerp(lerp(c[corner[4]], c[corner[5]], w[0]), lerp(c[corner[6]], c[corner[7]], w[0]), w[1]);
+  const float y0 = lerp(lerp(c[0], c[1], w[0]), lerp(c[2], c[3], w[0]), w[1]);
+  const float y1 = lerp(lerp(c[4], c[5], w[0]), lerp(c[6], c[7], w[0]), w[1]);
   return lerp(y0, y1, w[2]);
 }
 
@@ -96,7 +96,7 @@ void DvrTracer::CompositeSpan(const Ray& ray, const DvrBlockMemo::Slot& slot, co
   const int plane = side * side;
   const int corner[8] = {0, 1, side, side + 1, plane, plane + 1, plane + side, plane + side + 1};  // cell-relative
   const TransferFunction& tf = *frame_.tf;
-  const bool one_d = !tf.two_d() && !tf.points().empty();
+  const StepSampleTable* one_d = samples_ ? &*samples_ : nullptr;
   const PreintegratedTransferFunction* preintegrated = frame_.preintegrated;
   const double ert = frame_.ert;
   // The ray's state in locals for the loop (no stores through the pointers per sample).
@@ -104,24 +104,46 @@ void DvrTracer::CompositeSpan(const Ray& ray, const DvrBlockMemo::Slot& slot, co
   double opacity_sum = state->alpha, first_t = state->first_t, last_value = state->last_value;
   int64_t last_index = state->last_index, composited = 0;
   bool done = false;
-  for (; i < end; ++i) {
-    const Vec3 local = ray.origin + ray.dir * (static_cast<double>(i) * step) - o;
+  // The block-entry sample's position is exact; later ones step by Δt·dir (drift ~1e-12 voxel).
+  const Vec3 entry = ray.origin + ray.dir * (static_cast<double>(i) * step) - o;
+  double local[3] = {entry.x, entry.y, entry.z};
+  const double delta[3] = {ray.dir.x * step, ray.dir.y * step, ray.dir.z * step};
+  const int last_cell[3] = {cells[0] - 1, cells[1] - 1, cells[2] - 1};
+  // Consecutive samples often share a cell: its corners (and visibility) are gathered once.
+  int cell_base = -1;
+  bool cell_visible = false;
+  float cv[8], cg[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  for (; i < end; ++i, local[0] += delta[0], local[1] += delta[1], local[2] += delta[2]) {
     int c[3];
     float w[3];
     for (int a = 0; a < 3; ++a) {
-      // Truncation is floor for local >= 0 and clamps to 0 below it, like floor then clamp.
-      c[a] = std::clamp(static_cast<int>(local[a]), 0, cells[a] - 1);
-      w[a] = std::clamp(static_cast<float>(local[a] - c[a]), 0.f, 1.f);
+      // Truncation is floor for local >= 0 and clamps to 0 below it, like floor then clamp. A
+      // sample lies in the block's box up to rounding, so w is in [0, 1] up to rounding.
+      c[a] = std::min(static_cast<int>(local[a]), last_cell[a]);
+      w[a] = static_cast<float>(local[a] - c[a]);
     }
-    if (!((visible >> ((c[0] >> 1) + leaves * ((c[1] >> 1) + leaves * (c[2] >> 1)))) & 1)) continue;
     const int base = c[0] + side * (c[1] + side * c[2]);
-    const double v = Trilinear(vals + base, corner, w);
+    if (base != cell_base) {
+      cell_base = base;
+      cell_visible = (visible >> ((c[0] >> 1) + leaves * ((c[1] >> 1) + leaves * (c[2] >> 1)))) & 1;
+      if (cell_visible) {
+        for (int k = 0; k < 8; ++k) cv[k] = vals[base + corner[k]];
+        if (grads)
+          for (int k = 0; k < 8; ++k) cg[k] = grads[base + corner[k]];
+      }
+    }
+    if (!cell_visible) continue;
+    const double v = Trilinear(cv, w);
     float rgb[3];
     double alpha;
     if (preintegrated) {
       preintegrated->Segment(last_index == i - 1 ? last_value : v, v, step, rgb, &alpha);
+    } else if (one_d) {
+      const StepSampleTable::Entry s = (*one_d)(v);
+      rgb[0] = s.r, rgb[1] = s.g, rgb[2] = s.b;
+      alpha = s.alpha;
     } else {
-      const TfSample s = one_d ? tf.Evaluate1D(v) : tf.Evaluate(v, grads ? Trilinear(grads + base, corner, w) : 0.f);
+      const TfSample s = tf.Evaluate(v, Trilinear(cg, w));
       rgb[0] = s.r, rgb[1] = s.g, rgb[2] = s.b;
       alpha = alpha_(s.opacity);
     }
@@ -132,7 +154,7 @@ void DvrTracer::CompositeSpan(const Ray& ray, const DvrBlockMemo::Slot& slot, co
     double light = 1;
     if (frame_.shading) {
       CellCorners cell;
-      for (int k = 0; k < 8; ++k) cell.v[k] = vals[base + corner[k]];
+      std::copy(cv, cv + 8, cell.v);
       const Vec3 n = TrilinearGradient(cell, {w[0], w[1], w[2]});
       const double len = Length(n);
       light = kAmbient + (1 - kAmbient) * (len > 0 ? std::abs(Dot(n, ray.dir)) / len : 1.0);

@@ -2,7 +2,7 @@
 // hybrid caster (lists, then BONO continuation) and the k = 0 baseline (BONO traversal only).
 //
 // Sampling follows DESIGN.md ("DVR sampling"): sample i sits at t = i·Δt from the eye; α =
-// 1 − exp(−opacity·Δt) (StepAlphaTable); front-to-back C += (1 − A)·α·rgb, A += (1 − A)·α (eqs. 2.2–2.3); a ray
+// 1 − exp(−opacity·Δt) (StepSampleTable for 1D functions, StepAlphaTable for 2D); front-to-back C += (1 − A)·α·rgb, A += (1 − A)·α (eqs. 2.2–2.3); a ray
 // stops once A >= ert. A block owns the samples with t in [t_enter, t_exit) of its exact box, so
 // blocks, which tile space, own disjoint samples and skipping a block never moves a sample.
 // Transparent BONO nodes and blocks (block_discrimination.h) are skipped; inside a block, the
@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <span>
 
 #include "render/block_discrimination.h"
@@ -29,6 +30,7 @@
 #include "render/paged_volume.h"
 #include "render/transfer_function.h"
 #include "render/transfer_function_preintegration.h"
+#include "render/transfer_function_step_table.h"
 
 namespace voxstore::render {
 
@@ -72,7 +74,9 @@ class DvrTracer {
   // `gradient` is the magnitude volume (gradient.h), required when frame.tf uses gradients.
   DvrTracer(PagedVolume* values, PagedVolume* gradient, const DvrFrame& frame)
       : values_(values), gradient_(gradient), frame_(frame),
-        alpha_(frame.tf->PeakOpacity(), static_cast<float>(frame.step)) {}
+        alpha_(frame.tf->PeakOpacity(), static_cast<float>(frame.step)) {
+    if (!frame.tf->two_d() && !frame.tf->points().empty()) samples_.emplace(*frame.tf, static_cast<float>(frame.step));
+  }
 
   // Class of BONO node `node` (same index in both BONO trees).
   BlockClass ClassifyBonoNode(uint32_t node) const;
@@ -98,7 +102,8 @@ class DvrTracer {
   PagedVolume* values_;
   PagedVolume* gradient_;
   DvrFrame frame_;
-  StepAlphaTable alpha_;  // the point model's α for frame_.step
+  StepAlphaTable alpha_;                   // the point model's α for frame_.step (2D functions)
+  std::optional<StepSampleTable> samples_;  // the point model of a 1D function
 };
 
 }  // namespace voxstore::render
