@@ -32,9 +32,10 @@ bool RayMeetsBox(const Ray& ray, const Vec3& lo, const Vec3& hi) {
   return lerp(y0, y1, w[2]);
 }
 
-// The first sample index i >= 0 with i·Δt >= t (t >= 0), exactly as the products compare.
-int64_t FirstSampleAtOrAfter(double t, double step) {
-  int64_t i = static_cast<int64_t>(std::ceil(t / step));
+// The first sample index i >= 0 with i·Δt >= t (t >= 0), exactly as the products compare
+// (inv_step = 1 / Δt gives the first guess).
+int64_t FirstSampleAtOrAfter(double t, double step, double inv_step) {
+  int64_t i = static_cast<int64_t>(std::ceil(t * inv_step));
   while (static_cast<double>(i) * step < t) ++i;
   while (i > 0 && static_cast<double>(i - 1) * step >= t) --i;
   return i;
@@ -85,11 +86,10 @@ void DvrTracer::CompositeSpan(const Ray& ray, const DvrBlockMemo::Slot& slot, co
                               const std::array<int, 3>& cells, double t0, double t1, DvrRayState* state,
                               DvrRayWork* work) const {
   const double step = frame_.step;
-  const int64_t end = FirstSampleAtOrAfter(t1, step);  // the samples i·Δt < t1
-  int64_t i = FirstSampleAtOrAfter(t0, step);
+  const int64_t end = FirstSampleAtOrAfter(t1, step, inv_step_);  // the samples i·Δt < t1
+  int64_t i = FirstSampleAtOrAfter(t0, step, inv_step_);
   if (i >= end || state->done) return;
-  const int side = values_->grid().side();
-  const int leaves = values_->grid().b() / 2;  // octree leaves (2 × 2 × 2 cells) per axis
+  const int side = side_, leaves = leaves_;
   const uint64_t visible = slot.payload.visible_leaves;
   const float* vals = slot.block->values.data();
   const float* grads = slot.payload.gradient ? slot.payload.gradient->values.data() : nullptr;

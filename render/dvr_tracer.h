@@ -74,6 +74,7 @@ class DvrTracer {
   // `gradient` is the magnitude volume (gradient.h), required when frame.tf uses gradients.
   DvrTracer(PagedVolume* values, PagedVolume* gradient, const DvrFrame& frame)
       : values_(values), gradient_(gradient), frame_(frame),
+        side_(values->grid().side()), leaves_(values->grid().b() / 2), inv_step_(1 / frame.step),
         alpha_(frame.tf->PeakOpacity(), static_cast<float>(frame.step)) {
     if (!frame.tf->two_d() && !frame.tf->points().empty()) samples_.emplace(*frame.tf, static_cast<float>(frame.step));
   }
@@ -102,6 +103,9 @@ class DvrTracer {
   PagedVolume* values_;
   PagedVolume* gradient_;
   DvrFrame frame_;
+  int side_;                // the values_ blocks' vertices per axis
+  int leaves_;              // octree leaves (2 × 2 × 2 cells) per block axis
+  double inv_step_;         // 1 / frame_.step
   StepAlphaTable alpha_;                   // the point model's α for frame_.step (2D functions)
   std::optional<StepSampleTable> samples_;  // the point model of a 1D function
 };
