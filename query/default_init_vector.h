@@ -1,6 +1,7 @@
 // DefaultInitVector: a std::vector whose resize() leaves new elements of trivial types
 // uninitialized (default- instead of value-initialized), for buffers that are written in full
-// right after they grow: the triangulator's batch vertices and triangles, the merger's output.
+// right after they grow: the triangulator's batch vertices and triangles, the merger's output,
+// the PLY writer's spool buffers.
 // Same ownership and thread safety as std::vector.
 #pragma once
 

@@ -1,10 +1,12 @@
 #include "query/ply_writer.h"
 
+#include <algorithm>
 #include <cstring>
 #include <ostream>
 #include <random>
 #include <vector>
 
+#include "query/default_init_vector.h"
 #include "storage/base/endian.h"
 
 namespace voxstore::query {
@@ -20,11 +22,12 @@ class PlyWriter::Spool {
     buffer_.reserve(kSpoolBufferBytes);
     return Status::Ok();
   }
-  // Appends n bytes; REQUIRES n <= kSpoolBufferBytes.
-  Status Write(const void* data, size_t n) {
+  // Appends n bytes for the caller to fill through the returned pointer, valid until the next
+  // call; REQUIRES n <= kSpoolBufferBytes.
+  Result<char*> Extend(size_t n) {
     if (buffer_.size() + n > kSpoolBufferBytes) VOXSTORE_RETURN_IF_ERROR(Flush());
-    buffer_.append(static_cast<const char*>(data), n);
-    return Status::Ok();
+    buffer_.resize(buffer_.size() + n);
+    return buffer_.data() + buffer_.size() - n;
   }
   Status Close() {
     VOXSTORE_RETURN_IF_ERROR(Flush());
@@ -46,7 +49,7 @@ class PlyWriter::Spool {
   FileSystem* fs_;
   std::string path_;
   std::unique_ptr<WritableFile> file_;
-  std::string buffer_;
+  DefaultInitVector<char> buffer_;  // filled in full by Extend()'s callers
   bool created_ = false;
 };
 
@@ -101,14 +104,19 @@ Status PlyWriter::AddVertices(std::span<const float> positions, std::span<const 
     return failure_ = Status::Unsupported(name_ + ": more than " + std::to_string(kMaxVertices) +
                                           " vertices; PLY int vertex indices cannot address them");
   }
-  for (size_t v = 0; v < count; ++v) {
-    char record[24];
-    for (int k = 0; k < 3; ++k) StoreLE(record + 4 * k, positions[3 * v + k]);
-    if (normals_) {
-      for (int k = 0; k < 3; ++k) StoreLE(record + 12 + 4 * k, normals[3 * v + k]);
+  // Records are encoded straight into the spool's buffer, as many at a time as it holds.
+  const size_t record_bytes = normals_ ? 24 : 12, per_chunk = kSpoolBufferBytes / record_bytes;
+  for (size_t first = 0; first < count; first += per_chunk) {
+    const size_t n = std::min(per_chunk, count - first);
+    Result<char*> out = vertex_spool_->Extend(n * record_bytes);
+    if (!out.ok()) return failure_ = out.status().WithContext(name_);
+    char* record = *out;
+    for (size_t v = first; v < first + n; ++v, record += record_bytes) {
+      for (int k = 0; k < 3; ++k) StoreLE(record + 4 * k, positions[3 * v + k]);
+      if (normals_) {
+        for (int k = 0; k < 3; ++k) StoreLE(record + 12 + 4 * k, normals[3 * v + k]);
+      }
     }
-    Status s = vertex_spool_->Write(record, normals_ ? 24 : 12);
-    if (!s.ok()) return failure_ = s.WithContext(name_);
   }
   vertices_ += count;
   return Status::Ok();
@@ -121,19 +129,24 @@ Status PlyWriter::AddTriangles(std::span<const uint32_t> indices) {
     return Status::InvalidArgument(name_ + ": " + std::to_string(indices.size()) +
                                    " triangle indices; expected a multiple of 3");
   }
-  for (size_t t = 0; t < indices.size(); t += 3) {
-    char record[13];
-    record[0] = 3;
-    for (int k = 0; k < 3; ++k) {
-      if (indices[t + k] >= vertices_) {
-        return failure_ = Status::InvalidArgument(name_ + ": triangle names vertex " +
-                                                  std::to_string(indices[t + k]) + "; only " +
-                                                  std::to_string(vertices_) + " vertices added");
+  constexpr size_t kRecordBytes = 13, kPerChunk = kSpoolBufferBytes / kRecordBytes;
+  const size_t count = indices.size() / 3;
+  for (size_t first = 0; first < count; first += kPerChunk) {
+    const size_t n = std::min(kPerChunk, count - first);
+    Result<char*> out = face_spool_->Extend(n * kRecordBytes);
+    if (!out.ok()) return failure_ = out.status().WithContext(name_);
+    char* record = *out;
+    for (size_t t = 3 * first; t < 3 * (first + n); t += 3, record += kRecordBytes) {
+      record[0] = 3;
+      for (int k = 0; k < 3; ++k) {
+        if (indices[t + k] >= vertices_) {
+          return failure_ = Status::InvalidArgument(name_ + ": triangle names vertex " +
+                                                    std::to_string(indices[t + k]) + "; only " +
+                                                    std::to_string(vertices_) + " vertices added");
+        }
+        StoreLE(record + 1 + 4 * k, static_cast<int32_t>(indices[t + k]));
       }
-      StoreLE(record + 1 + 4 * k, static_cast<int32_t>(indices[t + k]));
     }
-    Status s = face_spool_->Write(record, sizeof(record));
-    if (!s.ok()) return failure_ = s.WithContext(name_);
   }
   triangles_ += indices.size() / 3;
   return Status::Ok();
@@ -144,7 +157,8 @@ std::string PlyWriter::Header() const {
       "ply\nformat binary_little_endian 1.0\ncomment voxstore isosurface in voxel space\nelement vertex " +
       std::to_string(vertices_) + "\nproperty float x\nproperty float y\nproperty float z\n";
   if (normals_) header += "property float nx\nproperty float ny\nproperty float nz\n";
-  header += "element face " + std::to_string(triangles_) + "\nproperty list uchar int vertex_indices\nend_header\n";
+  header +=
+      "element face " + std::to_string(triangles_) + "\nproperty list uchar int vertex_indices\nend_header\n";
   return header;
 }
 

@@ -1,10 +1,11 @@
 #include "query/ply_writer.h"
 
+#include <gtest/gtest.h>
+
+#include <algorithm>
 #include <memory>
 #include <random>
 #include <sstream>
-
-#include <gtest/gtest.h>
 
 #include "query/isosurface.h"
 #include "query/ply_reader.h"
@@ -21,10 +22,12 @@ class FailingFileSystem final : public FileSystem {
   FailingFileSystem(FileSystem* base, int fail_append, bool fail_renames)
       : base_(base), fail_append_(fail_append), fail_renames_(fail_renames) {}
 
-  Result<std::unique_ptr<ReadableFile>> NewReadableFile(const std::string& path, const FileOptions& o) override {
+  Result<std::unique_ptr<ReadableFile>> NewReadableFile(const std::string& path,
+                                                        const FileOptions& o) override {
     return base_->NewReadableFile(path, o);
   }
-  Result<std::unique_ptr<WritableFile>> NewWritableFile(const std::string& path, const FileOptions& o) override {
+  Result<std::unique_ptr<WritableFile>> NewWritableFile(const std::string& path,
+                                                        const FileOptions& o) override {
     VOXSTORE_ASSIGN_OR_RETURN(auto file, base_->NewWritableFile(path, o));
     return std::unique_ptr<WritableFile>(new Writable(this, std::move(file)));
   }
@@ -143,6 +146,36 @@ TEST(PlyWriterTest, WritesToAStreamAndRemovesItsSpools) {
   EXPECT_TRUE(fs->ListDir("tmp")->empty());
 }
 
+// One Add of more records than a spool buffer holds (1 MiB: 43690 vertices with normals, 80659
+// triangles) is encoded in several pieces; the file is the same as from many small Adds.
+TEST(PlyWriterTest, AddsLargerThanTheSpoolBufferRoundTrip) {
+  auto fs = NewMemoryFileSystem();
+  ASSERT_TRUE(fs->CreateDirs("tmp").ok());
+  const Mesh mesh = RandomMesh(100003, 200001, true, 4);
+  std::ostringstream whole, pieces;
+  auto writer = PlyWriter::ToStream(fs.get(), "tmp", &whole, true);
+  ASSERT_TRUE(writer.ok());
+  ASSERT_TRUE(WriteMesh(mesh, writer->get()).ok());
+  auto read = ParsePly(whole.str(), "<stdout>");
+  ASSERT_TRUE(read.ok()) << read.status().message();
+  ExpectSameArrays(mesh, *read);
+  auto small = PlyWriter::ToStream(fs.get(), "tmp", &pieces, true);
+  ASSERT_TRUE(small.ok());
+  for (size_t v = 0; v < mesh.vertex_count(); v += 1000) {
+    const size_t n = 3 * std::min<size_t>(1000, mesh.vertex_count() - v);
+    ASSERT_TRUE((*small)
+                    ->AddVertices(std::span<const float>(mesh.positions).subspan(3 * v, n),
+                                  std::span<const float>(mesh.normals).subspan(3 * v, n))
+                    .ok());
+  }
+  for (size_t t = 0; t < mesh.triangles.size(); t += 3000) {
+    const size_t n = std::min<size_t>(3000, mesh.triangles.size() - t);
+    ASSERT_TRUE((*small)->AddTriangles(std::span<const uint32_t>(mesh.triangles).subspan(t, n)).ok());
+  }
+  ASSERT_TRUE((*small)->Finish().ok());
+  EXPECT_EQ(whole.str(), pieces.str());
+}
+
 TEST(PlyWriterTest, WritesRealFiles) {
   voxstore::testing::ScratchDir dir;
   const Mesh mesh = RandomMesh(1000, 1500, true, 4);
@@ -185,7 +218,8 @@ TEST(PlyWriterTest, FailureKeepsThePreviousMeshAndLeavesNoTemporaries) {
   ASSERT_GT(appends, 6);
   for (int fail_append = 0; fail_append <= appends; ++fail_append) {
     const bool fail_renames = fail_append == 0;
-    SCOPED_TRACE(fail_renames ? std::string("rename fails") : "append " + std::to_string(fail_append) + " fails");
+    SCOPED_TRACE(fail_renames ? std::string("rename fails")
+                              : "append " + std::to_string(fail_append) + " fails");
     auto memory = NewMemoryFileSystem();
     ASSERT_TRUE(memory->CreateDirs("out").ok());
     {
