@@ -67,9 +67,18 @@ Status DvrTracer::FillExtra(const CachedBlock& block, DvrBlockExtra* extra) cons
 Status DvrTracer::TraceBlock(const Ray& ray, uint32_t id, DvrBlockMemo* memo, DvrRayState* state,
                              DvrRayWork* work) const {
   ++work->traversal_steps;
-  const BlockGrid& grid = values_->grid();
-  const Vec3 lo = ToVec(grid.Origin(id));
-  const std::array<int, 3> cells = grid.CellExtent(id);
+  // The block's first vertex and real cells (BlockGrid::Origin, CellExtent) with 32-bit divisions
+  // by the block counts kept by the tracer (BlockGrid::counts() divides too).
+  const int block_cells = grid_->b();
+  const Dims& d = grid_->dims();
+  const uint32_t row = id / block_counts_[0];
+  const std::array<int64_t, 3> origin = {int64_t{id % block_counts_[0]} * block_cells,
+                                         int64_t{row % block_counts_[1]} * block_cells,
+                                         int64_t{row / block_counts_[1]} * block_cells};
+  const std::array<int, 3> cells = {static_cast<int>(std::min<int64_t>(block_cells, d.x - 1 - origin[0])),
+                                    static_cast<int>(std::min<int64_t>(block_cells, d.y - 1 - origin[1])),
+                                    static_cast<int>(std::min<int64_t>(block_cells, d.z - 1 - origin[2]))};
+  const Vec3 lo = ToVec(origin);
   double t0, t1;
   if (!RayBox(ray, lo, lo + Vec3{double(cells[0]), double(cells[1]), double(cells[2])}, &t0, &t1) || t1 < 0) {
     return Status::Ok();

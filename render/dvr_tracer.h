@@ -74,6 +74,8 @@ class DvrTracer {
   // `gradient` is the magnitude volume (gradient.h), required when frame.tf uses gradients.
   DvrTracer(PagedVolume* values, PagedVolume* gradient, const DvrFrame& frame)
       : values_(values), gradient_(gradient), frame_(frame),
+        grid_(&values->grid()),
+        block_counts_{static_cast<uint32_t>(grid_->counts().x), static_cast<uint32_t>(grid_->counts().y)},
         side_(values->grid().side()), leaves_(values->grid().b() / 2), inv_step_(1 / frame.step),
         alpha_(frame.tf->PeakOpacity(), static_cast<float>(frame.step)) {
     if (!frame.tf->two_d() && !frame.tf->points().empty()) samples_.emplace(*frame.tf, static_cast<float>(frame.step));
@@ -103,6 +105,8 @@ class DvrTracer {
   PagedVolume* values_;
   PagedVolume* gradient_;
   DvrFrame frame_;
+  const BlockGrid* grid_;   // values_->grid()
+  uint32_t block_counts_[2];  // blocks along x and y
   int side_;                // the values_ blocks' vertices per axis
   int leaves_;              // octree leaves (2 × 2 × 2 cells) per block axis
   double inv_step_;         // 1 / frame_.step
