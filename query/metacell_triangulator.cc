@@ -198,21 +198,24 @@ void MetacellTriangulator<T>::CountVertices() {
   const uint32_t full = LowBits(ex[0] + 1);
   crossed_.clear();
   vertex_count_ = 0;
-  for (int axis = 0; axis < 3; ++axis) {
-    const int rows_y = ex[1] + (axis == 1 ? 0 : 1), rows_z = ex[2] + (axis == 2 ? 0 : 1);
-    const int neighbour = axis == 1 ? 1 : side_;  // row offset of the upper end (y, z edges)
+  // One pass per axis, each with its own row XOR (x: the row against itself shifted; y, z: against
+  // the neighbouring row).
+  auto scan = [&](uint8_t axis, int rows_y, int rows_z, auto crossed_of) {
     for (int k = 0; k < rows_z; ++k) {
+      const uint32_t* rows = row_inside_.data() + side_ * k;
       for (int j = 0; j < rows_y; ++j) {
-        const uint32_t r = row_inside_[j + side_ * k];
-        const uint32_t crossed =
-            axis == 0 ? (r ^ (r >> 1)) & LowBits(ex[0]) : (r ^ row_inside_[j + side_ * k + neighbour]) & full;
+        const uint32_t crossed = crossed_of(rows + j);
         if (crossed == 0) continue;
-        crossed_.push_back(
-            {crossed, static_cast<uint8_t>(axis), static_cast<uint8_t>(j), static_cast<uint8_t>(k)});
+        crossed_.push_back({crossed, axis, static_cast<uint8_t>(j), static_cast<uint8_t>(k)});
         vertex_count_ += RowBits(crossed);
       }
     }
-  }
+  };
+  const uint32_t x_edges = LowBits(ex[0]);
+  const int side = side_;
+  scan(0, ex[1] + 1, ex[2] + 1, [x_edges](const uint32_t* r) { return (*r ^ (*r >> 1)) & x_edges; });
+  scan(1, ex[1], ex[2] + 1, [full](const uint32_t* r) { return (r[0] ^ r[1]) & full; });
+  scan(2, ex[1] + 1, ex[2], [full, side](const uint32_t* r) { return (r[0] ^ r[side]) & full; });
 }
 
 // Stage 4: one vertex per intersected edge.
