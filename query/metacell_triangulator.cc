@@ -225,14 +225,24 @@ void MetacellTriangulator<T>::EmitVertices() {
   batch_.positions.resize(3 * (first + vertex_count_));
   if (normals_) batch_.normals.resize(3 * (first + vertex_count_));
   uint32_t vertex = static_cast<uint32_t>(first);
-  for (const CrossedRow& row : crossed_) {
-    const int axis = row.axis, j = row.j, k = row.k;
+  // Per axis its own loop, so that the axis is a constant inside it.
+  auto emit_row = [&]<int kAxis>(const CrossedRow& row) {
+    const int j = row.j, k = row.k;
     const uint32_t base = stride_[1] * static_cast<uint32_t>(j) + stride_[2] * static_cast<uint32_t>(k);
-    const int row_planes = (axis != 1 && on_plane_[1][j]) + (axis != 2 && on_plane_[2][k]);
+    const int row_planes = (kAxis != 1 && on_plane_[1][j]) + (kAxis != 2 && on_plane_[2][k]);
     for (uint32_t crossed = row.crossed; crossed != 0; crossed &= crossed - 1) {
       const int i = std::countr_zero(crossed);
-      const int planes = row_planes + (axis != 0 && on_plane_[0][i]);
-      EmitVertex(vertex++, base + static_cast<uint32_t>(i), axis, {i, j, k}, planes);
+      const int planes = row_planes + (kAxis != 0 && on_plane_[0][i]);
+      EmitVertex<kAxis>(vertex++, base + static_cast<uint32_t>(i), {i, j, k}, planes);
+    }
+  };
+  for (const CrossedRow& row : crossed_) {
+    if (row.axis == 0) {
+      emit_row.template operator()<0>(row);
+    } else if (row.axis == 1) {
+      emit_row.template operator()<1>(row);
+    } else {
+      emit_row.template operator()<2>(row);
     }
   }
 }
@@ -253,22 +263,23 @@ void MetacellTriangulator<T>::EmitTriangles() {
 }
 
 template <typename T>
-void MetacellTriangulator<T>::EmitVertex(uint32_t vertex, uint32_t lower, int axis,
-                                         const std::array<int, 3>& local, int planes) {
-  slot_vertex_[3 * lower + static_cast<uint32_t>(axis)] = vertex;
+template <int kAxis>
+void MetacellTriangulator<T>::EmitVertex(uint32_t vertex, uint32_t lower, const std::array<int, 3>& local,
+                                         int planes) {
+  slot_vertex_[3 * lower + static_cast<uint32_t>(kAxis)] = vertex;
   if (planes > 0) {
     const int64_t x = origin_[0] + local[0], y = origin_[1] + local[1], z = origin_[2] + local[2];
     const uint64_t edge =
-        3 * static_cast<uint64_t>(x + dims_[0] * (y + dims_[1] * z)) + static_cast<uint64_t>(axis);
+        3 * static_cast<uint64_t>(x + dims_[0] * (y + dims_[1] * z)) + static_cast<uint64_t>(kAxis);
     batch_.shared.push_back({edge, vertex, static_cast<uint8_t>(1 << planes)});
   }
-  const uint32_t upper = lower + stride_[axis];
+  const uint32_t upper = lower + stride_[kAxis];
   const double t =
       EdgeCrossing(static_cast<double>(values_[lower]), static_cast<double>(values_[upper]), iso_);
   float* position = batch_.positions.data() + 3 * size_t{vertex};
-  for (int b = 0; b < 3; ++b) position[b] = static_cast<float>(coordinate_[b][local[b]]);
-  position[axis] = static_cast<float>(coordinate_[axis][local[axis]] + t);
-  if (normals_) EmitNormal(vertex, lower, upper, axis, local, t);
+  for (int b = 0; b < 3; ++b)
+    position[b] = static_cast<float>(b == kAxis ? coordinate_[b][local[b]] + t : coordinate_[b][local[b]]);
+  if (normals_) EmitNormal(vertex, lower, upper, kAxis, local, t);
 }
 
 template <typename T>

@@ -84,8 +84,9 @@ class MetacellTriangulator {
   void EmitVertices();
   void EmitTriangles();
   // Writes batch vertex `vertex`: the crossing on the edge from local vertex `lower` (coordinates
-  // `local`) along `axis`, lying on `planes` planes between metacells; records it in slot_vertex_.
-  void EmitVertex(uint32_t vertex, uint32_t lower, int axis, const std::array<int, 3>& local, int planes);
+  // `local`) along kAxis, lying on `planes` planes between metacells; records it in slot_vertex_.
+  template <int kAxis>
+  void EmitVertex(uint32_t vertex, uint32_t lower, const std::array<int, 3>& local, int planes);
   // Writes the normal of batch vertex `vertex`, at parameter t on the edge from `lower` to `upper`.
   void EmitNormal(uint32_t vertex, uint32_t lower, uint32_t upper, int axis, const std::array<int, 3>& local,
                   double t);
