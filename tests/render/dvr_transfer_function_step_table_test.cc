@@ -15,31 +15,26 @@ std::vector<double> Channels(const TfSample& s, double step) { return {s.r, s.g,
 
 std::vector<double> Channels(const StepSampleTable::Entry& e) { return {e.r, e.g, e.b, e.alpha}; }
 
-// Against the exact function: within rounding (α: Δσ²·Δt²/8) in bins inside one segment, within
-// the function's change over the bin in bins that hold a control point; constant beyond the ends.
+// Against the exact function, at steps and bends too: colour within rounding, α within
+// Δσ²·Δt²/8 (Δσ: the opacity change over the value's table bin); constant beyond the ends.
 TEST(DvrStepSampleTableTest, MatchesTheExactPointModel) {
-  const TransferFunction tf = TransferFunction::OneD(
-      {{10, {0, 0, 0, 0}}, {20, {1, 0.5f, 0, 2}}, {20, {0, 1, 0, 1}}, {30, {0, 0, 1, 3}}});
-  const double first = 10, h = 20.0 / StepSampleTable::kEntries;
-  for (const float step : {0.25f, 0.5f, 2.0f}) {
-    const StepSampleTable table(tf, step);
-    for (int n = 0; n <= 200000; ++n) {
-      const double v = 5 + 30.0 * n / 200000;  // also beyond both ends
-      const std::vector<double> got = Channels(table(v)), exact = Channels(tf.Evaluate1D(v), step);
-      const double k = std::clamp(std::floor((v - first) / h), 0.0, double{StepSampleTable::kEntries});
-      const double lo = first + k * h, hi = lo + h;
-      const bool kink = (lo <= 20 && 20 <= hi) || lo <= first || hi >= 30;
-      // The function's change over the bin: its values at the bin's ends, the kink and v.
-      const std::vector<double> at_lo = Channels(tf.Evaluate1D(lo), step);
-      std::vector<double> change(4, 0);
-      for (const double x : {hi, 20.0, v}) {
-        const std::vector<double> c = Channels(tf.Evaluate1D(std::clamp(x, lo, hi)), step);
-        for (int ch = 0; ch < 4; ++ch) change[ch] = std::max(change[ch], std::abs(c[ch] - at_lo[ch]));
-      }
-      for (int ch = 0; ch < 4; ++ch) {
-        const double ds = std::abs(tf.Evaluate1D(hi).opacity - tf.Evaluate1D(lo).opacity) * step;
-        const double bound = kink ? 2 * change[ch] + 1e-6 : (ch == 3 ? ds * ds / 8 : 0) + 1e-6;
-        ASSERT_LE(std::abs(got[ch] - exact[ch]), bound) << "v " << v << " channel " << ch << " step " << step;
+  const std::vector<std::vector<TfPoint>> functions = {
+      {{10, {0, 0, 0, 0}}, {20, {1, 0.5f, 0, 2}}, {20, {0, 1, 0, 1}}, {30, {0, 0, 1, 3}}},
+      {{10, {0, 0, 0, 0}}, {10, {1, 1, 0, 4}}, {12.3, {0, 1, 1, 0.5f}}, {30, {1, 0, 1, 0}}, {30, {0, 0, 1, 2}}}};
+  for (const std::vector<TfPoint>& points : functions) {
+    const TransferFunction tf = TransferFunction::OneD(points);
+    const double first = 10, h = 20.0 / StepSampleTable::kEntries;
+    for (const float step : {0.25f, 0.5f, 2.0f}) {
+      const StepSampleTable table(tf, step);
+      for (int n = 0; n <= 200000; ++n) {
+        const double v = 5 + 30.0 * n / 200000;  // also beyond both ends
+        const std::vector<double> got = Channels(table(v)), exact = Channels(tf.Evaluate1D(v), step);
+        const double lo = first + std::clamp(std::floor((v - first) / h), 0.0, double{StepSampleTable::kEntries}) * h;
+        const double ds = std::abs(tf.Evaluate1D(lo + h).opacity - tf.Evaluate1D(lo).opacity) * step;
+        for (int ch = 0; ch < 4; ++ch) {
+          const double bound = (ch == 3 ? ds * ds / 8 : 0) + 1e-6;
+          ASSERT_LE(std::abs(got[ch] - exact[ch]), bound) << "v " << v << " channel " << ch << " step " << step;
+        }
       }
     }
   }
