@@ -4,7 +4,9 @@
 Results in bench/RESULTS.md, "## query (Tables 4.4, 4.5, goals)". Run it with /usr/bin/python3
 (Debian's python3-vtk9):
 
-  query_vs_vtk.py BUILD_DIR DATA_DIR [--scratch PARENT] [--repeats 5] [--threads 2]
+  query_vs_vtk.py BUILD_DIR DATA_DIR [--scratch PARENT] [--repeats 5] [--threads 2] [--only NAME]
+
+(--only: just the volumes whose name contains NAME, e.g. `--only vhm_hip_ct` for goal (c).)
 
 Volumes: 512^3 and 1024^3 uint8 rmi (step 250 of 270, written by `voxstore synth`; every isovalue
 of it is dense) and two real CTs of DATA_DIR: vhm_hip_ct at a dense and two sparse isovalues, ctbunny dense. Files go to a fresh directory
@@ -14,7 +16,10 @@ under PARENT (default $TMPDIR or /tmp), deleted at the end.
     (normals, gradients, scalars off), with vtkSMPTools.Initialize(threads) on its default backend.
   voxstore: `voxstore query --io mmap --count-only --threads N --json` on a store of the same volume
     (--no-blocks), after one untimed query that brings the brick file into the page cache (warm);
-    the time is the query's own seconds.total (index lookup, retrieval, triangulation).
+    the time is the query's own seconds.total (index lookup, retrieval, triangulation, merging;
+    the store already open, as FE's volume is already in memory). The last column, "process s", is
+    the whole `voxstore query` process as a user waits for it (start-up, opening the store and its
+    index, the query, exit), for reference.
 
 Every figure is the median of --repeats runs; FE's and voxstore's runs alternate, so machine load
 hits both alike. The script checks that both give the same triangle and vertex counts (exit 1 if
@@ -75,10 +80,14 @@ def flying_edges(image, iso):
 
 
 def voxstore_query(voxstore, store, iso, threads):
+    """The query's JSON statistics, with the process's wall-clock seconds added as "process"."""
+    start = time.perf_counter()
     out = subprocess.run([voxstore, "query", "--store", store, "--iso", str(iso), "--io", "mmap",
                           "--count-only", "--threads", str(threads), "--json"],
                          check=True, capture_output=True, text=True).stdout
-    return json.loads(out.splitlines()[0])
+    stats = json.loads(out.splitlines()[0])
+    stats["process"] = time.perf_counter() - start
+    return stats
 
 
 def grid_metacells(dims, m):
@@ -95,6 +104,7 @@ def main():
     parser.add_argument("--scratch", default=os.environ.get("TMPDIR", "/tmp"))
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--threads", type=int, default=2)
+    parser.add_argument("--only", default="", help="run only the volumes whose name contains this")
     args = parser.parse_args()
     voxstore = os.path.join(args.build, "tools", "voxstore")
     scratch = tempfile.mkdtemp(prefix="voxstore-vs-vtk.", dir=args.scratch)
@@ -106,11 +116,13 @@ def main():
           f"medians of {args.repeats}")
     print()
     print("| volume | iso | kind | active MC | active % of grid | triangles | vertices | FE s | voxstore s "
-          "| FE Mtri/s | voxstore Mtri/s | voxstore / FE |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+          "| FE Mtri/s | voxstore Mtri/s | voxstore / FE | process s |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     mismatches = 0
     try:
         for name, folder, dims, scalar_type, isos in VOLUMES:
+            if args.only not in name:
+                continue
             raw = os.path.join(scratch, "volume.raw")
             if folder is None:
                 subprocess.run([voxstore, "synth", "--kind", "rmi", "--dims", ",".join(map(str, dims)),
@@ -129,13 +141,14 @@ def main():
             grid = grid_metacells(dims, 8)
             for label, iso in isos:
                 voxstore_query(voxstore, store, iso, args.threads)  # warm the page cache
-                fe_s, ours_s, fe_counts, ours = [], [], None, None
+                fe_s, ours_s, process_s, fe_counts, ours = [], [], [], None, None
                 for _ in range(args.repeats):
                     seconds, tris, verts = flying_edges(image, iso)
                     fe_s.append(seconds)
                     fe_counts = (tris, verts)
                     ours = voxstore_query(voxstore, store, iso, args.threads)
                     ours_s.append(ours["seconds"]["total"])
+                    process_s.append(ours["process"])
                 fe_med, ours_med = statistics.median(fe_s), statistics.median(ours_s)
                 same = fe_counts == (ours["triangles"], ours["vertices"])
                 mismatches += not same
@@ -145,7 +158,7 @@ def main():
                 print(f"| {name} | {iso} | {label} | {ours['active_metacells']} | "
                       f"{100 * ours['active_metacells'] / grid:.2f} | {counts} | {fe_med:.3f} | {ours_med:.3f} | "
                       f"{fe_counts[0] / fe_med / 1e6:.2f} | {ours['triangles'] / ours_med / 1e6:.2f} | "
-                      f"{fe_med / ours_med:.2f} |", flush=True)
+                      f"{fe_med / ours_med:.2f} | {statistics.median(process_s):.3f} |", flush=True)
             del image
             shutil.rmtree(store)
     finally:
