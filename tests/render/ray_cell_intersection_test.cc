@@ -16,6 +16,16 @@ double Trilinear(const CellCorners& c, const Vec3& q) {
   return f;
 }
 
+// The ray parameter at which p + t·d leaves the unit cell (p inside it or on the ray towards it).
+double CellExit(const Vec3& p, const Vec3& d) {
+  double t1 = 1e9;
+  for (int a = 0; a < 3; ++a) {
+    if (d[a] > 0) t1 = std::min(t1, (1 - p[a]) / d[a]);
+    if (d[a] < 0) t1 = std::min(t1, -p[a] / d[a]);
+  }
+  return t1;
+}
+
 // Oracle: dense sampling plus bisection along the segment.
 std::optional<double> Marched(const CellCorners& c, const Vec3& p, const Vec3& d, double t0, double t1,
                               double iso) {
@@ -75,12 +85,7 @@ TEST(RayCellIntersectionTest, AgreesWithDenseMarchingOnRandomCells) {
     for (double& v : c.v) v = u(rng);
     const Vec3 p{u(rng), u(rng), u(rng)};
     Vec3 d = Normalize(Vec3{dir(rng), dir(rng), dir(rng)});
-    // Segment from p to where it leaves the cell.
-    double t1 = 1e9;
-    for (int a = 0; a < 3; ++a) {
-      if (d[a] > 0) t1 = std::min(t1, (1 - p[a]) / d[a]);
-      if (d[a] < 0) t1 = std::min(t1, -p[a] / d[a]);
-    }
+    const double t1 = CellExit(p, d);  // the segment from p to where it leaves the cell
     const double iso = 0.3 + 0.4 * u(rng);
     auto t = IntersectTrilinearCell(c, p, d, 0, t1, iso);
     auto oracle = Marched(c, p, d, 0, t1, iso);
@@ -139,11 +144,7 @@ TEST(RayCellIntersectionTest, NewtonRootMatchesPreciseBisectionOnRandomCells) {
     const Vec3 inner{u(rng), u(rng), u(rng)};
     const Vec3 d = Normalize(Vec3{dir(rng), dir(rng), dir(rng)});
     const Vec3 p = inner - d * 2.0;
-    double t1 = 1e9;
-    for (int a = 0; a < 3; ++a) {
-      if (d[a] > 0) t1 = std::min(t1, (1 - p[a]) / d[a]);
-      if (d[a] < 0) t1 = std::min(t1, -p[a] / d[a]);
-    }
+    const double t1 = CellExit(p, d);
     const double iso = 0.3 + 0.4 * u(rng);
     auto t = IntersectTrilinearCell(c, p, d, 2.0, t1, iso);
     auto oracle = BisectedPrecisely(c, p, d, 2.0, t1, iso);
