@@ -9,7 +9,6 @@ Usage: bench/dvr_before_after.py BEFORE_BINARY AFTER_BINARY [--data DIR] [--volu
 Prints the Markdown table (fps = views / sum of per-view median warm-frame seconds).
 """
 import argparse
-import json
 import os
 import statistics
 import sys
@@ -40,17 +39,8 @@ def main():
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "img.png")
-        for name, rel, type_name, points in dvr_bench.VOLUMES:
-            if name not in a.volumes.split(","):
-                continue
-            prepared = dvr_bench.prepare(a.after, a.data, tmp, name, rel)
-            if prepared is None:
-                print(f"{name}: not found, skipped", file=sys.stderr)
-                continue
-            raw, dims, store = prepared
-            tf = os.path.join(tmp, name + ".tf.json")
-            with open(tf, "w") as f:
-                json.dump({"type": "1d", "points": points}, f)
+        for name, type_name, raw, dims, store, tf, points in dvr_bench.prepared_volumes(
+                a.after, a.data, tmp, a.volumes.split(",")):
             fig = {}
             for k, threads in ((a.k, 2), (0, 2), (a.k, 1)):
                 seconds = {"before": [], "after": []}

@@ -133,6 +133,21 @@ def prepare(binary, data, tmp, name, rel):
     return raw, dims, store
 
 
+def prepared_volumes(binary, data, tmp, wanted):
+    """Yields (name, type_name, raw, dims, store, tf path, points) for each volume of VOLUMES named in `wanted`
+    that exists, ingested into a store under `tmp`, with its 1D transfer function written beside it."""
+    for name, rel, type_name, points in (v for v in VOLUMES if v[0] in wanted):
+        prepared = prepare(binary, data, tmp, name, rel)
+        if prepared is None:
+            print(f"{name}: {rel} missing under {data}, skipped", file=sys.stderr)
+            continue
+        raw, dims, store = prepared
+        tf = os.path.join(tmp, name + ".tf.json")
+        with open(tf, "w") as f:
+            json.dump({"type": "1d", "points": points}, f)
+        yield name, type_name, raw, dims, store, tf, points
+
+
 def measure(binary, store, tf, size, k, threads, views, repeats, out):
     """Per view: the median seconds of `repeats` warm frames (one process renders an untimed first
     frame, which pages the blocks in, then the timed ones), and the statistics of the last frame."""
@@ -167,15 +182,7 @@ def main():
     rows, sweeps = [], []
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "o.png")
-        for name, rel, type_name, points in (v for v in VOLUMES if v[0] in wanted):
-            prepared = prepare(binary, args.data, tmp, name, rel)
-            if prepared is None:
-                print(f"{name}: {rel} missing under {args.data}, skipped", file=sys.stderr)
-                continue
-            raw, dims, store = prepared
-            tf = os.path.join(tmp, name + ".json")
-            with open(tf, "w") as f:
-                json.dump({"type": "1d", "points": points}, f)
+        for name, type_name, raw, dims, store, tf, points in prepared_volumes(binary, args.data, tmp, wanted):
             for size in (int(s) for s in args.sizes.split(",")):
                 sweep = {k: sum(measure(binary, store, tf, size, k, args.threads, views, 1, out)[0]) for k in ks}
                 best = min(ks, key=lambda k: sweep[k])
