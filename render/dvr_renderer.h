@@ -66,6 +66,13 @@ struct DvrRenderResult {
   DvrRenderStats stats;
 };
 
+// The block size `--block auto` picks for DVR in every view. Unlike the isosurface caster (whose
+// close views prefer 4³ blocks, ChooseBlockSize), DVR skips transparent space inside a block at
+// 2³-cell granularity through the visible-leaf masks either way, so 8³ blocks composite the same
+// samples with half the traversal steps or fewer: 1.2–2.0× faster at 1024² on every shared volume,
+// far and close views (bench/RESULTS.md).
+constexpr int kDvrBlockSize = 8;
+
 // Errors: invalid camera or options, a 2D transfer function without a gradient volume,
 // --preintegrate with a 2D transfer function, block read failures.
 Result<DvrRenderResult> RenderVolumeDvr(const DvrVolume& volume, const Camera& camera, const TransferFunction& tf,

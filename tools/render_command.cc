@@ -292,7 +292,7 @@ int RunRender(const std::vector<std::string>& args, CommandContext& ctx) {
       ("size", po::value(&a.size), "image size WxH (default: the camera's, 512x512 for --view)")
       ("out", po::value(&a.out)->required(), "output image: .png (8-bit RGBA) or .exr (RGBA + Z)")
       ("k", po::value(&a.k), "block list bound per 2x2 pixels (default 22 iso, 55 dvr); 0 = octree ray caster")
-      ("block", po::value(&a.block)->default_value("auto"), "block size: auto | 4 | 8")
+      ("block", po::value(&a.block)->default_value("auto"), "block size: auto (iso: by view, dvr: 8) | 4 | 8")
       ("threads", po::value(&a.threads)->default_value(0), "threads (0 = all cores)")
       ("cache-budget", po::value(&a.cache_budget)->default_value("1G"), "block cache budget, e.g. 512M")
       ("repeat", po::value(&a.repeat)->default_value(1), "render the frame N times (warm cache after the first); "
@@ -327,7 +327,7 @@ int RunRender(const std::vector<std::string>& args, CommandContext& ctx) {
   if (!camera.ok()) return fail(camera.status());
   int b = 0;
   if (a.block == "auto") {
-    b = render::ChooseBlockSize(*camera, info.dims);
+    b = dvr ? render::kDvrBlockSize : render::ChooseBlockSize(*camera, info.dims);
   } else if (a.block == "4" || a.block == "8") {
     b = a.block[0] - '0';
   } else {

@@ -68,6 +68,19 @@ TEST_F(DvrCommandTest, RendersATwoDTransferFunctionAndPrintsTheStatistics) {
   EXPECT_EQ(nlohmann::json::parse(out_.str())["composition_steps"], j["composition_steps"]);
 }
 
+TEST_F(DvrCommandTest, AutoBlockSizeIsEightInCloseViewsToo) {
+  std::vector<std::string> args = {"render", "--input", kInput, "--mode", "dvr", "--view", "close", "--size", "512x512",
+                                   "--tf", "preset:rmi", "--out", "c.png", "--json"};
+  ASSERT_EQ(Run(args), 0) << err_.str();
+  EXPECT_EQ(nlohmann::json::parse(out_.str())["block_size"], 8);
+  // The isosurface caster picks 4 for the same view (§5.3.2).
+  args[4] = "iso";
+  args[9] = "--iso";
+  args[10] = "128";
+  ASSERT_EQ(Run(args), 0) << err_.str();
+  EXPECT_EQ(nlohmann::json::parse(out_.str())["block_size"], 4);
+}
+
 TEST_F(DvrCommandTest, PresetsPreintegrationAndShading) {
   ASSERT_EQ(Run(Args({"--tf", "preset:rmi", "--shading", "--out", "p.png", "--stats"})), 0) << err_.str();
   EXPECT_NE(out_.str().find("render dvr 48x40"), std::string::npos) << out_.str();
