@@ -24,8 +24,8 @@ bool RayMeetsBox(const Ray& ray, const Vec3& lo, const Vec3& hi) {
 }
 
 // The trilinear interpolant of the cell with corner values c (corner k: bits x, y, z) at weights
-// w: seven lerps in float (exact at the corners).
-[[gnu::always_inline]] inline float Trilinear(const float* c, const float* w) {
+// w (lanes x, y, z): seven lerps in float (exact at the corners).
+[[gnu::always_inline]] inline float Trilinear(const float* c, Float4 w) {
   auto lerp = [](float p, float q, float t) { return p + (q - p) * t; };
   const float y0 = lerp(lerp(c[0], c[1], w[0]), lerp(c[2], c[3], w[0]), w[1]);
   const float y1 = lerp(lerp(c[4], c[5], w[0]), lerp(c[6], c[7], w[0]), w[1]);
@@ -96,89 +96,100 @@ void DvrTracer::CompositeSpan(const Ray& ray, const DvrBlockMemo::Slot& slot, co
                               DvrRayWork* work) const {
   const double step = frame_.step;
   const int64_t end = FirstSampleAtOrAfter(t1, step, inv_step_);  // the samples i·Δt < t1
-  int64_t i = FirstSampleAtOrAfter(t0, step, inv_step_);
+  const int64_t i = FirstSampleAtOrAfter(t0, step, inv_step_);
   if (i >= end || state->done) return;
+  if (const PreintegratedTransferFunction* preintegrated = frame_.preintegrated) {
+    CompositeSamples(ray, slot, o, cells, i, end, state, work,
+                     [preintegrated, step](float v, const float*, Float4, bool follows, float previous) {
+                       float rgb[3];
+                       double alpha;
+                       preintegrated->Segment(follows ? previous : v, v, step, rgb, &alpha);
+                       return Float4{rgb[0], rgb[1], rgb[2], static_cast<float>(alpha)};
+                     });
+  } else if (samples_) {
+    const StepSampleTable& table = *samples_;
+    CompositeSamples(ray, slot, o, cells, i, end, state, work,
+                     [&table](float v, const float*, Float4, bool, float) { return table(v); });
+  } else {
+    const TransferFunction& tf = *frame_.tf;
+    const StepAlphaTable& alpha = alpha_;
+    CompositeSamples(ray, slot, o, cells, i, end, state, work,
+                     [&tf, &alpha](float v, const float* cg, Float4 w, bool, float) {
+                       const TfSample s = tf.Evaluate(v, Trilinear(cg, w));
+                       return Float4{s.r, s.g, s.b, alpha(s.opacity)};
+                     });
+  }
+}
+
+template <typename Classify>
+void DvrTracer::CompositeSamples(const Ray& ray, const DvrBlockMemo::Slot& slot, const Vec3& o,
+                                 const std::array<int, 3>& cells, int64_t i, int64_t end, DvrRayState* state,
+                                 DvrRayWork* work, Classify classify) const {
+  const double step = frame_.step;
   const int side = side_, leaves = leaves_;
   const uint64_t visible = slot.payload.visible_leaves;
   const float* vals = slot.block->values.data();
   const float* grads = slot.payload.gradient ? slot.payload.gradient->values.data() : nullptr;
   const int plane = side * side;
   const int corner[8] = {0, 1, side, side + 1, plane, plane + 1, plane + side, plane + side + 1};  // cell-relative
-  const TransferFunction& tf = *frame_.tf;
-  const StepSampleTable* one_d = samples_ ? &*samples_ : nullptr;
-  const PreintegratedTransferFunction* preintegrated = frame_.preintegrated;
-  const double ert = frame_.ert;
-  // The ray's state in locals for the loop (no stores through the pointers per sample).
-  double rgb_sum[3] = {state->rgb[0], state->rgb[1], state->rgb[2]};
-  double opacity_sum = state->alpha, first_t = state->first_t, last_value = state->last_value;
+  // The ray's state in locals for the loop (no stores through the pointers per sample); lane 3 of
+  // rgb_sum is unused. The loop keeps the transmittance T = 1 − A, so that the chain carried from
+  // sample to sample is one multiply, T·(1 − α); A >= ert ⟺ T <= 1 − ert.
+  Float4 rgb_sum = {state->rgb[0], state->rgb[1], state->rgb[2], 0};
+  float transmittance = 1 - state->alpha, last_value = state->last_value;
+  const float stop = 1 - static_cast<float>(frame_.ert);
+  double first_t = state->first_t;
   int64_t last_index = state->last_index, composited = 0;
   bool done = false;
-  // The block-entry sample's position is exact; later ones step by Δt·dir (drift ~1e-12 voxel).
+  // Positions relative to the block's first vertex: the block-entry sample's is exact, later ones
+  // step by Δt·dir in float (drift ~1e-5 voxel over a block, far below what moves a sample's value
+  // by 1/255).
   const Vec3 entry = ray.origin + ray.dir * (static_cast<double>(i) * step) - o;
-  double local[3] = {entry.x, entry.y, entry.z};
-  const double delta[3] = {ray.dir.x * step, ray.dir.y * step, ray.dir.z * step};
-  const int last_cell[3] = {cells[0] - 1, cells[1] - 1, cells[2] - 1};
-  // Consecutive samples often share a cell: its corners (and visibility) are gathered once.
-  int cell_base = -1;
-  bool cell_visible = false;
+  Float4 local = {static_cast<float>(entry.x), static_cast<float>(entry.y), static_cast<float>(entry.z), 0};
+  const Float4 delta = {static_cast<float>(ray.dir.x * step), static_cast<float>(ray.dir.y * step),
+                        static_cast<float>(ray.dir.z * step), 0};
+  const Int4 last_cell = {cells[0] - 1, cells[1] - 1, cells[2] - 1, 0};
   float cv[8], cg[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-  for (; i < end; ++i, local[0] += delta[0], local[1] += delta[1], local[2] += delta[2]) {
-    int c[3];
-    float w[3];
-    for (int a = 0; a < 3; ++a) {
-      // Truncation is floor for local >= 0 and clamps to 0 below it, like floor then clamp. A
-      // sample lies in the block's box up to rounding, so w is in [0, 1] up to rounding.
-      c[a] = std::min(static_cast<int>(local[a]), last_cell[a]);
-      w[a] = static_cast<float>(local[a] - c[a]);
-    }
+  for (; i < end; ++i, local += delta) {
+    // Truncation is floor for local >= 0 and clamps to 0 below it, like floor then clamp. A
+    // sample lies in the block's box up to rounding, so w is in [0, 1] up to rounding.
+    Int4 c = __builtin_convertvector(local, Int4);
+    c = c < last_cell ? c : last_cell;
+    const Int4 leaf = c >> 1;
+    if (!((visible >> (leaf[0] + leaves * (leaf[1] + leaves * leaf[2]))) & 1)) continue;
+    // The corners are gathered for every sample: a branch on "same cell as the last sample" is
+    // mispredicted too often to pay (half the samples change cells at Δt = 0.5).
+    const Float4 w = local - __builtin_convertvector(c, Float4);
     const int base = c[0] + side * (c[1] + side * c[2]);
-    if (base != cell_base) {
-      cell_base = base;
-      cell_visible = (visible >> ((c[0] >> 1) + leaves * ((c[1] >> 1) + leaves * (c[2] >> 1)))) & 1;
-      if (cell_visible) {
-        for (int k = 0; k < 8; ++k) cv[k] = vals[base + corner[k]];
-        if (grads)
-          for (int k = 0; k < 8; ++k) cg[k] = grads[base + corner[k]];
-      }
-    }
-    if (!cell_visible) continue;
-    const double v = Trilinear(cv, w);
-    float rgb[3];
-    double alpha;
-    if (preintegrated) {
-      preintegrated->Segment(last_index == i - 1 ? last_value : v, v, step, rgb, &alpha);
-    } else if (one_d) {
-      const StepSampleTable::Entry s = (*one_d)(v);
-      rgb[0] = s.r, rgb[1] = s.g, rgb[2] = s.b;
-      alpha = s.alpha;
-    } else {
-      const TfSample s = tf.Evaluate(v, Trilinear(cg, w));
-      rgb[0] = s.r, rgb[1] = s.g, rgb[2] = s.b;
-      alpha = alpha_(s.opacity);
-    }
+    for (int k = 0; k < 8; ++k) cv[k] = vals[base + corner[k]];
+    if (grads)
+      for (int k = 0; k < 8; ++k) cg[k] = grads[base + corner[k]];
+    const float v = Trilinear(cv, w);
+    Float4 rgba = classify(v, cg, w, last_index == i - 1, last_value);
     last_index = i;
     last_value = v;
     ++composited;
+    const float alpha = rgba[3];
     if (!(alpha > 0)) continue;
-    double light = 1;
     if (frame_.shading) {
       CellCorners cell;
       std::copy(cv, cv + 8, cell.v);
       const Vec3 n = TrilinearGradient(cell, {w[0], w[1], w[2]});
       const double len = Length(n);
-      light = kAmbient + (1 - kAmbient) * (len > 0 ? std::abs(Dot(n, ray.dir)) / len : 1.0);
+      const float light =
+          static_cast<float>(kAmbient + (1 - kAmbient) * (len > 0 ? std::abs(Dot(n, ray.dir)) / len : 1.0));
+      rgba *= light;
     }
     if (first_t == std::numeric_limits<double>::infinity()) first_t = static_cast<double>(i) * step;
-    const double transmit = (1 - opacity_sum) * alpha;
-    for (int ch = 0; ch < 3; ++ch) rgb_sum[ch] += transmit * rgb[ch] * light;
-    opacity_sum += transmit;
-    if (opacity_sum >= ert) {
+    rgb_sum += (transmittance * alpha) * rgba;
+    transmittance *= 1 - alpha;
+    if (transmittance <= stop) {
       done = true;
       break;
     }
   }
   for (int ch = 0; ch < 3; ++ch) state->rgb[ch] = rgb_sum[ch];
-  state->alpha = opacity_sum;
+  state->alpha = 1 - transmittance;
   state->first_t = first_t;
   state->last_index = last_index;
   state->last_value = last_value;

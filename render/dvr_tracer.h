@@ -26,6 +26,7 @@
 
 #include "render/block_discrimination.h"
 #include "render/block_memo.h"
+#include "render/float4.h"
 #include "render/iso_tracer.h"
 #include "render/paged_volume.h"
 #include "render/transfer_function.h"
@@ -44,13 +45,14 @@ struct DvrFrame {
   bool shading = false;
 };
 
-// The accumulated colour of one ray.
+// The accumulated colour of one ray (float: it is composited in the lanes of a Float4; the
+// rounding over a ray stays far below 1/255).
 struct DvrRayState {
-  double rgb[3] = {0, 0, 0};
-  double alpha = 0;
+  float rgb[3] = {0, 0, 0};
+  float alpha = 0;
   double first_t = std::numeric_limits<double>::infinity();  // first sample with α > 0 (the Z value)
   int64_t last_index = std::numeric_limits<int64_t>::min();   // last composited sample
-  double last_value = 0;
+  float last_value = 0;
   bool done = false;  // reached ert
 };
 
@@ -98,6 +100,14 @@ class DvrTracer {
   void CompositeSpan(const Ray& ray, const DvrBlockMemo::Slot& slot, const Vec3& origin,
                      const std::array<int, 3>& cells, double t0, double t1, DvrRayState* state,
                      DvrRayWork* work) const;
+  // CompositeSpan's loop over samples [i, end) with the transfer function's model `classify`:
+  // Float4 classify(float value, const float gradient_corners[8], Float4 weights, bool follows,
+  // float previous_value) gives (r, g, b, α) of the sample (`follows`: the previous sample was
+  // composited and had `previous_value`).
+  template <typename Classify>
+  void CompositeSamples(const Ray& ray, const DvrBlockMemo::Slot& slot, const Vec3& origin,
+                        const std::array<int, 3>& cells, int64_t i, int64_t end, DvrRayState* state,
+                        DvrRayWork* work, Classify classify) const;
   Status TraceBonoNode(const Ray& ray, uint32_t node, const std::array<int64_t, 3>& origin,
                        std::span<const uint32_t> skip, DvrBlockMemo* memo, DvrRayState* state,
                        DvrRayWork* work) const;

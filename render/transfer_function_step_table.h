@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "render/float4.h"
 #include "render/transfer_function.h"
 
 namespace voxstore::render {
@@ -23,34 +24,28 @@ class StepSampleTable {
  public:
   static constexpr int kEntries = 8192;
 
-  struct Entry {
-    float r = 0, g = 0, b = 0, alpha = 0;
-  };
-
   // `tf` is a 1D transfer function with at least one point.
   StepSampleTable(const TransferFunction& tf, float step);
 
-  Entry operator()(double v) const {
+  // (r, g, b, α) at value v.
+  Float4 operator()(float v) const {
     const float x = Position(v);
     const int k = static_cast<int>(x);
     if (exact_[k]) return Exact(v);
-    const float w = x - static_cast<float>(k);
-    const Entry& p = entries_[k];
-    const Entry& q = entries_[k + 1];  // entries_[kEntries + 1] repeats entries_[kEntries]
-    return {p.r + (q.r - p.r) * w, p.g + (q.g - p.g) * w, p.b + (q.b - p.b) * w, p.alpha + (q.alpha - p.alpha) * w};
+    const Float4 p = entries_[k];
+    const Float4 q = entries_[k + 1];  // entries_[kEntries + 1] repeats entries_[kEntries]
+    return p + (q - p) * (x - static_cast<float>(k));
   }
 
  private:
   // The table position of value v, in [0, kEntries].
-  float Position(double v) const {
-    return std::clamp(static_cast<float>((v - first_) * scale_), 0.f, static_cast<float>(kEntries));
-  }
-  Entry Exact(double v) const;
+  float Position(float v) const { return std::clamp((v - first_) * scale_, 0.f, static_cast<float>(kEntries)); }
+  Float4 Exact(double v) const;
 
   const TransferFunction* tf_;
   float step_;
-  double first_ = 0, scale_ = 0;  // scale_: entries per unit of value
-  std::vector<Entry> entries_;
+  float first_ = 0, scale_ = 0;  // scale_: entries per unit of value
+  std::vector<Float4> entries_;
   std::vector<uint8_t> exact_;    // 1: bin k (entries k, k + 1) holds or borders a control point
 };
 

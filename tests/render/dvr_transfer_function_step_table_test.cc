@@ -13,7 +13,7 @@ double Alpha(double opacity, double step) { return -std::expm1(-opacity * step);
 
 std::vector<double> Channels(const TfSample& s, double step) { return {s.r, s.g, s.b, Alpha(s.opacity, step)}; }
 
-std::vector<double> Channels(const StepSampleTable::Entry& e) { return {e.r, e.g, e.b, e.alpha}; }
+std::vector<double> Channels(const Float4& e) { return {e[0], e[1], e[2], e[3]}; }
 
 // Against the exact function, at steps and bends too: colour within rounding, α within
 // Δσ²·Δt²/8 (Δσ: the opacity change over the value's table bin); constant beyond the ends.
@@ -27,7 +27,7 @@ TEST(DvrStepSampleTableTest, MatchesTheExactPointModel) {
     for (const float step : {0.25f, 0.5f, 2.0f}) {
       const StepSampleTable table(tf, step);
       for (int n = 0; n <= 200000; ++n) {
-        const double v = 5 + 30.0 * n / 200000;  // also beyond both ends
+        const float v = static_cast<float>(5 + 30.0 * n / 200000);  // also beyond both ends
         const std::vector<double> got = Channels(table(v)), exact = Channels(tf.Evaluate1D(v), step);
         const double lo = first + std::clamp(std::floor((v - first) / h), 0.0, double{StepSampleTable::kEntries}) * h;
         const double ds = std::abs(tf.Evaluate1D(lo + h).opacity - tf.Evaluate1D(lo).opacity) * step;
@@ -45,19 +45,19 @@ TEST(DvrStepSampleTableTest, TransparentValuesGiveZeroAlpha) {
       TransferFunction::OneD({{0, {1, 1, 1, 0}}, {100, {1, 1, 1, 0}}, {200, {1, 1, 1, 1}}});
   const StepSampleTable table(tf, 0.5f);
   const double h = 200.0 / StepSampleTable::kEntries;
-  for (double v = -50; v < 100 - h; v += 0.01) EXPECT_EQ(table(v).alpha, 0) << "v " << v;
-  EXPECT_GT(table(150).alpha, 0);
+  for (double v = -50; v < 100 - h; v += 0.01) EXPECT_EQ(table(static_cast<float>(v))[3], 0) << "v " << v;
+  EXPECT_GT(table(150)[3], 0);
 }
 
 TEST(DvrStepSampleTableTest, SinglePointIsConstant) {
   const TransferFunction tf = TransferFunction::OneD({{7, {0.25f, 0.5f, 0.75f, 1}}});
   const StepSampleTable table(tf, 0.5f);
-  for (const double v : {-100.0, 7.0, 1e6}) {
-    const StepSampleTable::Entry e = table(v);
-    EXPECT_FLOAT_EQ(e.r, 0.25f);
-    EXPECT_FLOAT_EQ(e.g, 0.5f);
-    EXPECT_FLOAT_EQ(e.b, 0.75f);
-    EXPECT_FLOAT_EQ(e.alpha, static_cast<float>(Alpha(1, 0.5)));
+  for (const float v : {-100.f, 7.f, 1e6f}) {
+    const Float4 e = table(v);
+    EXPECT_FLOAT_EQ(e[0], 0.25f);
+    EXPECT_FLOAT_EQ(e[1], 0.5f);
+    EXPECT_FLOAT_EQ(e[2], 0.75f);
+    EXPECT_FLOAT_EQ(e[3], static_cast<float>(Alpha(1, 0.5)));
   }
 }
 
