@@ -7,6 +7,7 @@ voxstore_library(voxstore_render
   camera.cc
   dvr_renderer.cc
   dvr_tracer.cc
+  dvr_group_tracer.cc
   frame_driver.cc
   exr_io.cc
   gradient.cc

@@ -1,5 +1,7 @@
 #include "render/dvr_renderer.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -67,7 +69,7 @@ class DvrRenderer {
                          [&](uint32_t n) { return tracer_->ClassifyBonoNode(n) != BlockClass::kTransparent; },
                          threads_, lists);
                    },
-                   volume_.values->grid().total(), {}};
+                   volume_.values->grid().total(), {}, /*cast_groups=*/true};
     if (options_.prefetch) {
       if (tf_.uses_gradient()) spec.prefetch.push_back(&volume_.gradient->cache());
       spec.prefetch.push_back(&volume_.values->cache());
@@ -75,7 +77,8 @@ class DvrRenderer {
     threads_state_ = std::vector<ThreadState>(static_cast<size_t>(threads_));
     VOXSTORE_RETURN_IF_ERROR(
         RunFrame(spec, &stats_, [this](int t, int i, int j, const BlockLists* lists, DvrThreadWork* w) {
-          return CastPixel(&threads_state_[static_cast<size_t>(t)], i, j, lists, w);
+          ThreadState* thread = &threads_state_[static_cast<size_t>(t)];
+          return lists ? CastGroup(thread, i, j, *lists, w) : CastPixel(thread, i, j, w);
         }));
     int64_t visible = 0;
     for (const DvrThreadWork& w : stats_.per_thread) stats_.composition_steps += w.composition_steps;
@@ -90,32 +93,54 @@ class DvrRenderer {
   }
 
  private:
-  // Composites pixel (i, j)'s ray: through its group's list when `lists` is given, then (full list,
-  // or no lists) through the BONO tree.
-  Status CastPixel(ThreadState* thread, int i, int j, const BlockLists* lists, DvrThreadWork* work) {
+  // Baseline (k = 0): composites pixel (i, j)'s ray through the BONO tree.
+  Status CastPixel(ThreadState* thread, int i, int j, DvrThreadWork* work) {
     const Ray ray(rays_.camera().eye, rays_.Direction(i, j));
-    DvrBlockMemo* memo = &thread->memo;
     DvrRayState state;
     DvrRayWork ray_work;
-    std::span<const uint32_t> listed;
-    bool resume = true;
-    if (lists) {
-      const int g = lists->Group(i, j);
-      listed = lists->List(g);
-      for (uint32_t id : listed) {
-        if (state.done) break;
-        VOXSTORE_RETURN_IF_ERROR(tracer_->TraceBlock(ray, id, memo, &state, &ray_work));
-      }
-      resume = !state.done && lists->Full(g);
+    VOXSTORE_RETURN_IF_ERROR(tracer_->TraceVolume(ray, {}, &thread->memo, &state, &ray_work));
+    FinishRay(thread, i, j, state, ray_work, work);
+    return Status::Ok();
+  }
+
+  // Hybrid: composites the rays of the 2 × 2 group whose first pixel is (i, j) through the
+  // group's list together, then (full list) each unfinished ray through the BONO tree, skipping
+  // the listed blocks.
+  Status CastGroup(ThreadState* thread, int i, int j, const BlockLists& lists, DvrThreadWork* work) {
+    const Vec3 eye = rays_.camera().eye;
+    const int w = rays_.camera().width, h = rays_.camera().height;
+    // Lanes outside the image repeat an inside pixel's ray and stay out of group.lanes.
+    const std::array<Ray, 4> rays = {Ray(eye, rays_.Direction(i, j)), Ray(eye, rays_.Direction(std::min(i + 1, w - 1), j)),
+                                     Ray(eye, rays_.Direction(i, std::min(j + 1, h - 1))),
+                                     Ray(eye, rays_.Direction(std::min(i + 1, w - 1), std::min(j + 1, h - 1)))};
+    DvrRayGroup group;
+    for (int r = 0; r < 4; ++r) {
+      group.rays[r] = &rays[r];
+      if (i + (r & 1) < w && j + (r >> 1) < h) group.lanes |= 1 << r;
     }
-    if (resume) {
-      const int64_t before = ray_work.composition_steps;
-      VOXSTORE_RETURN_IF_ERROR(tracer_->TraceVolume(ray, listed, memo, &state, &ray_work));
-      if (lists) {
+    const int g = lists.Group(i, j);
+    const std::span<const uint32_t> listed = lists.List(g);
+    for (uint32_t id : listed) {
+      VOXSTORE_RETURN_IF_ERROR(tracer_->TraceGroupBlock(id, &thread->memo, &group));
+    }
+    for (int r = 0; r < 4; ++r) {
+      if (!((group.lanes >> r) & 1)) continue;
+      DvrRayState& state = group.states[r];
+      DvrRayWork& ray_work = group.work[r];
+      if (!state.done && lists.Full(g)) {
+        const int64_t before = ray_work.composition_steps;
+        VOXSTORE_RETURN_IF_ERROR(tracer_->TraceVolume(rays[r], listed, &thread->memo, &state, &ray_work));
         ++thread->resumed;
         thread->beyond += ray_work.composition_steps - before;
       }
+      FinishRay(thread, i + (r & 1), j + (r >> 1), state, ray_work, work);
     }
+    return Status::Ok();
+  }
+
+  // Counts pixel (i, j)'s ray and writes its colour.
+  void FinishRay(ThreadState* thread, int i, int j, const DvrRayState& state, const DvrRayWork& ray_work,
+                 DvrThreadWork* work) {
     ++work->rays;
     work->traversal_steps += ray_work.traversal_steps;
     work->composition_steps += ray_work.composition_steps;
@@ -127,7 +152,6 @@ class DvrRenderer {
       image_.rgba[4 * p + 3] = static_cast<float>(state.alpha);
       image_.depth[p] = static_cast<float>(state.first_t);
     }
-    return Status::Ok();
   }
 
   DvrVolume volume_;

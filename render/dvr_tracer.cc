@@ -1,44 +1,27 @@
 #include "render/dvr_tracer.h"
 
 #include <algorithm>
-#include <cmath>
 
-#include "render/ray_cell_intersection.h"
+#include "render/dvr_sampling.h"
 
 namespace voxstore::render {
+
+using dvr_internal::FirstSampleAtOrAfter;
+using dvr_internal::Headlight;
+using dvr_internal::RayAccumulator;
+using dvr_internal::ToVec;
+using dvr_internal::Trilinear;
+
 namespace {
 
 constexpr double kNodeSlack = 1e-6;  // enlargement of culling boxes (voxels); sampling uses exact boxes
-constexpr double kAmbient = 0.2;
 
 const index::ValueRange kZeroRange{0, 0};
-
-Vec3 ToVec(const std::array<int64_t, 3>& a) {
-  return {static_cast<double>(a[0]), static_cast<double>(a[1]), static_cast<double>(a[2])};
-}
 
 bool RayMeetsBox(const Ray& ray, const Vec3& lo, const Vec3& hi) {
   const Vec3 slack{kNodeSlack, kNodeSlack, kNodeSlack};
   double t0, t1;
   return RayBox(ray, lo - slack, hi + slack, &t0, &t1) && t1 >= 0;
-}
-
-// The trilinear interpolant of the cell with corner values c (corner k: bits x, y, z) at weights
-// w (lanes x, y, z): seven lerps in float (exact at the corners).
-[[gnu::always_inline]] inline float Trilinear(const float* c, Float4 w) {
-  auto lerp = [](float p, float q, float t) { return p + (q - p) * t; };
-  const float y0 = lerp(lerp(c[0], c[1], w[0]), lerp(c[2], c[3], w[0]), w[1]);
-  const float y1 = lerp(lerp(c[4], c[5], w[0]), lerp(c[6], c[7], w[0]), w[1]);
-  return lerp(y0, y1, w[2]);
-}
-
-// The first sample index i >= 0 with i·Δt >= t (t >= 0), exactly as the products compare
-// (inv_step = 1 / Δt gives the first guess).
-int64_t FirstSampleAtOrAfter(double t, double step, double inv_step) {
-  int64_t i = static_cast<int64_t>(std::ceil(t * inv_step));
-  while (static_cast<double>(i) * step < t) ++i;
-  while (i > 0 && static_cast<double>(i - 1) * step >= t) --i;
-  return i;
 }
 
 }  // namespace
@@ -64,20 +47,21 @@ Status DvrTracer::FillExtra(const CachedBlock& block, DvrBlockExtra* extra) cons
   return Status::Ok();
 }
 
+void DvrTracer::BlockBox(uint32_t id, std::array<int64_t, 3>* origin, std::array<int, 3>* cells) const {
+  const int64_t b = grid_->b();
+  const Dims& d = grid_->dims();
+  const uint32_t row = id / block_counts_[0];
+  *origin = {int64_t{id % block_counts_[0]} * b, int64_t{row % block_counts_[1]} * b, int64_t{row / block_counts_[1]} * b};
+  *cells = {static_cast<int>(std::min(b, d.x - 1 - (*origin)[0])), static_cast<int>(std::min(b, d.y - 1 - (*origin)[1])),
+            static_cast<int>(std::min(b, d.z - 1 - (*origin)[2]))};
+}
+
 Status DvrTracer::TraceBlock(const Ray& ray, uint32_t id, DvrBlockMemo* memo, DvrRayState* state,
                              DvrRayWork* work) const {
   ++work->traversal_steps;
-  // The block's first vertex and real cells (BlockGrid::Origin, CellExtent) with 32-bit divisions
-  // by the block counts kept by the tracer (BlockGrid::counts() divides too).
-  const int block_cells = grid_->b();
-  const Dims& d = grid_->dims();
-  const uint32_t row = id / block_counts_[0];
-  const std::array<int64_t, 3> origin = {int64_t{id % block_counts_[0]} * block_cells,
-                                         int64_t{row % block_counts_[1]} * block_cells,
-                                         int64_t{row / block_counts_[1]} * block_cells};
-  const std::array<int, 3> cells = {static_cast<int>(std::min<int64_t>(block_cells, d.x - 1 - origin[0])),
-                                    static_cast<int>(std::min<int64_t>(block_cells, d.y - 1 - origin[1])),
-                                    static_cast<int>(std::min<int64_t>(block_cells, d.z - 1 - origin[2]))};
+  std::array<int64_t, 3> origin;
+  std::array<int, 3> cells;
+  BlockBox(id, &origin, &cells);
   const Vec3 lo = ToVec(origin);
   double t0, t1;
   if (!RayBox(ray, lo, lo + Vec3{double(cells[0]), double(cells[1]), double(cells[2])}, &t0, &t1) || t1 < 0) {
@@ -98,27 +82,7 @@ void DvrTracer::CompositeSpan(const Ray& ray, const DvrBlockMemo::Slot& slot, co
   const int64_t end = FirstSampleAtOrAfter(t1, step, inv_step_);  // the samples i·Δt < t1
   const int64_t i = FirstSampleAtOrAfter(t0, step, inv_step_);
   if (i >= end || state->done) return;
-  if (const PreintegratedTransferFunction* preintegrated = frame_.preintegrated) {
-    CompositeSamples(ray, slot, o, cells, i, end, state, work,
-                     [preintegrated, step](float v, const float*, Float4, bool follows, float previous) {
-                       float rgb[3];
-                       double alpha;
-                       preintegrated->Segment(follows ? previous : v, v, step, rgb, &alpha);
-                       return Float4{rgb[0], rgb[1], rgb[2], static_cast<float>(alpha)};
-                     });
-  } else if (samples_) {
-    const StepSampleTable& table = *samples_;
-    CompositeSamples(ray, slot, o, cells, i, end, state, work,
-                     [&table](float v, const float*, Float4, bool, float) { return table(v); });
-  } else {
-    const TransferFunction& tf = *frame_.tf;
-    const StepAlphaTable& alpha = alpha_;
-    CompositeSamples(ray, slot, o, cells, i, end, state, work,
-                     [&tf, &alpha](float v, const float* cg, Float4 w, bool, float) {
-                       const TfSample s = tf.Evaluate(v, Trilinear(cg, w));
-                       return Float4{s.r, s.g, s.b, alpha(s.opacity)};
-                     });
-  }
+  WithClassifier([&](auto classify) { CompositeSamples(ray, slot, o, cells, i, end, state, work, classify); });
 }
 
 template <typename Classify>
@@ -132,15 +96,7 @@ void DvrTracer::CompositeSamples(const Ray& ray, const DvrBlockMemo::Slot& slot,
   const float* grads = slot.payload.gradient ? slot.payload.gradient->values.data() : nullptr;
   const int plane = side * side;
   const int corner[8] = {0, 1, side, side + 1, plane, plane + 1, plane + side, plane + side + 1};  // cell-relative
-  // The ray's state in locals for the loop (no stores through the pointers per sample); lane 3 of
-  // rgb_sum is unused. The loop keeps the transmittance T = 1 − A, so that the chain carried from
-  // sample to sample is one multiply, T·(1 − α); A >= ert ⟺ T <= 1 − ert.
-  Float4 rgb_sum = {state->rgb[0], state->rgb[1], state->rgb[2], 0};
-  float transmittance = 1 - state->alpha, last_value = state->last_value;
-  const float stop = 1 - static_cast<float>(frame_.ert);
-  double first_t = state->first_t;
-  int64_t last_index = state->last_index, composited = 0;
-  bool done = false;
+  RayAccumulator ray_sum(*state, frame_);
   // Positions relative to the block's first vertex: the block-entry sample's is exact, later ones
   // step by Δt·dir in float (drift ~1e-5 voxel over a block, far below what moves a sample's value
   // by 1/255).
@@ -165,36 +121,10 @@ void DvrTracer::CompositeSamples(const Ray& ray, const DvrBlockMemo::Slot& slot,
     if (grads)
       for (int k = 0; k < 8; ++k) cg[k] = grads[base + corner[k]];
     const float v = Trilinear(cv, w);
-    Float4 rgba = classify(v, cg, w, last_index == i - 1, last_value);
-    last_index = i;
-    last_value = v;
-    ++composited;
-    const float alpha = rgba[3];
-    if (!(alpha > 0)) continue;
-    if (frame_.shading) {
-      CellCorners cell;
-      std::copy(cv, cv + 8, cell.v);
-      const Vec3 n = TrilinearGradient(cell, {w[0], w[1], w[2]});
-      const double len = Length(n);
-      const float light =
-          static_cast<float>(kAmbient + (1 - kAmbient) * (len > 0 ? std::abs(Dot(n, ray.dir)) / len : 1.0));
-      rgba *= light;
-    }
-    if (first_t == std::numeric_limits<double>::infinity()) first_t = static_cast<double>(i) * step;
-    rgb_sum += (transmittance * alpha) * rgba;
-    transmittance *= 1 - alpha;
-    if (transmittance <= stop) {
-      done = true;
-      break;
-    }
+    const Float4 rgba = classify(v, grads ? Trilinear(cg, w) : 0.f, ray_sum.Follows(i), ray_sum.last_value);
+    if (ray_sum.Add(i, v, rgba, [&] { return Headlight(cv, w[0], w[1], w[2], ray.dir); })) break;
   }
-  for (int ch = 0; ch < 3; ++ch) state->rgb[ch] = rgb_sum[ch];
-  state->alpha = 1 - transmittance;
-  state->first_t = first_t;
-  state->last_index = last_index;
-  state->last_value = last_value;
-  state->done = done;
-  work->composition_steps += composited;
+  ray_sum.Store(state, work);
 }
 
 Status DvrTracer::TraceBonoNode(const Ray& ray, uint32_t index, const std::array<int64_t, 3>& origin,

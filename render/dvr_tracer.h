@@ -13,6 +13,10 @@
 // With --preintegrate the sample's segment [t_(i−1), t_i] is pre-integrated when sample i − 1 was
 // also composited (else the point model is used). With --shading the colour is scaled by
 // ambient + diffuse·|n·d| (headlight) with n the gradient of the trilinear interpolant.
+// The hybrid caster traces the four rays of a 2 × 2 pixel group through their shared list
+// together (TraceGroupBlock): one block look-up per group and block, and each sample index's
+// positions, cells, corners and trilinear values for the four rays in the lanes of a Float4; the
+// transfer function and compositing stay per ray, so each ray composites the same samples.
 // Committed once per frame; thread-safe: the Trace* methods may run concurrently on distinct
 // ray states and distinct DvrBlockMemo objects (one per thread).
 #pragma once
@@ -71,6 +75,15 @@ struct DvrBlockExtra {
 // One per thread.
 using DvrBlockMemo = BlockMemo<DvrBlockExtra>;
 
+// The rays of one 2 × 2 pixel group, traced through the group's block list together: lane r is
+// the ray of pixel (r & 1, r >> 1) of the group. The rays are not owned.
+struct DvrRayGroup {
+  std::array<const Ray*, 4> rays{};
+  std::array<DvrRayState, 4> states;
+  std::array<DvrRayWork, 4> work;
+  int lanes = 0;  // bit r: ray r exists (its pixel lies in the image)
+};
+
 class DvrTracer {
  public:
   // `gradient` is the magnitude volume (gradient.h), required when frame.tf uses gradients.
@@ -88,6 +101,10 @@ class DvrTracer {
   // Composites the samples of block `id` in its visible octree leaves into *state (nothing when
   // the ray misses the block's box); counts one traversal step.
   Status TraceBlock(const Ray& ray, uint32_t id, DvrBlockMemo* memo, DvrRayState* state, DvrRayWork* work) const;
+  // TraceBlock for every ray of `group` in group->lanes that is not done, sharing the block's
+  // look-up; the four rays' positions, cells, corners and trilinear values at one sample index
+  // are computed in the lanes of a Float4, so each ray composites the same samples as TraceBlock.
+  Status TraceGroupBlock(uint32_t id, DvrBlockMemo* memo, DvrRayGroup* group) const;
   // Composites every non-transparent block front to back, skipping those in `skip`.
   Status TraceVolume(const Ray& ray, std::span<const uint32_t> skip, DvrBlockMemo* memo, DvrRayState* state,
                      DvrRayWork* work) const;
@@ -108,6 +125,18 @@ class DvrTracer {
   void CompositeSamples(const Ray& ray, const DvrBlockMemo::Slot& slot, const Vec3& origin,
                         const std::array<int, 3>& cells, int64_t i, int64_t end, DvrRayState* state,
                         DvrRayWork* work, Classify classify) const;
+  // The samples [first[r], end[r]) of each ray r in `lanes` through the block in `slot`, like
+  // CompositeSamples per ray.
+  template <typename Classify>
+  void CompositeGroupSamples(const DvrBlockMemo::Slot& slot, const Vec3& origin, const std::array<int, 3>& cells,
+                             const std::array<int64_t, 4>& first, const std::array<int64_t, 4>& end, int lanes,
+                             DvrRayGroup* group, Classify classify) const;
+  // The transfer function's model for CompositeSamples / CompositeGroupSamples, passed to `run`.
+  template <typename Run>
+  void WithClassifier(Run&& run) const;
+  // The first vertex and real cells of block `id` (BlockGrid::Origin, CellExtent) with 32-bit
+  // divisions by the block counts kept by the tracer (BlockGrid::counts() divides too).
+  void BlockBox(uint32_t id, std::array<int64_t, 3>* origin, std::array<int, 3>* cells) const;
   Status TraceBonoNode(const Ray& ray, uint32_t node, const std::array<int64_t, 3>& origin,
                        std::span<const uint32_t> skip, DvrBlockMemo* memo, DvrRayState* state,
                        DvrRayWork* work) const;

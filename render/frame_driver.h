@@ -6,7 +6,7 @@
 // generate_lists), the tiles are Z-ordered, weighed by the caller's rule and grouped
 // (tile_schedule.h), and the listed blocks are prefetched into the given caches; Phase II hands
 // the groups out dynamically and casts every pixel of a weighted tile whose group's list is
-// non-empty.
+// non-empty (or, with cast_groups, every 2 × 2 group of such a tile whose list is non-empty).
 // The cast is `Status cast(int t, int i, int j, const BlockLists* lists, ThreadWork* work)` with t
 // the thread's index in [0, threads) (lists is null in the baseline); it is called concurrently,
 // each thread with its own `work`, a local of the thread (so per-ray counter updates share no
@@ -42,6 +42,9 @@ struct FrameSpec {
   std::function<std::vector<Phase1ThreadWork>(BlockLists*)> generate_lists;
   int64_t total_blocks = 0;          // the volume's block count
   std::vector<BlockCache*> prefetch;  // caches to page the listed blocks into, in this order; empty: none
+  // Hybrid Phase II calls the cast once per 2 × 2 group (BlockLists::kGroupSize), with the group's
+  // first pixel, instead of once per pixel: the caster then traces the group's rays together.
+  bool cast_groups = false;
 };
 
 // The hybrid frame's Phase I output: the lists and the Phase II schedule.
@@ -108,8 +111,9 @@ Status RunHybrid(const FrameSpec& spec, FrameStats<ThreadWork>* stats, CastPixel
       for (int n = plan.groups[g].first; n < plan.groups[g].last; ++n) {
         if (plan.weights[n] == 0) continue;
         const Tile& tile = plan.tiles[n];
-        for (int j = tile.y0; j < std::min(tile.y0 + kTileSize, spec.height); ++j)
-          for (int i = tile.x0; i < std::min(tile.x0 + kTileSize, spec.width); ++i) {
+        const int stride = spec.cast_groups ? kGroupSize : 1;  // tiles hold whole groups
+        for (int j = tile.y0; j < std::min(tile.y0 + kTileSize, spec.height); j += stride)
+          for (int i = tile.x0; i < std::min(tile.x0 + kTileSize, spec.width); i += stride) {
             if (plan.lists.List(plan.lists.Group(i, j)).empty()) continue;
             VOXSTORE_RETURN_IF_ERROR(cast(t, i, j, &plan.lists, &work));
           }

@@ -187,6 +187,38 @@ TEST(DvrRendererTest, ListsMatchBaselineForBlockSizesAndThreads) {
   }
 }
 
+// The hybrid caster traces the rays of each 2 × 2 group together; at odd image sizes the last
+// row and column of groups have pixels outside the image. Every model (point, pre-integrated,
+// shaded, 2D) and early termination inside a group must give the baseline's rays.
+TEST(DvrRendererTest, RayGroupsMatchBaselineAtOddImageSizes) {
+  DvrScene scene(kDims, ShellField());
+  const Camera camera = MakeViewCamera(ViewKind::kFar, 40, 65, kDims, 37, 29);
+  struct Case {
+    const char* name;
+    TransferFunction tf;
+    DvrRenderOptions options;
+  };
+  const std::vector<Case> cases = {
+      {"point", ShellTf(), {.ert = 0.9}},
+      {"preintegrated", ShellTf(), {.step = 0.9, .ert = 1, .preintegrate = true}},
+      {"shaded", ShellTf(), {.ert = 0.95, .shading = true}},
+      {"2d", WidgetTf(), {.ert = 0.9}}};
+  for (const Case& c : cases) {
+    for (int b : {4, 8}) {
+      DvrRenderOptions o = c.options;
+      o.k = 0;
+      o.threads = 2;
+      const DvrRenderResult baseline = scene.Render(b, camera, c.tf, o);
+      EXPECT_GT(Coverage(baseline.image), 0.05) << c.name;
+      o.k = 5;
+      const DvrRenderResult hybrid = scene.Render(b, camera, c.tf, o);
+      EXPECT_LE(MaxDifference(hybrid.image, baseline.image), kTolerance) << c.name << " b " << b;
+      EXPECT_EQ(hybrid.stats.composition_steps, baseline.stats.composition_steps) << c.name << " b " << b;
+      EXPECT_EQ(hybrid.stats.early_terminated, baseline.stats.early_terminated) << c.name << " b " << b;
+    }
+  }
+}
+
 TEST(DvrRendererTest, MatchesReferenceCompositor1D) {
   DvrScene scene(kDims, ShellField());
   const TransferFunction tf = ShellTf();

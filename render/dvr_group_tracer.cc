@@ -1,0 +1,128 @@
+#include "render/dvr_tracer.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include "render/dvr_sampling.h"
+
+namespace voxstore::render {
+
+using dvr_internal::FirstSampleAtOrAfter;
+using dvr_internal::GatherCorners;
+using dvr_internal::Headlight;
+using dvr_internal::RayAccumulator;
+using dvr_internal::ToVec;
+using dvr_internal::Trilinear;
+
+Status DvrTracer::TraceGroupBlock(uint32_t id, DvrBlockMemo* memo, DvrRayGroup* group) const {
+  std::array<int64_t, 3> origin;
+  std::array<int, 3> cells;
+  BlockBox(id, &origin, &cells);
+  const Vec3 lo = ToVec(origin), hi = lo + Vec3{double(cells[0]), double(cells[1]), double(cells[2])};
+  std::array<int64_t, 4> first{}, end{};
+  int lanes = 0;  // the rays with samples in the block's box
+  for (int r = 0; r < 4; ++r) {
+    if (!((group->lanes >> r) & 1) || group->states[r].done) continue;
+    ++group->work[r].traversal_steps;
+    double t0, t1;
+    if (!RayBox(*group->rays[r], lo, hi, &t0, &t1) || t1 < 0) continue;
+    first[r] = FirstSampleAtOrAfter(std::max(t0, 0.0), frame_.step, inv_step_);
+    end[r] = FirstSampleAtOrAfter(t1, frame_.step, inv_step_);
+    if (first[r] < end[r]) lanes |= 1 << r;
+  }
+  if (lanes == 0) return Status::Ok();
+  VOXSTORE_ASSIGN_OR_RETURN(
+      const DvrBlockMemo::Slot* slot,
+      memo->Get(values_->cache(), id, [this](const CachedBlock& b, DvrBlockExtra* e) { return FillExtra(b, e); }));
+  if (slot->payload.visible_leaves == 0) return Status::Ok();
+  WithClassifier([&](auto classify) { CompositeGroupSamples(*slot, lo, cells, first, end, lanes, group, classify); });
+  return Status::Ok();
+}
+
+template <typename Classify>
+void DvrTracer::CompositeGroupSamples(const DvrBlockMemo::Slot& slot, const Vec3& o, const std::array<int, 3>& cells,
+                                      const std::array<int64_t, 4>& first, const std::array<int64_t, 4>& end,
+                                      int lanes, DvrRayGroup* group, Classify classify) const {
+  const double step = frame_.step;
+  const int side = side_, leaves = leaves_;
+  const uint64_t visible = slot.payload.visible_leaves;
+  const float* vals = slot.block->values.data();
+  const float* grads = slot.payload.gradient ? slot.payload.gradient->values.data() : nullptr;
+  const int plane = side * side;
+  const int corner[8] = {0, 1, side, side + 1, plane, plane + 1, plane + side, plane + side + 1};  // cell-relative
+  // Sample indices from the earliest first to the latest end of the rays; lane r takes part in
+  // [first[r], end[r]). Lane r's position at index i0, relative to the block's first vertex, is
+  // exact; later ones step by Δt·dir_r in float, as in CompositeSamples.
+  int64_t i0 = std::numeric_limits<int64_t>::max(), i1 = std::numeric_limits<int64_t>::min();
+  for (int r = 0; r < 4; ++r) {
+    if (!((lanes >> r) & 1)) continue;
+    i0 = std::min(i0, first[r]);
+    i1 = std::max(i1, end[r]);
+  }
+  Float4 pos[3], delta[3];  // per axis, lane r: ray r
+  Int4 from{}, to{};        // lane r: [first[r], end[r]) − i0 (empty for other lanes)
+  std::array<std::optional<RayAccumulator>, 4> sums;
+  for (int r = 0; r < 4; ++r) {
+    const Ray& ray = *group->rays[r];
+    const Vec3 p = ray.origin + ray.dir * (static_cast<double>(i0) * step) - o;
+    for (int a = 0; a < 3; ++a) {
+      pos[a][r] = static_cast<float>(p[a]);
+      delta[a][r] = static_cast<float>(ray.dir[a] * step);
+    }
+    if (!((lanes >> r) & 1)) continue;
+    from[r] = static_cast<int>(first[r] - i0);
+    to[r] = static_cast<int>(end[r] - i0);
+    sums[r].emplace(group->states[r], frame_);
+  }
+  const Float4 zero{}, last_cell[3] = {zero + static_cast<float>(cells[0] - 1), zero + static_cast<float>(cells[1] - 1),
+                                       zero + static_cast<float>(cells[2] - 1)};
+  for (int i = 0; i < i1 - i0 && lanes != 0; ++i) {
+    // The cells as in CompositeSamples; lanes outside their span are clamped into the block too,
+    // so that their (unused) corners are read from inside it.
+    Float4 w[3];
+    Int4 c[3];
+    for (int a = 0; a < 3; ++a) {
+      const Float4 p = pos[a] < zero ? zero : (pos[a] < last_cell[a] ? pos[a] : last_cell[a]);
+      c[a] = __builtin_convertvector(p, Int4);
+      w[a] = pos[a] - __builtin_convertvector(c[a], Float4);
+      pos[a] += delta[a];
+    }
+    const Int4 in_span = (i >= from) & (i < to);
+    const Int4 leaf = (c[0] >> 1) + leaves * ((c[1] >> 1) + leaves * (c[2] >> 1));
+    int active = 0;
+    for (int r = 0; r < 4; ++r) {
+      active |= static_cast<int>(in_span[r] & 1 & static_cast<int>(visible >> leaf[r])) << r;
+    }
+    active &= lanes;
+    if (active == 0) continue;
+    const Int4 base = c[0] + side * (c[1] + side * c[2]);
+    Float4 cv[8], cg[8];
+    GatherCorners(vals, base, corner, cv);
+    const Float4 values = Trilinear(cv, w);
+    Float4 gradients = zero;
+    if (grads) {
+      GatherCorners(grads, base, corner, cg);
+      gradients = Trilinear(cg, w);
+    }
+    for (unsigned todo = static_cast<unsigned>(active); todo != 0; todo &= todo - 1) {
+      const int r = std::countr_zero(todo);
+      RayAccumulator& sum = *sums[r];
+      const int64_t n = i0 + i;
+      const Float4 rgba = classify(values[r], gradients[r], sum.Follows(n), sum.last_value);
+      const auto light = [&] {
+        float corners[8];
+        for (int k = 0; k < 8; ++k) corners[k] = cv[k][r];
+        return Headlight(corners, w[0][r], w[1][r], w[2][r], group->rays[r]->dir);
+      };
+      if (sum.Add(n, values[r], rgba, light)) lanes &= ~(1 << r);
+    }
+  }
+  for (int r = 0; r < 4; ++r) {
+    if (sums[r]) sums[r]->Store(&group->states[r], &group->work[r]);
+  }
+}
+
+}  // namespace voxstore::render

@@ -1,0 +1,141 @@
+// Internal to the DVR tracer (dvr_tracer.cc, dvr_group_tracer.cc): the per-sample pieces that
+// the one-ray and the 2 × 2-group sampling loops share — trilinear interpolation of one cell or of
+// four cells in Float4 lanes, the corner gather, headlight shading, a ray's running sums, the
+// sample index at a distance, and the transfer function's model for a frame.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "render/dvr_tracer.h"
+#include "render/float4.h"
+#include "render/ray_cell_intersection.h"
+
+namespace voxstore::render {
+namespace dvr_internal {
+
+inline constexpr double kAmbient = 0.2;
+
+inline Vec3 ToVec(const std::array<int64_t, 3>& a) {
+  return {static_cast<double>(a[0]), static_cast<double>(a[1]), static_cast<double>(a[2])};
+}
+
+// The trilinear interpolant of the cell with corner values c (corner k: bits x, y, z) at weights
+// w (lanes x, y, z): seven lerps in float (exact at the corners).
+[[gnu::always_inline]] inline float Trilinear(const float* c, Float4 w) {
+  auto lerp = [](float p, float q, float t) { return p + (q - p) * t; };
+  const float y0 = lerp(lerp(c[0], c[1], w[0]), lerp(c[2], c[3], w[0]), w[1]);
+  const float y1 = lerp(lerp(c[4], c[5], w[0]), lerp(c[6], c[7], w[0]), w[1]);
+  return lerp(y0, y1, w[2]);
+}
+
+// corners[k] lane r = values[base[r] + corner[k]]: the eight corner values of four cells.
+[[gnu::always_inline]] inline void GatherCorners(const float* values, Int4 base, const int corner[8],
+                                                 Float4 corners[8]) {
+  for (int k = 0; k < 8; ++k) {
+    corners[k] = Float4{values[base[0] + corner[k]], values[base[1] + corner[k]], values[base[2] + corner[k]],
+                        values[base[3] + corner[k]]};
+  }
+}
+
+// The trilinear interpolants of four cells with corner values c (corner k: bits x, y, z) at
+// weights w (per axis): Trilinear's seven lerps in each lane.
+[[gnu::always_inline]] inline Float4 Trilinear(const Float4 c[8], const Float4 w[3]) {
+  auto lerp = [](Float4 p, Float4 q, Float4 t) { return p + (q - p) * t; };
+  const Float4 y0 = lerp(lerp(c[0], c[1], w[0]), lerp(c[2], c[3], w[0]), w[1]);
+  const Float4 y1 = lerp(lerp(c[4], c[5], w[0]), lerp(c[6], c[7], w[0]), w[1]);
+  return lerp(y0, y1, w[2]);
+}
+
+// Headlight shading: ambient + diffuse·|n·d|, n the gradient of the cell's trilinear interpolant
+// (corner values c) at weights w.
+inline float Headlight(const float c[8], float wx, float wy, float wz, const Vec3& dir) {
+  CellCorners cell;
+  std::copy(c, c + 8, cell.v);
+  const Vec3 n = TrilinearGradient(cell, {wx, wy, wz});
+  const double len = Length(n);
+  return static_cast<float>(kAmbient + (1 - kAmbient) * (len > 0 ? std::abs(Dot(n, dir)) / len : 1.0));
+}
+
+// A ray's DvrRayState in locals while a block's samples are composited (no stores through a
+// pointer per sample). It keeps the transmittance T = 1 − A, so that the chain carried from sample
+// to sample is one multiply, T·(1 − α); A >= ert ⟺ T <= 1 − ert. Lane 3 of rgb is unused.
+struct RayAccumulator {
+  RayAccumulator(const DvrRayState& s, const DvrFrame& frame)
+      : rgb{s.rgb[0], s.rgb[1], s.rgb[2], 0}, transmittance(1 - s.alpha), stop(1 - static_cast<float>(frame.ert)),
+        last_value(s.last_value), first_t(s.first_t), step(frame.step), shading(frame.shading),
+        last_index(s.last_index) {}
+
+  // Whether sample n follows the last composited one (pre-integration's segment).
+  bool Follows(int64_t n) const { return last_index == n - 1; }
+  // Composites sample n of value v and colour rgba (α in lane 3), scaled by light() when shading;
+  // true when the ray reached ert.
+  template <typename Light>
+  bool Add(int64_t n, float v, Float4 rgba, Light&& light) {
+    last_index = n;
+    last_value = v;
+    ++composited;
+    const float alpha = rgba[3];
+    if (!(alpha > 0)) return false;
+    if (shading) rgba *= light();
+    if (first_t == std::numeric_limits<double>::infinity()) first_t = static_cast<double>(n) * step;
+    rgb += (transmittance * alpha) * rgba;
+    transmittance *= 1 - alpha;
+    done = transmittance <= stop;
+    return done;
+  }
+  void Store(DvrRayState* s, DvrRayWork* work) const {
+    for (int ch = 0; ch < 3; ++ch) s->rgb[ch] = rgb[ch];
+    s->alpha = 1 - transmittance;
+    s->first_t = first_t;
+    s->last_index = last_index;
+    s->last_value = last_value;
+    s->done = done;
+    work->composition_steps += composited;
+  }
+
+  Float4 rgb;
+  float transmittance, stop, last_value;
+  double first_t, step;
+  bool shading, done = false;
+  int64_t last_index, composited = 0;
+};
+
+// The first sample index i >= 0 with i·Δt >= t (t >= 0), exactly as the products compare
+// (inv_step = 1 / Δt gives the first guess).
+inline int64_t FirstSampleAtOrAfter(double t, double step, double inv_step) {
+  int64_t i = static_cast<int64_t>(std::ceil(t * inv_step));
+  while (static_cast<double>(i) * step < t) ++i;
+  while (i > 0 && static_cast<double>(i - 1) * step >= t) --i;
+  return i;
+}
+
+}  // namespace dvr_internal
+
+template <typename Run>
+void DvrTracer::WithClassifier(Run&& run) const {
+  if (const PreintegratedTransferFunction* preintegrated = frame_.preintegrated) {
+    const double step = frame_.step;
+    run([preintegrated, step](float v, float, bool follows, float previous) {
+      float rgb[3];
+      double alpha;
+      preintegrated->Segment(follows ? previous : v, v, step, rgb, &alpha);
+      return Float4{rgb[0], rgb[1], rgb[2], static_cast<float>(alpha)};
+    });
+  } else if (samples_) {
+    const StepSampleTable& table = *samples_;
+    run([&table](float v, float, bool, float) { return table(v); });
+  } else {
+    const TransferFunction& tf = *frame_.tf;
+    const StepAlphaTable& alpha = alpha_;
+    run([&tf, &alpha](float v, float g, bool, float) {
+      const TfSample s = tf.Evaluate(v, g);
+      return Float4{s.r, s.g, s.b, alpha(s.opacity)};
+    });
+  }
+}
+
+}  // namespace voxstore::render
