@@ -7,7 +7,10 @@
 // Each slot carries a `Payload` that the caller derives from the block when it enters the memo
 // (the DVR caster: the gradient block and the visible-leaf mask); Get() fills it on a miss.
 // The memo keeps up to kSlots blocks alive beyond the cache's budget (BlockCache::Get's shared
-// pointers). Not thread-safe: one memo per thread; it must not outlive the cache's blocks' users.
+// pointers): at most 16,384 × 2.9 KB = 46 MiB per thread for 8³ blocks (6.3 MiB for 4³). 16,384
+// slots, not 4,096, because a far view of a large volume visits a few thousand blocks per tile
+// along its rays: rmi 512×512×480 at 512² made 1.42 M memo misses per DVR frame with 4,096 slots,
+// 0.57 M with 16,384, and ran 1.4× faster (bench/RESULTS.md, "render (dvr)"). Not thread-safe: one memo per thread; it must not outlive the cache's blocks' users.
 #pragma once
 
 #include <cstddef>
@@ -24,7 +27,7 @@ namespace voxstore::render {
 template <typename Payload>
 class BlockMemo {
  public:
-  static constexpr int kSlotBits = 12;
+  static constexpr int kSlotBits = 14;
   static constexpr size_t kSlots = size_t{1} << kSlotBits;
 
   struct Slot {
