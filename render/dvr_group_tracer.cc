@@ -10,6 +10,7 @@
 
 namespace voxstore::render {
 
+using dvr_internal::BlockSamples;
 using dvr_internal::FirstSampleAtOrAfter;
 using dvr_internal::GatherCorners;
 using dvr_internal::Headlight;
@@ -48,11 +49,7 @@ void DvrTracer::CompositeGroupSamples(const DvrBlockMemo::Slot& slot, const Vec3
                                       int lanes, DvrRayGroup* group, Classify classify) const {
   const double step = frame_.step;
   const int side = side_, leaves = leaves_;
-  const uint64_t visible = slot.payload.visible_leaves;
-  const float* vals = slot.block->values.data();
-  const float* grads = slot.payload.gradient ? slot.payload.gradient->values.data() : nullptr;
-  const int plane = side * side;
-  const int corner[8] = {0, 1, side, side + 1, plane, plane + 1, plane + side, plane + side + 1};  // cell-relative
+  const BlockSamples block(slot, side);
   // Sample indices from the earliest first to the latest end of the rays; lane r takes part in
   // [first[r], end[r]). Lane r's position at index i0, relative to the block's first vertex, is
   // exact; later ones step by Δt·dir_r in float, as in CompositeSamples.
@@ -94,17 +91,17 @@ void DvrTracer::CompositeGroupSamples(const DvrBlockMemo::Slot& slot, const Vec3
     const Int4 leaf = (c[0] >> 1) + leaves * ((c[1] >> 1) + leaves * (c[2] >> 1));
     int active = 0;
     for (int r = 0; r < 4; ++r) {
-      active |= static_cast<int>(in_span[r] & 1 & static_cast<int>(visible >> leaf[r])) << r;
+      active |= static_cast<int>(in_span[r] & 1 & static_cast<int>(block.visible >> leaf[r])) << r;
     }
     active &= lanes;
     if (active == 0) continue;
     const Int4 base = c[0] + side * (c[1] + side * c[2]);
     Float4 cv[8], cg[8];
-    GatherCorners(vals, base, corner, cv);
+    GatherCorners(block.values, base, block.corner, cv);
     const Float4 values = Trilinear(cv, w);
     Float4 gradients = zero;
-    if (grads) {
-      GatherCorners(grads, base, corner, cg);
+    if (block.gradients) {
+      GatherCorners(block.gradients, base, block.corner, cg);
       gradients = Trilinear(cg, w);
     }
     for (unsigned todo = static_cast<unsigned>(active); todo != 0; todo &= todo - 1) {

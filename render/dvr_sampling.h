@@ -23,6 +23,20 @@ inline Vec3 ToVec(const std::array<int64_t, 3>& a) {
   return {static_cast<double>(a[0]), static_cast<double>(a[1]), static_cast<double>(a[2])};
 }
 
+// What the sampling loops read of a memoised block: its values and gradient magnitudes (null for
+// 1D transfer functions), its visible-leaf mask and the offset of each cell corner (corner k: bits
+// x, y, z) from the cell's first vertex, in a block of `side` vertices per axis.
+struct BlockSamples {
+  BlockSamples(const DvrBlockMemo::Slot& slot, int side)
+      : visible(slot.payload.visible_leaves), values(slot.block->values.data()),
+        gradients(slot.payload.gradient ? slot.payload.gradient->values.data() : nullptr),
+        corner{0, 1, side, side + 1, side * side, side * side + 1, side * side + side, side * side + side + 1} {}
+  uint64_t visible;
+  const float* values;
+  const float* gradients;
+  int corner[8];
+};
+
 // The trilinear interpolant of the cell with corner values c (corner k: bits x, y, z) at weights
 // w (lanes x, y, z): seven lerps in float (exact at the corners).
 [[gnu::always_inline]] inline float Trilinear(const float* c, Float4 w) {

@@ -6,6 +6,7 @@
 
 namespace voxstore::render {
 
+using dvr_internal::BlockSamples;
 using dvr_internal::FirstSampleAtOrAfter;
 using dvr_internal::Headlight;
 using dvr_internal::RayAccumulator;
@@ -91,11 +92,7 @@ void DvrTracer::CompositeSamples(const Ray& ray, const DvrBlockMemo::Slot& slot,
                                  DvrRayWork* work, Classify classify) const {
   const double step = frame_.step;
   const int side = side_, leaves = leaves_;
-  const uint64_t visible = slot.payload.visible_leaves;
-  const float* vals = slot.block->values.data();
-  const float* grads = slot.payload.gradient ? slot.payload.gradient->values.data() : nullptr;
-  const int plane = side * side;
-  const int corner[8] = {0, 1, side, side + 1, plane, plane + 1, plane + side, plane + side + 1};  // cell-relative
+  const BlockSamples block(slot, side);
   RayAccumulator ray_sum(*state, frame_);
   // Positions relative to the block's first vertex: the block-entry sample's is exact, later ones
   // step by Δt·dir in float (drift ~1e-5 voxel over a block, far below what moves a sample's value
@@ -112,16 +109,16 @@ void DvrTracer::CompositeSamples(const Ray& ray, const DvrBlockMemo::Slot& slot,
     Int4 c = __builtin_convertvector(local, Int4);
     c = c < last_cell ? c : last_cell;
     const Int4 leaf = c >> 1;
-    if (!((visible >> (leaf[0] + leaves * (leaf[1] + leaves * leaf[2]))) & 1)) continue;
+    if (!((block.visible >> (leaf[0] + leaves * (leaf[1] + leaves * leaf[2]))) & 1)) continue;
     // The corners are gathered for every sample: a branch on "same cell as the last sample" is
     // mispredicted too often to pay (half the samples change cells at Δt = 0.5).
     const Float4 w = local - __builtin_convertvector(c, Float4);
     const int base = c[0] + side * (c[1] + side * c[2]);
-    for (int k = 0; k < 8; ++k) cv[k] = vals[base + corner[k]];
-    if (grads)
-      for (int k = 0; k < 8; ++k) cg[k] = grads[base + corner[k]];
+    for (int k = 0; k < 8; ++k) cv[k] = block.values[base + block.corner[k]];
+    if (block.gradients)
+      for (int k = 0; k < 8; ++k) cg[k] = block.gradients[base + block.corner[k]];
     const float v = Trilinear(cv, w);
-    const Float4 rgba = classify(v, grads ? Trilinear(cg, w) : 0.f, ray_sum.Follows(i), ray_sum.last_value);
+    const Float4 rgba = classify(v, block.gradients ? Trilinear(cg, w) : 0.f, ray_sum.Follows(i), ray_sum.last_value);
     if (ray_sum.Add(i, v, rgba, [&] { return Headlight(cv, w[0], w[1], w[2], ray.dir); })) break;
   }
   ray_sum.Store(state, work);
