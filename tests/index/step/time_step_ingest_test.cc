@@ -103,6 +103,37 @@ TEST(TimeStepIngestTest, BricksHoldExactlyTheNonConstantMetacellsInTreeOrder) {
   EXPECT_EQ(result->entry.stats.metacells, step->tree.record_count());
 }
 
+// The index's chunk summary is only valid for the chunk size it was built for: an index of the
+// same records written for zstd chunks, next to uncompressed bricks, is refused in one line.
+TEST(TimeStepIngestTest, OpenRefusesAnIndexSummarizingOtherChunks) {
+  auto fs = NewMemoryFileSystem();
+  MemoryVolumeSource source = MakeVolume({30, 26, 34}, ScalarType::kUint8, 7);
+  IngestOptions options;
+  ASSERT_TRUE(IngestTimeStep(fs.get(), "/plain", 0, &source, options, nullptr).ok());
+  options.compression = Compression::kZstd;
+  ASSERT_TRUE(IngestTimeStep(fs.get(), "/zstd", 0, &source, options, nullptr).ok());
+  auto plain = Catalog::Open(fs.get(), "/plain");
+  auto zstd = Catalog::Open(fs.get(), "/zstd");
+  ASSERT_TRUE(plain.ok() && zstd.ok());
+  auto plain_step = OpenTimeStep(fs.get(), *plain, 0);
+  auto zstd_step = OpenTimeStep(fs.get(), *zstd, 0);
+  ASSERT_TRUE(plain_step.ok() && zstd_step.ok());
+  ASSERT_EQ(plain_step->tree.record_count(), zstd_step->tree.record_count());
+  ASSERT_NE(plain_step->bricks->records_per_chunk(), zstd_step->bricks->records_per_chunk());
+  const std::string plain_index = JoinPath(plain->StepPath(*plain->Find(0)), kIndexFileName);
+  auto zstd_index = ReadFileToString(fs.get(), JoinPath(zstd->StepPath(*zstd->Find(0)), kIndexFileName));
+  ASSERT_TRUE(zstd_index.ok());
+  ASSERT_TRUE(WriteFileAtomically(fs.get(), plain_index, *zstd_index).ok());
+  auto step = OpenTimeStep(fs.get(), *plain, 0);
+  ASSERT_FALSE(step.ok());
+  const std::string& message = step.status().message();
+  EXPECT_NE(message.find(kBricksFileName), std::string::npos) << message;
+  EXPECT_NE(message.find("summarizes chunks of " + std::to_string(zstd_step->bricks->records_per_chunk())),
+            std::string::npos)
+      << message;
+  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+}
+
 TEST(TimeStepIngestTest, RejectsAStepWhoseGridDiffersFromTheStore) {
   auto fs = NewMemoryFileSystem();
   MemoryVolumeSource a = MakeVolume({20, 20, 20}, ScalarType::kUint8, 1);
