@@ -35,9 +35,7 @@ Status DvrTracer::TraceGroupBlock(uint32_t id, DvrBlockMemo* memo, DvrRayGroup* 
     if (first[r] < end[r]) lanes |= 1 << r;
   }
   if (lanes == 0) return Status::Ok();
-  VOXSTORE_ASSIGN_OR_RETURN(
-      const DvrBlockMemo::Slot* slot,
-      memo->Get(values_->cache(), id, [this](const CachedBlock& b, DvrBlockExtra* e) { return FillExtra(b, e); }));
+  VOXSTORE_ASSIGN_OR_RETURN(const DvrBlockMemo::Slot* slot, MemoBlock(id, memo));
   if (slot->payload.visible_leaves == 0) return Status::Ok();
   WithClassifier([&](auto classify) { CompositeGroupSamples(*slot, lo, cells, first, end, lanes, group, classify); });
   return Status::Ok();
@@ -104,8 +102,8 @@ void DvrTracer::CompositeGroupSamples(const DvrBlockMemo::Slot& slot, const Vec3
       GatherCorners(block.gradients, base, block.corner, cg);
       gradients = Trilinear(cg, w);
     }
-    for (unsigned todo = static_cast<unsigned>(active); todo != 0; todo &= todo - 1) {
-      const int r = std::countr_zero(todo);
+    for (unsigned pending = static_cast<unsigned>(active); pending != 0; pending &= pending - 1) {
+      const int r = std::countr_zero(pending);  // the next active lane
       RayAccumulator& sum = *sums[r];
       const int64_t n = i0 + i;
       const Float4 rgba = classify(values[r], gradients[r], sum.Follows(n), sum.last_value);

@@ -48,6 +48,10 @@ Status DvrTracer::FillExtra(const CachedBlock& block, DvrBlockExtra* extra) cons
   return Status::Ok();
 }
 
+Result<const DvrBlockMemo::Slot*> DvrTracer::MemoBlock(uint32_t id, DvrBlockMemo* memo) const {
+  return memo->Get(values_->cache(), id, [this](const CachedBlock& b, DvrBlockExtra* e) { return FillExtra(b, e); });
+}
+
 void DvrTracer::BlockBox(uint32_t id, std::array<int64_t, 3>* origin, std::array<int, 3>* cells) const {
   const int64_t b = grid_->b();
   const Dims& d = grid_->dims();
@@ -68,9 +72,7 @@ Status DvrTracer::TraceBlock(const Ray& ray, uint32_t id, DvrBlockMemo* memo, Dv
   if (!RayBox(ray, lo, lo + Vec3{double(cells[0]), double(cells[1]), double(cells[2])}, &t0, &t1) || t1 < 0) {
     return Status::Ok();
   }
-  VOXSTORE_ASSIGN_OR_RETURN(
-      const DvrBlockMemo::Slot* slot,
-      memo->Get(values_->cache(), id, [this](const CachedBlock& b, DvrBlockExtra* e) { return FillExtra(b, e); }));
+  VOXSTORE_ASSIGN_OR_RETURN(const DvrBlockMemo::Slot* slot, MemoBlock(id, memo));
   if (slot->payload.visible_leaves == 0) return Status::Ok();
   CompositeSpan(ray, *slot, lo, cells, std::max(t0, 0.0), t1, state, work);
   return Status::Ok();

@@ -112,6 +112,8 @@ class DvrTracer {
  private:
   // Reads block `id`'s gradient block (if any) and classifies its octree leaves.
   Status FillExtra(const CachedBlock& block, DvrBlockExtra* extra) const;
+  // Block `id` through the thread's memo, its DvrBlockExtra filled on a miss (FillExtra).
+  Result<const DvrBlockMemo::Slot*> MemoBlock(uint32_t id, DvrBlockMemo* memo) const;
   // Samples with t in [t0, t1) of the block in `slot` (first vertex `origin`, `cells` real cells
   // per axis) whose cells lie in visible leaves.
   void CompositeSpan(const Ray& ray, const DvrBlockMemo::Slot& slot, const Vec3& origin,
