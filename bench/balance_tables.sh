@@ -6,7 +6,7 @@
 # BUILD_DIR holds a build of the voxstore target; DATA_DIR is the shared data folder (one sub-folder
 # per dataset of *.raw.zst inputs; a folder with several inputs is a time series, ingested as steps
 # 0, 1, ... of one store). Stores go to a fresh directory under SCRATCH_PARENT (default $TMPDIR or
-# /tmp), deleted on exit, ingested with --no-blocks. `voxstore bench balance` stripes each step's
+# /tmp), deleted on exit, ingested with. `voxstore bench balance` stripes each step's
 # stored metacells over p = 2, 4, 8, 16 partitions in memory and counts the active metacells per
 # partition for 11 isovalues across the step's range (ctbunny: across its data range). Printed:
 #   1. per dataset and step, p = 16: N, the bound 2*sqrt(N/p), and "isovalue:max-min" per isovalue;
@@ -61,7 +61,7 @@ for_each_shared_dataset measure
 
 # RMI: step 250 of 270 (the dissertation's §4.7.3 step) at 512x512x480, a quarter of its resolution per axis.
 "$voxstore" synth --kind rmi --dims 512,512,480 --timestep 250 --out "$scratch/rmi.raw" >/dev/null
-"$voxstore" ingest --input "$scratch/rmi.nhdr" --store "$scratch/rmi" --no-blocks >/dev/null
+"$voxstore" ingest --input "$scratch/rmi.nhdr" --store "$scratch/rmi" >/dev/null
 rm -f "$scratch/rmi.raw"
 measure rmi "$scratch/rmi"
 

@@ -33,7 +33,7 @@ echo "load before: $(uptime | sed 's/.*load average: //')"
 
 "$voxstore" synth --kind rmi --dims "$dims" --type uint8 --timestep 250 --out "$scratch/rmi.raw" >/dev/null
 for p in 1 2; do
-  "$voxstore" ingest --input "$scratch/rmi.nhdr" --store "$scratch/p$p" --partitions "$p" --no-blocks >/dev/null
+  "$voxstore" ingest --input "$scratch/rmi.nhdr" --store "$scratch/p$p" --partitions "$p" >/dev/null
 done
 rm -f "$scratch/rmi.raw"
 IFS=, read -r nx ny nz <<<"$dims"

@@ -3,7 +3,7 @@
 # two Release builds of voxstore, alternating per repeat so that load hits both alike (results in
 # RESULTS.md, "## query", "Goals, round 2" and "round 3"). Each build reads stores it ingested
 # itself (the index format may differ between them):
-#   cold retrieval: `bench io` on a 1024^3 uint8 rmi store (step 250 of 270, --no-blocks),
+#   cold retrieval: `bench io` on a 1024^3 uint8 rmi store (step 250 of 270,),
 #       isovalues 10:210:100, 3 repeats per call, 5 alternating calls per build (median of the calls);
 #   warm queries: vhm_hip_ct at λ = 1000, 1500, 2000 (`query --io mmap --count-only --threads 2`),
 #       9 alternating runs per build, median seconds.total;
@@ -25,9 +25,9 @@ zstd -q -d -f "$data/vhm_hip_ct/vhm_hip_ct_512x512x200_uint16.raw.zst" -o "$scra
 for name in before after; do
   exe=$base/tools/voxstore
   [ "$name" = after ] && exe=$voxstore
-  "$exe" ingest --input "$scratch/rmi.nhdr" --store "$scratch/rmi_$name" --no-blocks >/dev/null
+  "$exe" ingest --input "$scratch/rmi.nhdr" --store "$scratch/rmi_$name" >/dev/null
   "$exe" ingest --input "$scratch/hip.raw" --dims 512,512,200 --type uint16 --store "$scratch/hip_$name" \
-    --no-blocks >/dev/null
+    >/dev/null
 done
 rm -f "$scratch/rmi.raw" "$scratch/rmi.nhdr" "$scratch/hip.raw"
 

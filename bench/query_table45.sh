@@ -23,7 +23,7 @@ echo "machine: $(nproc) cores, $(awk '/MemTotal/ { printf "%.0f GiB", $2 / 10485
 echo "voxstore: $(git -C "$(dirname "$0")" rev-parse --short HEAD 2>/dev/null || echo unknown)"
 for ((t = 180; t <= 195; ++t)); do
   "$voxstore" synth --kind rmi --dims "$size,$size,$size" --timestep "$t" --out "$scratch/step.raw" >/dev/null
-  "$voxstore" ingest --input "$scratch/step.nhdr" --store "$scratch/series" --timestep "$t" --no-blocks >/dev/null
+  "$voxstore" ingest --input "$scratch/step.nhdr" --store "$scratch/series" --timestep "$t" >/dev/null
 done
 rm -f "$scratch/step.raw" "$scratch/step.nhdr"
 "$voxstore" info --store "$scratch/series" --json | jq -r '"store: rmi \(.dims | map(tostring) | join("x")) \(.type), steps \(.timesteps[0].timestep)..\(.timesteps[-1].timestep) of 270, data \([.timesteps[].data_bytes] | add) B, catalog \(.catalog_bytes) B + indexes \(.all_index_bytes) B"'

@@ -7,7 +7,7 @@ for_each_shared_dataset() {
     name=$(basename "$dir")
     t=0
     for input in "$dir"*.raw.zst; do
-      "$voxstore" ingest --input "$input" --store "$scratch/$name" --timestep "$t" --no-blocks >/dev/null
+      "$voxstore" ingest --input "$input" --store "$scratch/$name" --timestep "$t" >/dev/null
       t=$((t + 1))
     done
     "$1" "$name" "$scratch/$name"

@@ -7,7 +7,7 @@
 # of 270, 1 GiB) written once by `voxstore synth`; it stays in the page cache (warm input), so the
 # figures are those of the ingest itself. Every run ingests into a fresh store. Configurations:
 # default --memory-budget (2G: in memory) and 256M (external distribution sort), --compress none and
-# zstd, all with --no-blocks, and the default with the renderer's block files. Each runs REPEATS
+# zstd, all with, and the default with the renderer's block files. Each runs REPEATS
 # times (default 3); the medians are printed: the tool's own seconds and input MB/s, wall seconds
 # from /usr/bin/time -v, peak RSS.
 set -euo pipefail

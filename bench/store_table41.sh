@@ -7,7 +7,7 @@
 # sub-folder per dataset, inputs *.raw.zst named name_NXxNYxNZ_type[...].raw.zst; a folder with
 # several inputs is a time series, ingested as steps 0, 1, ... of one store). Stores go to a fresh
 # directory under SCRATCH_PARENT (default $TMPDIR or /tmp), deleted on exit. Every store is ingested
-# with --no-blocks (the renderer's block files do not change the index or the brick data).
+# with (the renderer's block files do not change the index or the brick data).
 #   1. every dataset: one row per time step from `voxstore info --json`;
 #   2. `synth --kind rmi` 2048x2048x1920 uint8, step 250 of 270 (the dissertation's §4.7.3 step),
 #      or 1024^3 when the scratch file system lacks room (the row says which);
@@ -50,7 +50,7 @@ if ((avail < big_bytes * 2)); then
   big_dims=1024,1024,1024
 fi
 "$voxstore" synth --kind rmi --dims "$big_dims" --timestep 250 --out "$scratch/rmi.raw" >/dev/null
-/usr/bin/time -v "$voxstore" ingest --input "$scratch/rmi.nhdr" --store "$scratch/rmi" --no-blocks --json \
+/usr/bin/time -v "$voxstore" ingest --input "$scratch/rmi.nhdr" --store "$scratch/rmi" --json \
   >"$scratch/ingest.json" 2>"$scratch/time.txt"
 rows "rmi t=250/270" "$scratch/rmi"
 rm -f "$scratch"/rmi.raw "$scratch"/rmi.nhdr
@@ -62,7 +62,7 @@ rm -rf "${scratch:?}/rmi"
 # 3. A 270-step series of 256^3 rmi: every step its own synth + ingest (raw deleted after each).
 for ((t = 0; t < 270; ++t)); do
   "$voxstore" synth --kind rmi --dims 256,256,256 --timestep "$t" --out "$scratch/step.raw" >/dev/null
-  "$voxstore" ingest --input "$scratch/step.nhdr" --store "$scratch/series" --timestep "$t" --no-blocks >/dev/null
+  "$voxstore" ingest --input "$scratch/step.nhdr" --store "$scratch/series" --timestep "$t" >/dev/null
 done
 rm -f "$scratch"/step.raw "$scratch"/step.nhdr
 echo

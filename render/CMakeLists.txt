@@ -4,6 +4,7 @@ voxstore_library(voxstore_render
   block_discrimination.cc
   block_lists.cc
   block_source.cc
+  brick_block_source.cc
   camera.cc
   dvr_renderer.cc
   dvr_tracer.cc

@@ -1,5 +1,6 @@
 #include "render/block_cache.h"
 
+#include <algorithm>
 #include <optional>
 
 namespace voxstore::render {
@@ -21,12 +22,17 @@ size_t BlockCache::BlockBytes() const {
 }
 
 Result<BlockCache::Entry> BlockCache::Load(uint32_t id) const {
+  std::vector<float> values(source_->grid().ValueCount());
+  VOXSTORE_RETURN_IF_ERROR(source_->ReadBlock(id, values.data()));
+  return MakeEntry(id, std::move(values));
+}
+
+Result<BlockCache::Entry> BlockCache::MakeEntry(uint32_t id, std::vector<float> values) const {
   auto block = std::make_shared<CachedBlock>();
   block->id = id;
   block->origin = source_->grid().Origin(id);
   block->cells = source_->grid().CellExtent(id);
-  block->values.resize(source_->grid().ValueCount());
-  VOXSTORE_RETURN_IF_ERROR(source_->ReadBlock(id, block->values.data()));
+  block->values = std::move(values);
   std::optional<index::BlockOctree> stored;
   if (octrees_ != nullptr) {
     VOXSTORE_ASSIGN_OR_RETURN(stored, octrees_->ReadOctree(id));
@@ -89,25 +95,38 @@ void BlockCache::WaitForPrefetch() {
 
 void BlockCache::PrefetchLoop() {
   std::unique_lock<std::mutex> lock(mu_);
+  std::vector<uint32_t> batch;
   while (true) {
     if (prefetch_pos_ >= prefetch_ids_.size()) prefetch_cv_.notify_all();  // wakes WaitForPrefetch()
     prefetch_cv_.wait(lock, [this] { return stop_ || prefetch_pos_ < prefetch_ids_.size(); });
     if (stop_) return;
-    const uint32_t id = prefetch_ids_[prefetch_pos_++];
-    if (map_.count(id)) continue;
-    if ((lru_.size() + 1) * BlockBytes() > budget_) {  // full: prefetching more would evict what it loaded
-      prefetch_pos_ = prefetch_ids_.size();
-      continue;
+    // The next blocks not yet cached, as many as the budget still takes (prefetching more would
+    // evict what it loaded), read together so the source can order and coalesce its reads.
+    const size_t room = budget_ / BlockBytes() > lru_.size() ? budget_ / BlockBytes() - lru_.size() : 0;
+    batch.clear();
+    while (prefetch_pos_ < prefetch_ids_.size() && batch.size() < std::min(room, kPrefetchBatch)) {
+      const uint32_t id = prefetch_ids_[prefetch_pos_++];
+      if (!map_.count(id)) batch.push_back(id);
     }
+    if (room == 0) prefetch_pos_ = prefetch_ids_.size();
+    if (batch.empty()) continue;
     prefetch_busy_ = true;
     lock.unlock();
-    Result<Entry> entry = Load(id);  // a failed read is reported by the Get() that needs the block
+    std::vector<Entry> loaded;
+    // A failed read is reported by the Get() that needs the block.
+    const Status read = source_->ReadBlocks(batch, [&](uint32_t id, const float* values) -> Status {
+      const size_t n = source_->grid().ValueCount();
+      VOXSTORE_ASSIGN_OR_RETURN(Entry entry, MakeEntry(id, std::vector<float>(values, values + n)));
+      loaded.push_back(std::move(entry));
+      return Status::Ok();
+    });
+    (void)read;
     lock.lock();
     prefetch_busy_ = false;
-    if (entry.ok()) {
+    for (Entry& entry : loaded) {
       ++stats_.prefetched;
       stats_.bytes_read += source_->StoredBlockBytes();
-      InsertLocked(std::move(entry).value());
+      InsertLocked(std::move(entry));
     }
   }
 }

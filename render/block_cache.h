@@ -4,8 +4,9 @@
 //
 // Get() returns a shared pointer, so a block stays valid for its user even after eviction; the
 // budget bounds what the cache itself keeps (blocks in use, such as those a BlockMemo holds, come on top).
-// Prefetch() pages a list of blocks in on a background thread, in order, until the budget is
-// reached; it replaces any earlier prefetch request. The cache owns neither the source nor the
+// Prefetch() pages a list of blocks in on a background thread, in order, batches of them at a time
+// (BlockSource::ReadBlocks, which may reorder a batch for its reads), until the budget is reached;
+// it replaces any earlier prefetch request. The cache owns neither the source nor the
 // spatial index file.
 // Thread safety: all methods may be called from many threads at once.
 #pragma once
@@ -64,7 +65,11 @@ class BlockCache {
 
  private:
   using Entry = std::shared_ptr<const CachedBlock>;
+  // Blocks the prefetcher reads in one ReadBlocks() call.
+  static constexpr size_t kPrefetchBatch = 1024;
+
   Result<Entry> Load(uint32_t id) const;
+  Result<Entry> MakeEntry(uint32_t id, std::vector<float> values) const;
   // REQUIRES: mu_ held. Inserts (or finds) `entry`, evicting least recently used blocks.
   Entry InsertLocked(Entry entry);
   void PrefetchLoop();

@@ -1,5 +1,7 @@
 #include "render/block_source.h"
 
+#include <vector>
+
 #include "index/spatial/spatial_index_file.h"
 #include "storage/blocks/block_file_writer.h"
 
@@ -23,6 +25,15 @@ class BlockFileSource final : public BlockSource {
 };
 
 }  // namespace
+
+Status BlockSource::ReadBlocks(std::span<const uint32_t> ids, const BlockSink& sink) const {
+  std::vector<float> values(grid().ValueCount());
+  for (uint32_t id : ids) {
+    VOXSTORE_RETURN_IF_ERROR(ReadBlock(id, values.data()));
+    VOXSTORE_RETURN_IF_ERROR(sink(id, values.data()));
+  }
+  return Status::Ok();
+}
 
 std::unique_ptr<BlockSource> NewBlockFileSource(std::unique_ptr<BlockFileReader> reader) {
   return std::make_unique<BlockFileSource>(std::move(reader));

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <span>
 #include <string>
@@ -32,6 +33,11 @@ class BlockSource {
   virtual index::ValueRange range(uint32_t id) const = 0;
   // Reads block `id`'s grid().ValueCount() samples as float into `out`; errors name file and block.
   virtual Status ReadBlock(uint32_t id, float* out) const = 0;
+  // Receives one block's samples (valid during the call only).
+  using BlockSink = std::function<Status(uint32_t id, const float* values)>;
+  // Reads the blocks `ids` and hands each to `sink` once, in any order: a source backed by one
+  // file reads them in file order with few long requests. A non-OK Status stops the read.
+  virtual Status ReadBlocks(std::span<const uint32_t> ids, const BlockSink& sink) const;
   // Bytes read from storage per block read (for statistics).
   virtual size_t StoredBlockBytes() const = 0;
 };

@@ -2,6 +2,9 @@
 
 #include <vector>
 
+#include "render/brick_block_source.h"
+#include "storage/blocks/block_format.h"
+
 namespace voxstore::render {
 namespace {
 
@@ -29,6 +32,20 @@ Result<std::unique_ptr<PagedVolume>> OpenPagedVolume(FileSystem* fs, const std::
     VOXSTORE_ASSIGN_OR_RETURN(stored, index::SpatialIndexFile::Open(fs, index_path, source->grid(), source->type()));
   }
   return std::make_unique<PagedVolume>(std::move(source), cache_budget_bytes, std::move(stored));
+}
+
+Result<std::unique_ptr<PagedVolume>> OpenStepPagedVolume(FileSystem* fs,
+                                                         std::shared_ptr<const index::StepMetacells> step, int b,
+                                                         size_t cache_budget_bytes) {
+  if (step->parts.empty()) {
+    const std::string block_file = JoinPath(step->block_dir, BlockFileName(b));
+    if (!fs->FileExists(block_file)) {
+      return Status::NotFound("time step " + std::to_string(step->timestep) + " of store " + step->store +
+                              ": no block file " + block_file + " (blocks of " + std::to_string(b) + "^3)");
+    }
+    return OpenPagedVolume(fs, step->block_dir, b, cache_budget_bytes);
+  }
+  return std::make_unique<PagedVolume>(NewBrickBlockSource(std::move(step), b), cache_budget_bytes);
 }
 
 }  // namespace voxstore::render

@@ -14,6 +14,7 @@
 
 #include "index/spatial/bono_tree.h"
 #include "index/spatial/spatial_index_file.h"
+#include "index/step/step_metacells.h"
 #include "render/block_cache.h"
 #include "render/block_source.h"
 #include "storage/base/status.h"
@@ -45,5 +46,12 @@ class PagedVolume {
 // when there is one (index::SpatialIndexFileName(b)); a corrupt index file is an error naming it.
 Result<std::unique_ptr<PagedVolume>> OpenPagedVolume(FileSystem* fs, const std::string& dir, int b,
                                                      size_t cache_budget_bytes);
+
+// Opens a time step's blocks of size b: paged from its bricks (render/brick_block_source.h), or,
+// for a step written by an earlier version, from its block files ("...: no block file ..." when
+// that step lacks the size).
+Result<std::unique_ptr<PagedVolume>> OpenStepPagedVolume(FileSystem* fs,
+                                                         std::shared_ptr<const index::StepMetacells> step, int b,
+                                                         size_t cache_budget_bytes);
 
 }  // namespace voxstore::render

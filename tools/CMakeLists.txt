@@ -9,6 +9,7 @@ voxstore_library(voxstore_tools
   command.cc
   commands.cc
   demo_command.cc
+  extract_command.cc
   format.cc
   info_command.cc
   ingest_command.cc
@@ -17,6 +18,7 @@ voxstore_library(voxstore_tools
   render_command.cc
   render_volume.cc
   query_command.cc
+  raw_volume_output.cc
   source_options.cc
   synth_command.cc
   terminal_progress.cc

@@ -4,6 +4,7 @@
 namespace voxstore::tools {
 
 int RunBench(const std::vector<std::string>& args, CommandContext& ctx);
+int RunExtract(const std::vector<std::string>& args, CommandContext& ctx);
 int RunDemo(const std::vector<std::string>& args, CommandContext& ctx);
 int RunIngest(const std::vector<std::string>& args, CommandContext& ctx);
 int RunInfo(const std::vector<std::string>& args, CommandContext& ctx);
@@ -17,6 +18,7 @@ const std::vector<Command>& Commands() {
       {"info", "describe a store: grid, time steps, index and data sizes (--verify)", RunInfo},
       {"render", "ray-cast an isosurface of a time step into a PNG or OpenEXR image", RunRender},
       {"query", "isosurfaces of (time step, isovalue) pairs as PLY meshes, with statistics", RunQuery},
+      {"extract", "read a box of a time step back as raw voxels (+ NRRD header)", RunExtract},
       {"synth", "generate a synthetic volume (rmi, sphere, marschner-lobb, noise)", RunSynth},
       {"bench", "benchmarks against baselines in the same run: io, query", RunBench},
       {"demo", "a tour of what voxstore does, on a generated time-varying volume", RunDemo},

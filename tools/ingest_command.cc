@@ -1,12 +1,10 @@
 // voxstore ingest: turn a volume into a time step of a store (index/step/time_step_ingest.h), or
-// with --partitions p of a partitioned store (index/step/partitioned_ingest.h); with --blocks, the
-// block files of an already published step (index/step/step_blocks.h).
+// with --partitions p of a partitioned store (index/step/partitioned_ingest.h).
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <sstream>
 
 #include "index/step/partitioned_ingest.h"
-#include "index/step/step_blocks.h"
 #include "index/step/time_step_ingest.h"
 #include "tools/cli_values.h"
 #include "tools/command.h"
@@ -28,37 +26,6 @@ std::vector<std::string> SplitList(const std::string& text) {
   return out;
 }
 
-// --blocks: adds the block files to a published step from its input volume.
-int AddBlocks(const std::string& store, int64_t timestep, VolumeSource* source, int threads, bool json,
-              CommandContext& ctx) {
-  TerminalProgress progress(ctx.out, ctx.interactive, "blocks t=" + std::to_string(timestep));
-  auto result = index::AddStepBlocks(ctx.fs, store, timestep, source, threads, &progress);
-  progress.Finish();
-  if (!result.ok()) return ReportError("ingest", result.status(), ctx);
-  const auto& extra = result->entry.stats.extra;
-  const auto bytes_of = [&](const std::string& name) {
-    auto it = extra.find(name);
-    return it == extra.end() ? uint64_t{0} : static_cast<uint64_t>(it->second);
-  };
-  const uint64_t block_bytes = bytes_of("block_file_bytes");
-  const uint64_t spatial_bytes =
-      bytes_of("bono_bytes_4") + bytes_of("octree_bytes_4") + bytes_of("bono_bytes_8") + bytes_of("octree_bytes_8");
-  if (json) {
-    ctx.out << nlohmann::json{{"timestep", timestep},         {"store", store},
-                              {"added", result->added},       {"block_file_bytes", block_bytes},
-                              {"spatial_index_bytes", spatial_bytes}, {"seconds", result->seconds}}
-                   .dump()
-            << "\n";
-  } else if (result->added) {
-    ctx.out << "added blocks of 4^3 and 8^3 cells to time step " << timestep << " of " << store << ": block files "
-            << FormatBytes(block_bytes) << ", spatial indexes " << FormatBytes(spatial_bytes) << " in "
-            << FormatSeconds(result->seconds) << "\n";
-  } else {
-    ctx.out << "time step " << timestep << " of " << store << " already has its block files\n";
-  }
-  return 0;
-}
-
 }  // namespace
 
 int RunIngest(const std::vector<std::string>& args, CommandContext& ctx) {
@@ -69,7 +36,7 @@ int RunIngest(const std::vector<std::string>& args, CommandContext& ctx) {
   int64_t timestep = 0;
   int partitions = 1;
   index::IngestOptions ingest;
-  bool json = false, no_blocks = false, add_blocks = false;
+  bool json = false;
   options.add_options()
       ("store", po::value(&store)->required(), "store directory (created when missing)")
       ("timestep", po::value(&timestep)->default_value(0), "time step to add or replace")
@@ -78,8 +45,6 @@ int RunIngest(const std::vector<std::string>& args, CommandContext& ctx) {
       ("level", po::value(&ingest.zstd_level)->default_value(3), "zstd level")
       ("memory-budget", po::value(&budget)->default_value("2G"), "memory the ingest may use (e.g. 512M, 2G)")
       ("threads", po::value(&ingest.threads)->default_value(0), "threads (0 = all cores)")
-      ("no-blocks", po::bool_switch(&no_blocks), "skip the renderer's block files (queries only)")
-      ("blocks", po::bool_switch(&add_blocks), "add the block files to the published step from its --input volume")
       ("partitions", po::value(&partitions)->default_value(1), "span-space partitions p (MPI ranks); 1 = a plain store")
       ("partition-dirs", po::value(&partition_dirs), "p comma-separated partition directories (relative to the store or absolute; default STORE/part-NNN)")
       ("json", po::bool_switch(&json), "print the result as one JSON object");
@@ -96,16 +61,9 @@ int RunIngest(const std::vector<std::string>& args, CommandContext& ctx) {
   auto bytes = ParseByteSize("memory-budget", budget);
   if (!bytes.ok()) return ReportError("ingest", bytes.status(), ctx);
   ingest.memory_budget = *bytes;
-  ingest.blocks = !no_blocks;
-
-  if (add_blocks && (no_blocks || partitions != 1)) {
-    return ReportError("ingest", Status::InvalidArgument("--blocks: adds block files to a published step; "
-                                                         "expected no --no-blocks or --partitions"), ctx);
-  }
 
   auto source = OpenVolumeSource(ctx.fs, *spec);
   if (!source.ok()) return ReportError("ingest", source.status(), ctx);
-  if (add_blocks) return AddBlocks(store, timestep, source->get(), ingest.threads, json, ctx);
   if (partitions < 1 || (partitions == 1 && !partition_dirs.empty())) {
     return ReportError("ingest", Status::InvalidArgument("--partitions " + std::to_string(partitions) +
                                                          ": expected 1 (a plain store) or, with --partition-dirs, at least 2"), ctx);

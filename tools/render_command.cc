@@ -54,7 +54,6 @@ Result<VolumeOrigin> OpenOrigin(const RenderArgs& a, CommandContext& ctx) {
     VOXSTORE_ASSIGN_OR_RETURN(origin.step, OpenStoreStep(ctx.fs, a.store, a.timestep));
     origin.info = origin.step.info;
     origin.fs = ctx.fs;
-    origin.dir = origin.step.dir;
     return origin;
   }
   VOXSTORE_ASSIGN_OR_RETURN(SourceSpec spec, MakeSourceSpec(a.source));

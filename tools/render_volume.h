@@ -1,6 +1,6 @@
 // What `voxstore render` and `voxstore bench render` share to get a volume to render: a store's
-// time step (the block directory of its first partition, which holds the whole volume's blocks),
-// the isovalue check, and the paged volume of one block size with its stored spatial index.
+// time step (index/step/step_metacells.h: its metacells in every partition's bricks), the isovalue
+// check, and the paged volume of one block size.
 // Thread safety: plain functions.
 #pragma once
 
@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 
+#include "index/step/step_metacells.h"
 #include "render/paged_volume.h"
 #include "storage/base/scalar_type.h"
 #include "storage/base/status.h"
@@ -20,12 +21,12 @@ struct StoreStep {
   std::string store;
   int64_t timestep = 0;
   VolumeInfo info;
-  std::string dir;  // the directory holding the step's block files
+  std::shared_ptr<const index::StepMetacells> metacells;
 };
 
-// Opens `store`'s catalog (of its first partition) and finds `timestep`.
+// Opens `timestep` of `store` for rendering.
 Result<StoreStep> OpenStoreStep(FileSystem* fs, const std::string& store, int64_t timestep);
-// Opens the step's blocks of b^3 cells; a step without that block file is a one-line error.
+// Opens the step's blocks of b^3 cells.
 Result<std::unique_ptr<render::PagedVolume>> OpenStepVolume(FileSystem* fs, const StoreStep& step, int b,
                                                             size_t cache_budget_bytes);
 // `iso` must lie in `type`'s range ("--iso X: outside the uint8 range [0, 255]").

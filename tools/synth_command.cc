@@ -5,10 +5,10 @@
 #include <ostream>
 #include <vector>
 
-#include "storage/base/endian.h"
 #include "storage/procedural/procedural_source.h"
 #include "tools/cli_values.h"
 #include "tools/command.h"
+#include "tools/raw_volume_output.h"
 #include "tools/terminal_progress.h"
 
 namespace voxstore::tools {
@@ -16,7 +16,6 @@ namespace {
 
 namespace po = boost::program_options;
 
-constexpr int64_t kSlabBytes = int64_t{64} << 20;  // generated and written this much at a time
 constexpr char kRawSuffix[] = ".raw";
 constexpr char kHelp[] =
     "Writes a synthetic volume as PATH.raw (samples x fastest, then y, then z; little endian) and a\n"
@@ -32,53 +31,6 @@ std::string StepPath(const std::string& raw_path, int64_t timestep, bool series)
   std::string digits = std::to_string(timestep);
   if (digits.size() < 4) digits.insert(0, 4 - digits.size(), '0');
   return raw_path.substr(0, raw_path.size() - 4) + "_t" + digits + kRawSuffix;
-}
-
-std::string BaseName(const std::string& path) {
-  const size_t slash = path.find_last_of('/');
-  return slash == std::string::npos ? path : path.substr(slash + 1);
-}
-
-std::string NrrdTypeName(ScalarType type) {
-  return type == ScalarType::kFloat32 ? "float" : std::string(ScalarTypeName(type));
-}
-
-std::string NrrdHeader(const VolumeSource& source, const std::string& data_file) {
-  const VolumeInfo& info = source.info();
-  return "NRRD0004\n# " + source.Describe() + "\ntype: " + NrrdTypeName(info.type) +
-         "\ndimension: 3\nsizes: " + std::to_string(info.dims.x) + " " + std::to_string(info.dims.y) + " " +
-         std::to_string(info.dims.z) +
-         "\nendian: little\nencoding: raw\nspacings: 1 1 1\ndata file: " + data_file + "\n";
-}
-
-// Streams the whole volume into `path` slab by slab, through path.tmp and a rename.
-Status WriteRaw(FileSystem* fs, VolumeSource* source, const std::string& path, Progress* progress) {
-  const VolumeInfo& info = source->info();
-  const std::string tmp = path + ".tmp";
-  auto write = [&]() -> Status {
-    VOXSTORE_ASSIGN_OR_RETURN(auto file, fs->NewWritableFile(tmp));
-    const int64_t slab = std::clamp<int64_t>(kSlabBytes / info.SliceBytes(), 1, info.dims.z);
-    std::vector<char> buffer(static_cast<size_t>(slab * info.SliceBytes()));
-    progress->Start(static_cast<uint64_t>(info.TotalBytes()));
-    for (int64_t z = 0; z < info.dims.z; z += slab) {
-      const int64_t count = std::min(slab, info.dims.z - z);
-      const size_t bytes = static_cast<size_t>(count * info.SliceBytes());
-      VOXSTORE_RETURN_IF_ERROR(source->ReadSlices(z, count, buffer.data()));
-      const size_t sample = ScalarSize(info.type);
-      if (kNativeEndian != Endian::kLittle) SwapBytesInPlace(buffer.data(), bytes / sample, sample);
-      VOXSTORE_RETURN_IF_ERROR(file->Append(buffer.data(), bytes));
-      progress->Advance(bytes);
-    }
-    VOXSTORE_RETURN_IF_ERROR(file->Sync());
-    VOXSTORE_RETURN_IF_ERROR(file->Close());
-    VOXSTORE_RETURN_IF_ERROR(fs->RenameFile(tmp, path));
-    return fs->SyncDir(ParentDir(path));
-  };
-  const Status status = write();
-  if (!status.ok() && fs->FileExists(tmp)) {
-    (void)fs->RemoveFile(tmp);  // best effort: the error that stopped the write is what matters
-  }
-  return status;
 }
 
 }  // namespace
@@ -145,7 +97,7 @@ int RunSynth(const std::vector<std::string>& args, CommandContext& ctx) {
     const std::string header_path = raw_path.substr(0, raw_path.size() - 4) + ".nhdr";
     {
       TerminalProgress progress(ctx.out, ctx.interactive, "synth " + BaseName(raw_path));
-      const Status written = WriteRaw(ctx.fs, source->get(), raw_path, &progress);
+      const Status written = WriteRawVolume(ctx.fs, source->get(), raw_path, &progress);
       if (!written.ok()) return ReportError("synth", written, ctx);
     }
     const Status header = WriteFileAtomically(ctx.fs, header_path, NrrdHeader(**source, BaseName(raw_path)));

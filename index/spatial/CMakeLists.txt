@@ -2,5 +2,6 @@
 target_sources(voxstore_index PRIVATE
   block_octree.cc
   bono_tree.cc
+  metacell_map.cc
   spatial_index_file.cc
 )

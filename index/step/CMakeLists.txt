@@ -2,7 +2,8 @@
 target_sources(voxstore_index PRIVATE
   partitioned_ingest.cc
   partitioned_reader.cc
-  step_blocks.cc
+  step_box_source.cc
+  step_metacells.cc
   time_step_ingest.cc
   time_step_reader.cc
 )

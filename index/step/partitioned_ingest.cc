@@ -211,7 +211,7 @@ Result<PartitionedIngestResult> IngestPartitionedTimeStep(FileSystem* fs, const 
 
   for (int r = 0; r < p; ++r) {
     const size_t i = static_cast<size_t>(r);
-    auto entry = FinishStepFiles(fs, steps[i], trees[i], standard_bytes[i], bricks[i], source, options, progress);
+    auto entry = FinishStepFiles(fs, steps[i], trees[i], standard_bytes[i], bricks[i], grid, type, pass.ranges);
     if (!entry.ok()) return entry.status().WithContext("partition " + std::to_string(r));
     entry->stats.extra[kIngestTokenKey] = static_cast<double>(result.token);
     VOXSTORE_RETURN_IF_ERROR(parts[i].PublishStep(*entry).WithContext("partition " + std::to_string(r)));

@@ -5,8 +5,8 @@
 // One pass over the source computes every metacell once (index/step/time_step_ingest.h, the same
 // stages as a plain ingest). The stored metacells are striped over the p partitions
 // (index/partition/span_space_striping.h); each partition gets its own compact interval tree, brick
-// file (records in its tree's order), index blob and, with IngestOptions::blocks, the renderer's
-// block files of the whole volume, so every partition directory is a complete plain store. When the
+// file (records in its tree's order), index blob and metacell map (the BONO tree over the whole grid,
+// locating the partition's own records), so every partition directory is a plain store of its share. When the
 // records exceed the memory budget, one second pass distributes them into bucket files by
 // (partition, position) and the partitions' brick files are written one after another, as in the
 // plain external path.

@@ -10,7 +10,7 @@
 
 #include "index/compact_interval_tree.h"
 #include "index/standard_interval_tree_model.h"
-#include "index/step/step_blocks.h"
+#include "index/spatial/metacell_map.h"
 #include "storage/base/endian.h"
 #include "storage/metacell/metacell_encoder.h"
 #include "storage/metacell/metacell_record.h"
@@ -37,20 +37,25 @@ uint64_t IngestFixedMemoryBytes(const VolumeInfo& info, int metacell_size) {
   const Dims g = grid.counts();
   const uint64_t encoder = static_cast<uint64_t>(grid.m() + 2) * static_cast<uint64_t>(info.SliceBytes()) +
                            static_cast<uint64_t>(g.x * g.y) * grid.RecordBytes(info.type);
-  const uint64_t per_metacell = sizeof(MetacellInterval) + sizeof(uint32_t);
+  // An interval, the id → position table and the range kept for the metacell map (whose writer
+  // needs another id → record table).
+  const uint64_t per_metacell = sizeof(MetacellInterval) + sizeof(uint32_t) + sizeof(ValueRange) + sizeof(uint32_t);
   return encoder + static_cast<uint64_t>(grid.total()) * per_metacell + kWriterBytes;
 }
 
 Status ReadStoredMetacells(VolumeSource* source, const MetacellGrid& grid, ScalarType type, uint64_t record_budget,
                            int threads, Progress* progress, IngestRecords* out) {
   const size_t rb = grid.RecordBytes(type);
+  out->ranges.resize(static_cast<size_t>(grid.total()));
   return ForEachMetacellLayer(
       source, grid, progress,
       [&](int64_t, const char* records, size_t count) -> Status {
         for (size_t i = 0; i < count; ++i) {
           const char* r = records + i * rb;
-          if (IsConstantRecord(r, type)) continue;
-          out->intervals.push_back(RecordInterval(r, type));
+          const MetacellInterval interval = RecordInterval(r, type);
+          out->ranges[interval.id] = {static_cast<float>(interval.vmin), static_cast<float>(interval.vmax)};
+          if (interval.vmin == interval.vmax) continue;
+          out->intervals.push_back(interval);
           if (!out->records_fit) continue;
           if (out->records.size() + rb > record_budget) {
             out->records_fit = false;
@@ -163,14 +168,11 @@ BrickFileOptions StepBrickFileOptions(const IngestOptions& options, size_t recor
 
 Result<TimeStepEntry> FinishStepFiles(FileSystem* fs, const StepWriter& step, const CompactIntervalTree& tree,
                                       uint64_t standard_index_bytes, const BrickFileSummary& bricks,
-                                      VolumeSource* source, const IngestOptions& options, Progress* progress) {
+                                      const MetacellGrid& grid, ScalarType type, std::span<const ValueRange> ranges) {
   const std::string index_bytes = tree.Serialize();
   VOXSTORE_RETURN_IF_ERROR(WriteBlobFile(fs, JoinPath(step.path, kIndexFileName), kIndexBlobKind, index_bytes));
-
-  StepBlockFiles blocks;
-  if (options.blocks) {
-    VOXSTORE_ASSIGN_OR_RETURN(blocks, WriteStepBlockFiles(fs, step.path, source, progress));
-  }
+  VOXSTORE_ASSIGN_OR_RETURN(MetacellMapSummary map, MetacellMap::Write(fs, JoinPath(step.path, kMetacellMapFileName),
+                                                                       grid, type, ranges, tree.RecordOrder()));
 
   const CompactIntervalTreeStats tree_stats = tree.stats();
   TimeStepEntry entry;
@@ -183,11 +185,13 @@ Result<TimeStepEntry> FinishStepFiles(FileSystem* fs, const StepWriter& step, co
   entry.stats.standard_index_bytes = standard_index_bytes;
   entry.stats.data_bytes = bricks.file_bytes;
   entry.stats.raw_bytes = bricks.raw_bytes;
-  entry.stats.record_bytes = MetacellGrid(source->info().dims, options.metacell_size).RecordBytes(source->info().type);
+  entry.stats.record_bytes = grid.RecordBytes(type);
   entry.stats.extra["tree_nodes"] = static_cast<double>(tree_stats.nodes);
   entry.stats.extra["bricks"] = static_cast<double>(tree_stats.entries);
   entry.stats.extra["chunks"] = static_cast<double>(bricks.chunks);
-  if (options.blocks) RecordStepBlockFiles(blocks, &entry.stats);
+  entry.stats.extra["map_bono_bytes"] = static_cast<double>(map.bono_bytes);
+  entry.stats.extra["map_location_bytes"] = static_cast<double>(map.location_bytes);
+  entry.stats.extra["map_bytes"] = static_cast<double>(map.file_bytes);
   return entry;
 }
 
@@ -248,7 +252,7 @@ Result<IngestResult> IngestTimeStep(FileSystem* fs, const std::string& store_dir
   }
   VOXSTORE_ASSIGN_OR_RETURN(BrickFileSummary bricks, writer->Finish());
   VOXSTORE_ASSIGN_OR_RETURN(TimeStepEntry entry,
-                            FinishStepFiles(fs, step, tree, standard.bytes, bricks, source, options, progress));
+                            FinishStepFiles(fs, step, tree, standard.bytes, bricks, grid, type, pass.ranges));
   VOXSTORE_RETURN_IF_ERROR(catalog.PublishStep(entry));
 
   result.entry = entry;

@@ -1,6 +1,8 @@
 // IngestTimeStep: turns one volume into a published time step of a store (dissertation §4.2,
 // §4.5): metacells → compact interval tree → brick file laid out in the tree's record order →
-// index blob → atomic publish in the catalog.
+// index blob and metacell map (index/spatial/metacell_map.h: the BONO tree over all metacells and
+// where each stored one lies, which is all a renderer or a box read-back needs beside the bricks) →
+// atomic publish in the catalog.
 //
 // Two paths, chosen by the memory budget:
 //  - in memory: the first pass over the source keeps the non-constant records while they fit in
@@ -17,10 +19,12 @@
 
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "index/compact_interval_tree.h"
+#include "index/spatial/value_range.h"
 #include "storage/base/progress.h"
 #include "storage/base/status.h"
 #include "storage/file_system.h"
@@ -31,7 +35,7 @@
 
 namespace voxstore::index {
 
-// File names inside a step directory.
+// File names inside a step directory (and index::kMetacellMapFileName).
 inline constexpr char kBricksFileName[] = "bricks";
 inline constexpr char kIndexFileName[] = "index";
 inline constexpr char kIndexBlobKind[] = "cit";
@@ -42,7 +46,6 @@ struct IngestOptions {
   int zstd_level = 3;
   uint64_t memory_budget = uint64_t{2} << 30;  // bytes of memory the ingest may use
   int threads = 0;                             // 0 = all hardware threads
-  bool blocks = true;  // also write the renderer's block files (4³ and 8³ cells; storage/blocks/)
 };
 
 struct IngestResult {
@@ -72,6 +75,7 @@ Status ValidateIngestInput(const VolumeInfo& info, int64_t timestep, const Inges
 // The stored (non-constant) metacells of one pass over a source.
 struct IngestRecords {
   std::vector<MetacellInterval> intervals;  // in id order
+  std::vector<ValueRange> ranges;           // every metacell's (vmin, vmax), constant ones too, by id
   std::vector<char> records;                // their records, same order; empty when they did not fit
   bool records_fit = true;                  // false: the records exceeded record_budget (external path)
 };
@@ -92,10 +96,10 @@ Status WriteExternally(FileSystem* fs, VolumeSource* source, const MetacellGrid&
                        int threads, Progress* progress, const PositionedRecordSink& sink, uint64_t* bucket_count);
 // The brick file layout of a step (chunk size, compression).
 BrickFileOptions StepBrickFileOptions(const IngestOptions& options, size_t record_bytes);
-// Writes the step's index blob and (with options.blocks) its block files into step.path, and returns
-// the entry to publish.
+// Writes the step's index blob and metacell map (from `ranges`, every metacell's range) into
+// step.path, and returns the entry to publish.
 Result<TimeStepEntry> FinishStepFiles(FileSystem* fs, const StepWriter& step, const CompactIntervalTree& tree,
                                       uint64_t standard_index_bytes, const BrickFileSummary& bricks,
-                                      VolumeSource* source, const IngestOptions& options, Progress* progress);
+                                      const MetacellGrid& grid, ScalarType type, std::span<const ValueRange> ranges);
 
 }  // namespace voxstore::index

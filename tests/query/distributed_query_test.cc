@@ -61,7 +61,6 @@ class DistributedQueryTest : public ::testing::Test {
     auto source = MakeProceduralSource(ProceduralSpec{.kind = "rmi", .dims = {50, 46, 54}, .timestep = 150});
     ASSERT_TRUE(source.ok()) << source.status().message();
     source_ = std::move(*source);
-    options_.blocks = false;
     ASSERT_TRUE(index::IngestTimeStep(fs_.get(), "/plain", 0, source_.get(), options_, nullptr).ok());
   }
 

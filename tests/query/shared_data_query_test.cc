@@ -26,7 +26,6 @@ void ExpectStoreMatchesBruteForce(const std::string& path, const std::vector<dou
   auto fs = NewMemoryFileSystem();
   auto memory = voxstore::testing::MemoryVolumeSource::FromSamples(info, volume.values);
   index::IngestOptions options;
-  options.blocks = false;
   auto ingested = index::IngestTimeStep(fs.get(), "/store", 0, &memory, options, nullptr);
   ASSERT_TRUE(ingested.ok()) << ingested.status().message();
   auto catalog = Catalog::Open(fs.get(), "/store");

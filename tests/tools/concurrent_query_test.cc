@@ -18,7 +18,7 @@ TEST(ConcurrentQueryTest, ProcessesQueryingOneStoreAgreeWithALoneQuery) {
   std::string out;
   ASSERT_EQ(testing::RunCommand(bin + " synth --kind marschner-lobb --dims 64,64,64 --type uint8 --out " + raw, &out), 0)
       << out;
-  ASSERT_EQ(testing::RunCommand(bin + " ingest --no-blocks --dims 64,64,64 --type uint8 --input " + raw +
+  ASSERT_EQ(testing::RunCommand(bin + " ingest --dims 64,64,64 --type uint8 --input " + raw +
                                     " --store " + store, &out), 0) << out;
   const std::string query = bin + " query --store " + store + " --iso 40:200:40 --json";
   std::string alone;

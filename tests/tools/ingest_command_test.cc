@@ -1,10 +1,17 @@
-// `voxstore ingest --blocks` end to end on an in-memory file system (tools/ingest_command.cc): a
-// step ingested with --no-blocks gains its block files and then renders like a step ingested with them.
+// One copy of the data (tools/ingest_command.cc, render/brick_block_source.h): an ingest writes the
+// bricks, the index and the metacell map only, and the renderers page their blocks from the bricks
+// with images and depth equal to those from block files built straight from the input volume — for
+// every block size, metacell size, a partitioned store, and a step of an earlier version that still
+// has its block files. On an in-memory file system.
 #include <gtest/gtest.h>
 
 #include <sstream>
 
+#include "index/step/step_metacells.h"
+#include "render/block_source.h"
 #include "render/image.h"
+#include "storage/sources/raw_source.h"
+#include <algorithm>
 #include "tests/render/test_volumes.h"
 #include "tools/command.h"
 
@@ -14,11 +21,8 @@ namespace {
 class IngestCommandTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    for (const auto& [name, dims] :
-         {std::pair{kInput, Dims{40, 36, 32}}, std::pair{kOther, Dims{40, 36, 24}}}) {
-      const auto values = testing::WavyField(dims);
-      ASSERT_TRUE(WriteFileAtomically(fs_.get(), name, std::string(values.begin(), values.end())).ok());
-    }
+    const auto values = testing::WavyField(Dims{40, 36, 32});
+    ASSERT_TRUE(WriteFileAtomically(fs_.get(), kInput, std::string(values.begin(), values.end())).ok());
   }
   int Run(const std::vector<std::string>& args) {
     out_.str("");
@@ -26,62 +30,87 @@ class IngestCommandTest : public ::testing::Test {
     tools::CommandContext ctx{fs_.get(), out_, err_};
     return tools::RunVoxstore(args, ctx);
   }
-  // Renders step 0 of `store` into `out` (EXR: colour and depth).
-  int Render(const std::string& store, const std::string& block, const std::string& out) {
-    return Run({"render", "--store", store, "--timestep", "0", "--iso", "131.5", "--view", "close", "--phi",
-                "45", "--size", "48x40", "--block", block, "--out", out});
+  // Renders step 0 of `store` (or the input volume when `store` is empty) into an EXR (colour and
+  // depth) and reads it back.
+  render::Image Render(const std::string& store, const std::string& mode, const std::string& block) {
+    std::vector<std::string> args = {"render", "--mode", mode, "--view", "close", "--phi", "45", "--size", "48x40",
+                                     "--block", block, "--out", "frame.exr"};
+    if (mode == "iso") args.insert(args.end(), {"--iso", "131.5"});
+    if (mode == "dvr") args.insert(args.end(), {"--tf", "preset:rmi"});
+    if (store.empty()) {
+      args.insert(args.end(), {"--input", kInput});
+    } else {
+      args.insert(args.end(), {"--store", store, "--timestep", "0"});
+    }
+    EXPECT_EQ(Run(args), 0) << err_.str();
+    auto image = render::ReadExr(fs_.get(), "frame.exr");
+    EXPECT_TRUE(image.ok()) << image.status().message();
+    return image.ok() ? *image : render::Image{};
+  }
+  void ExpectSameFrames(const std::string& store) {
+    for (const std::string mode : {"iso", "dvr"}) {
+      for (const std::string block : {"4", "8"}) {
+        const render::Image expected = Render("", mode, block);
+        const render::Image got = Render(store, mode, block);
+        EXPECT_EQ(got.depth, expected.depth) << store << " " << mode << " " << block;
+        EXPECT_EQ(got.rgba, expected.rgba) << store << " " << mode << " " << block;
+      }
+    }
+  }
+  // The step directories of `store` (names of its entries starting with 't').
+  std::vector<std::string> StepFiles(const std::string& store) {
+    auto names = fs_->ListDir(store);
+    EXPECT_TRUE(names.ok());
+    for (const std::string& name : *names) {
+      if (name[0] == 't') return fs_->ListDir(JoinPath(store, name)).value();
+    }
+    return {};
   }
   static constexpr char kInput[] = "v_40x36x32_uint8.raw";
-  static constexpr char kOther[] = "w_40x36x24_uint8.raw";
   std::unique_ptr<FileSystem> fs_ = NewMemoryFileSystem();
   std::ostringstream out_, err_;
 };
 
-TEST_F(IngestCommandTest, BlocksAddedLaterRenderLikeBlocksWrittenAtIngest) {
-  ASSERT_EQ(Run({"ingest", "--input", kInput, "--store", "with"}), 0) << err_.str();
-  ASSERT_EQ(Run({"ingest", "--input", kInput, "--store", "later", "--no-blocks"}), 0) << err_.str();
-  EXPECT_NE(Render("later", "4", "none.exr"), 0);
-  EXPECT_NE(err_.str().find("no block file"), std::string::npos) << err_.str();
+TEST_F(IngestCommandTest, StoresOneCopyAndRendersLikeBlockFilesOfTheInput) {
+  ASSERT_EQ(Run({"ingest", "--input", kInput, "--store", "s"}), 0) << err_.str();
+  EXPECT_EQ(StepFiles("s"), (std::vector<std::string>{"bricks", "index", "metacells"}));
+  ExpectSameFrames("s");
+}
 
-  ASSERT_EQ(Run({"ingest", "--input", kInput, "--store", "later", "--timestep", "0", "--blocks"}), 0)
-      << err_.str();
-  EXPECT_EQ(out_.str().rfind("added blocks of 4^3 and 8^3 cells to time step 0 of later: block files ", 0),
-            0u)
-      << out_.str();
-  ASSERT_EQ(Run({"ingest", "--input", kInput, "--store", "later", "--blocks"}), 0) << err_.str();
-  EXPECT_EQ(out_.str(), "time step 0 of later already has its block files\n");
-  for (const std::string block : {"4", "8"}) {
-    ASSERT_EQ(Render("with", block, "with.exr"), 0) << err_.str();
-    ASSERT_EQ(Render("later", block, "later.exr"), 0) << err_.str();
-    auto with = render::ReadExr(fs_.get(), "with.exr");
-    auto later = render::ReadExr(fs_.get(), "later.exr");
-    ASSERT_TRUE(with.ok() && later.ok());
-    EXPECT_EQ(later->depth, with->depth) << block;
-    EXPECT_EQ(later->rgba, with->rgba) << block;
+TEST_F(IngestCommandTest, RendersFromBricksOfEveryMetacellSize) {
+  for (const std::string m : {"4", "16"}) {
+    ASSERT_EQ(Run({"ingest", "--input", kInput, "--store", "m" + m, "--metacell-size", m}), 0) << err_.str();
+    ExpectSameFrames("m" + m);
   }
 }
 
-TEST_F(IngestCommandTest, BlocksRejectsBadArgumentsWithOneLine) {
-  ASSERT_EQ(Run({"ingest", "--input", kInput, "--store", "s", "--no-blocks"}), 0) << err_.str();
-  auto expect_error = [&](std::vector<std::string> args, const std::string& message) {
-    args.insert(args.begin(), "ingest");
-    EXPECT_NE(Run(args), 0);
-    EXPECT_EQ(err_.str(), "voxstore ingest: " + message + "\n");
-  };
-  expect_error({"--input", kInput, "--store", "s", "--timestep", "2", "--blocks"},
-               "store s: no time step 2 (has 0)");
-  expect_error({"--input", kInput, "--store", "s", "--blocks", "--no-blocks"},
-               "--blocks: adds block files to a published step; expected no --no-blocks or --partitions");
-  expect_error({"--input", kInput, "--store", "none", "--blocks"},
-               "none: not a voxstore store (no such directory)");
-  EXPECT_NE(Run({"ingest", "--input", kOther, "--store", "s", "--blocks"}), 0);
-  EXPECT_NE(err_.str().find("store s: grid 40x36x32 uint8 differs from the input's 40x36x24"),
-            std::string::npos)
-      << err_.str();
-  ASSERT_EQ(Run({"ingest", "--input", kInput, "--store", "p", "--partitions", "2", "--no-blocks"}), 0)
-      << err_.str();
-  expect_error({"--input", kInput, "--store", "p", "--blocks"},
-               "store p is split into 2 partitions: --blocks adds block files to a step of a plain store");
+TEST_F(IngestCommandTest, RendersAPartitionedStoreFromEveryPartitionsBricks) {
+  ASSERT_EQ(Run({"ingest", "--input", kInput, "--store", "p", "--partitions", "3"}), 0) << err_.str();
+  ExpectSameFrames("p");
+}
+
+TEST_F(IngestCommandTest, RendersAStepOfAnEarlierVersionFromItsBlockFiles) {
+  ASSERT_EQ(Run({"ingest", "--input", kInput, "--store", "old"}), 0) << err_.str();
+  // An earlier version's step: block files and spatial indexes of both sizes, no metacell map.
+  auto step = index::OpenStepMetacells(fs_.get(), "old", 0);
+  ASSERT_TRUE(step.ok()) << step.status().message();
+  const std::string dir = ParentDir((*step)->parts[0].bricks->path());
+  auto source = OpenRawSource(fs_.get(), kInput, RawLayout{});
+  ASSERT_TRUE(source.ok()) << source.status().message();
+  const int sizes[] = {4, 8};
+  ASSERT_TRUE(render::BuildBlockDirectory(fs_.get(), dir, source->get(), sizes).ok());
+  step->reset();
+  ASSERT_TRUE(fs_->RemoveFile(JoinPath(dir, "metacells")).ok());
+  ExpectSameFrames("old");
+
+  // Without block files either, the step cannot render: one line saying what to do.
+  for (const std::string name : {"blocks4.vxb", "blocks8.vxb"}) ASSERT_TRUE(fs_->RemoveFile(JoinPath(dir, name)).ok());
+  EXPECT_NE(Run({"render", "--store", "old", "--timestep", "0", "--iso", "100", "--view", "far", "--size", "8x8",
+                 "--out", "x.png"}),
+            0);
+  EXPECT_NE(err_.str().find("written by an earlier voxstore without block files"), std::string::npos) << err_.str();
+  const std::string error = err_.str();
+  EXPECT_EQ(std::count(error.begin(), error.end(), '\n'), 1) << error;
 }
 
 }  // namespace

@@ -77,7 +77,7 @@ class MpiQueryTest : public ::testing::Test {
   void SetUp() override {
     std::string out;
     ASSERT_EQ(Run("synth --kind rmi --dims 56,52,60 --timestep 140 --out " + dir_.File("v.raw"), &out), 0) << out;
-    const std::string input = " --input " + dir_.File("v.nhdr") + " --no-blocks --metacell-size 4";
+    const std::string input = " --input " + dir_.File("v.nhdr") + " --metacell-size 4";
     ASSERT_EQ(Run("ingest --store " + dir_.File("plain") + input, &out), 0) << out;
     for (int p = 2; p <= 4; ++p) {
       ASSERT_EQ(Run("ingest --store " + Store(p) + " --partitions " + std::to_string(p) + input, &out), 0) << out;
@@ -140,7 +140,7 @@ TEST_F(MpiQueryTest, InfoShowsEveryPartitionAndVerifiesThem) {
   for (const auto& n : step["partition_metacells"]) sum += n.get<uint64_t>();
   EXPECT_EQ(sum, step["metacells"].get<uint64_t>());
   // Other partition directories than the recorded ones are refused.
-  std::string ingest = "ingest --partitions 2 --partition-dirs a,b --no-blocks --metacell-size 4 --store ";
+  std::string ingest = "ingest --partitions 2 --partition-dirs a,b --metacell-size 4 --store ";
   ingest += Store(2);
   ingest += " --input ";
   ingest += dir_.File("v.nhdr");

@@ -47,7 +47,6 @@ std::map<uint32_t, std::string> StepRecords(const TimeStep& step) {
 
 IngestOptions NoBlocks() {
   IngestOptions o;
-  o.blocks = false;
   o.metacell_size = 4;
   return o;
 }

@@ -4,6 +4,7 @@
 
 #include <random>
 
+#include "index/spatial/metacell_map.h"
 #include "index/step/time_step_reader.h"
 #include "storage/metacell/metacell_record.h"
 #include "storage/testing_file_system.h"
@@ -66,8 +67,7 @@ TEST(TimeStepIngestTest, ExternalPathWritesTheSameStoreAsTheInMemoryPath) {
       ASSERT_TRUE(catalog.ok());
       auto names = fs->ListDir(catalog->StepPath(*catalog->Find(0)));
       ASSERT_TRUE(names.ok());
-      EXPECT_EQ(*names, (std::vector<std::string>{"blocks4.vxb", "blocks8.vxb", kBricksFileName, kIndexFileName,
-                                                   "spatial4.vxs", "spatial8.vxs"}));
+      EXPECT_EQ(*names, (std::vector<std::string>{kBricksFileName, kIndexFileName, kMetacellMapFileName}));
     }
   }
 }

@@ -22,9 +22,9 @@ class QueryImageMpirunTest : public ::testing::Test {
  protected:
   void SetUp() override {
     Run("synth --kind marschner-lobb --dims 41,41,41 --out " + dir_.File("ml.raw"));
-    Run("ingest --no-blocks --input " + dir_.File("ml.nhdr") + " --store " + dir_.File("plain"));
+    Run("ingest --input " + dir_.File("ml.nhdr") + " --store " + dir_.File("plain"));
     for (int p = 2; p <= 4; ++p) {
-      Run("ingest --no-blocks --input " + dir_.File("ml.nhdr") + " --store " + Store(p) + " --partitions " +
+      Run("ingest --input " + dir_.File("ml.nhdr") + " --store " + Store(p) + " --partitions " +
           std::to_string(p));
     }
     ASSERT_TRUE(WriteFileAtomically(DefaultFileSystem(), dir_.File("cam.json"),

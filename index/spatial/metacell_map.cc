@@ -1,0 +1,152 @@
+#include "index/spatial/metacell_map.h"
+
+#include <cstring>
+
+#include "storage/base/checksum.h"
+#include "storage/base/endian.h"
+
+namespace voxstore::index {
+namespace {
+
+constexpr char kMagic[8] = {'V', 'X', 'M', 'C', 'M', 'A', 'P', '1'};
+constexpr char kEndMagic[8] = {'V', 'X', 'M', 'C', 'M', 'E', 'N', 'D'};
+constexpr uint32_t kVersion = 1;
+constexpr size_t kHeaderBytes = 64;
+constexpr size_t kFooterBytes = 16;
+
+struct Header {
+  int m = 8;
+  ScalarType type = ScalarType::kUint8;
+  uint64_t metacells = 0, bono_bytes = 0, held = 0;
+};
+
+uint64_t BitmapWords(uint64_t metacells) { return (metacells + 63) / 64; }
+
+void EncodeHeader(const Header& h, char* p) {
+  std::memset(p, 0, kHeaderBytes);
+  std::memcpy(p, kMagic, 8);
+  StoreLE<uint32_t>(p + 8, kVersion);
+  StoreLE<uint32_t>(p + 12, static_cast<uint32_t>(h.m));
+  StoreLE<uint32_t>(p + 16, static_cast<uint32_t>(h.type));
+  StoreLE<uint64_t>(p + 24, h.metacells);
+  StoreLE<uint64_t>(p + 32, h.bono_bytes);
+  StoreLE<uint64_t>(p + 40, h.held);
+  StoreLE<uint64_t>(p + 56, Checksum64(p, 56));
+}
+
+Result<Header> DecodeHeader(const char* p, const std::string& what) {
+  if (std::memcmp(p, kMagic, 8) != 0) return Status::Corruption(what + ": not a metacell map (bad magic)");
+  if (LoadLE<uint64_t>(p + 56) != Checksum64(p, 56)) return Status::Corruption(what + ": header checksum mismatch");
+  if (LoadLE<uint32_t>(p + 8) != kVersion) {
+    return Status::Unsupported(what + ": metacell map version " + std::to_string(LoadLE<uint32_t>(p + 8)) +
+                               ", expected " + std::to_string(kVersion));
+  }
+  Header h;
+  h.m = static_cast<int>(LoadLE<uint32_t>(p + 12));
+  h.type = static_cast<ScalarType>(LoadLE<uint32_t>(p + 16));
+  h.metacells = LoadLE<uint64_t>(p + 24);
+  h.bono_bytes = LoadLE<uint64_t>(p + 32);
+  h.held = LoadLE<uint64_t>(p + 40);
+  return h;
+}
+
+}  // namespace
+
+Result<MetacellMapSummary> MetacellMap::Write(FileSystem* fs, const std::string& path, const MetacellGrid& grid,
+                                              ScalarType type, std::span<const ValueRange> ranges,
+                                              std::span<const uint32_t> record_order) {
+  const uint64_t count = static_cast<uint64_t>(grid.total());
+  const std::string bono = BonoTree::Build(grid.counts(), ranges).Serialize(type);
+  // The location of each held metacell, then the bitmap and table in id order.
+  std::vector<uint32_t> record_of(count, UINT32_MAX);
+  for (size_t r = 0; r < record_order.size(); ++r) record_of[record_order[r]] = static_cast<uint32_t>(r);
+  std::string table(BitmapWords(count) * 8 + record_order.size() * 4, '\0');
+  char* locations = table.data() + BitmapWords(count) * 8;
+  for (uint64_t id = 0, held = 0; id < count; ++id) {
+    if (record_of[id] == UINT32_MAX) continue;
+    char* word = table.data() + (id / 64) * 8;
+    StoreLE<uint64_t>(word, LoadLE<uint64_t>(word) | (uint64_t{1} << (id % 64)));
+    StoreLE<uint32_t>(locations + 4 * held++, record_of[id]);
+  }
+  char header[kHeaderBytes];
+  EncodeHeader({grid.m(), type, count, bono.size(), record_order.size()}, header);
+  char footer[kFooterBytes];
+  StoreLE<uint64_t>(footer, Checksum64(table.data(), table.size()));
+  std::memcpy(footer + 8, kEndMagic, 8);
+
+  const std::string tmp = path + ".tmp";
+  VOXSTORE_ASSIGN_OR_RETURN(auto file, fs->NewWritableFile(tmp));
+  VOXSTORE_RETURN_IF_ERROR(file->Append(header, kHeaderBytes));
+  VOXSTORE_RETURN_IF_ERROR(file->Append(bono.data(), bono.size()));
+  VOXSTORE_RETURN_IF_ERROR(file->Append(table.data(), table.size()));
+  VOXSTORE_RETURN_IF_ERROR(file->Append(footer, kFooterBytes));
+  const MetacellMapSummary summary{bono.size(), table.size(), file->Size()};
+  VOXSTORE_RETURN_IF_ERROR(file->Sync());
+  VOXSTORE_RETURN_IF_ERROR(file->Close());
+  VOXSTORE_RETURN_IF_ERROR(fs->RenameFile(tmp, path));
+  return summary;
+}
+
+Result<std::unique_ptr<MetacellMap>> MetacellMap::Open(FileSystem* fs, const std::string& path,
+                                                       const MetacellGrid& grid, ScalarType type) {
+  VOXSTORE_ASSIGN_OR_RETURN(std::string bytes, ReadFileToString(fs, path));
+  if (bytes.size() < kHeaderBytes + kFooterBytes) {
+    return Status::Corruption(path + ": truncated (" + std::to_string(bytes.size()) + " bytes, not a metacell map)");
+  }
+  VOXSTORE_ASSIGN_OR_RETURN(Header h, DecodeHeader(bytes.data(), path));
+  const uint64_t count = static_cast<uint64_t>(grid.total());
+  if (h.m != grid.m() || h.type != type || h.metacells != count) {
+    return Status::Corruption(path + ": describes " + std::to_string(h.metacells) + " metacells of " +
+                              std::to_string(h.m) + "^3, expected " + std::to_string(count) + " of " +
+                              std::to_string(grid.m()) + "^3 of " + std::string(ScalarTypeName(type)));
+  }
+  const uint64_t words = BitmapWords(count);
+  const uint64_t table_bytes = words * 8 + h.held * 4;
+  if (h.held > count || h.bono_bytes > bytes.size() ||
+      bytes.size() != kHeaderBytes + h.bono_bytes + table_bytes + kFooterBytes) {
+    return Status::Corruption(path + ": holds " + std::to_string(bytes.size()) +
+                              " bytes, which its header does not describe");
+  }
+  const char* table = bytes.data() + kHeaderBytes + h.bono_bytes;
+  const char* footer = table + table_bytes;
+  if (std::memcmp(footer + 8, kEndMagic, 8) != 0 || LoadLE<uint64_t>(footer) != Checksum64(table, table_bytes)) {
+    return Status::Corruption(path + ": location table checksum mismatch");
+  }
+  std::unique_ptr<MetacellMap> map(new MetacellMap());
+  VOXSTORE_ASSIGN_OR_RETURN(map->bono_, BonoTree::Parse({bytes.data() + kHeaderBytes, h.bono_bytes}, path));
+  if (map->bono_.counts() != grid.counts()) return Status::Corruption(path + ": BONO tree over another grid");
+  map->ranges_.resize(count);
+  for (const BonoTree::Node& n : map->bono_.nodes()) {
+    if (n.leaf()) map->ranges_[n.first] = n.range;
+  }
+  map->held_.resize(words);
+  map->held_before_.resize(words);
+  uint64_t before = 0;
+  for (uint64_t w = 0; w < words; ++w) {
+    map->held_[w] = LoadLE<uint64_t>(table + w * 8);
+    map->held_before_[w] = before;
+    before += static_cast<uint64_t>(__builtin_popcountll(map->held_[w]));
+  }
+  if (count % 64 != 0 && (map->held_[words - 1] >> (count % 64)) != 0) {
+    return Status::Corruption(path + ": bitmap marks metacells beyond the grid");
+  }
+  if (before != h.held) {
+    return Status::Corruption(path + ": bitmap marks " + std::to_string(before) + " metacells, its header " +
+                              std::to_string(h.held));
+  }
+  map->locations_.resize(h.held);
+  for (uint64_t i = 0; i < h.held; ++i) {
+    map->locations_[i] = LoadLE<uint32_t>(table + words * 8 + i * 4);
+  }
+  for (uint64_t id = 0; id < count; ++id) {
+    // A held metacell is non-constant: constant ones are never stored in bricks.
+    const ValueRange r = map->ranges_[id];
+    if (map->RecordOf(static_cast<uint32_t>(id)) && !(r.vmin < r.vmax)) {
+      return Status::Corruption(path + ": metacell " + std::to_string(id) + " is held but its range is constant");
+    }
+  }
+  map->summary_ = {h.bono_bytes, table_bytes, bytes.size()};
+  return map;
+}
+
+}  // namespace voxstore::index

@@ -1,0 +1,116 @@
+#include "index/step/step_metacells.h"
+
+#include <algorithm>
+#include <vector>
+
+#include "index/step/partitioned_reader.h"
+#include "index/step/time_step_ingest.h"
+#include "storage/blocks/block_format.h"
+#include "storage/metacell/metacell_record.h"
+
+namespace voxstore::index {
+
+std::optional<std::pair<size_t, uint64_t>> StepMetacells::Locate(uint32_t id) const {
+  for (size_t p = 0; p < parts.size(); ++p) {
+    if (auto r = parts[p].map->RecordOf(id)) return std::make_pair(p, *r);
+  }
+  return std::nullopt;
+}
+
+Status StepMetacells::ReadMetacells(std::span<const uint32_t> ids, const MetacellSink& sink) const {
+  std::vector<std::vector<std::pair<uint64_t, uint32_t>>> wanted(parts.size());  // (record, id)
+  for (uint32_t id : ids) {
+    if (auto at = Locate(id)) {
+      wanted[at->first].emplace_back(at->second, id);
+      continue;
+    }
+    const ValueRange r = range(id);
+    if (r.vmin != r.vmax) {
+      return Status::Corruption("time step " + std::to_string(timestep) + " of store " + store + ": metacell " +
+                                std::to_string(id) + " is in no partition's bricks");
+    }
+    VOXSTORE_RETURN_IF_ERROR(sink(id, nullptr));
+  }
+  for (size_t p = 0; p < parts.size(); ++p) {
+    auto& records = wanted[p];
+    if (records.empty()) continue;
+    std::sort(records.begin(), records.end());
+    records.erase(std::unique(records.begin(), records.end()), records.end());
+    std::vector<RecordRange> ranges;
+    for (const auto& [record, id] : records) {
+      if (!ranges.empty() && ranges.back().first + ranges.back().count == record) {
+        ++ranges.back().count;
+      } else {
+        ranges.push_back({record, 1});
+      }
+    }
+    const BrickFileReader& bricks = *parts[p].bricks;
+    const size_t rb = bricks.record_bytes();
+    size_t next = 0;  // the records arrive in `records` order
+    VOXSTORE_RETURN_IF_ERROR(bricks.ReadRanges(ranges, {}, [&](const char* recs, size_t n) -> Status {
+      for (size_t i = 0; i < n; ++i, ++next) {
+        const char* record = recs + i * rb;
+        const auto [at, id] = records[next];
+        if (RecordId(record) != id) {
+          return Status::Corruption(bricks.path() + ": record " + std::to_string(at) + " holds metacell " +
+                                    std::to_string(RecordId(record)) + ", its metacell map says " +
+                                    std::to_string(id));
+        }
+        VOXSTORE_RETURN_IF_ERROR(sink(id, record));
+      }
+      return Status::Ok();
+    }).status());
+  }
+  return Status::Ok();
+}
+
+Status StepMetacells::ReadMetacell(uint32_t id, const MetacellSink& sink) const {
+  return ReadMetacells({&id, 1}, sink);
+}
+
+uint64_t StepMetacells::bytes_read() const {
+  uint64_t bytes = 0;
+  for (const StepMetacellPart& part : parts) bytes += part.bricks->stats().bytes_read;
+  return bytes;
+}
+
+Result<std::unique_ptr<StepMetacells>> OpenStepMetacells(FileSystem* fs, const std::string& store, int64_t timestep,
+                                                         const FileOptions& brick_file_options) {
+  VOXSTORE_ASSIGN_OR_RETURN(PartitionedStore partitioned, OpenPartitionedStore(fs, store));
+  auto step = std::make_unique<StepMetacells>();
+  step->store = store;
+  step->timestep = timestep;
+  step->info = partitioned.catalog.description().volume;
+  step->grid = MetacellGrid(step->info.dims, partitioned.catalog.description().metacell_size);
+  for (int r = 0; r < partitioned.partitions(); ++r) {
+    VOXSTORE_ASSIGN_OR_RETURN(Catalog catalog, OpenPartitionCatalog(fs, partitioned, r));
+    VOXSTORE_RETURN_IF_ERROR(CheckPartitionStep(partitioned, r, catalog, timestep));
+    const std::string dir = catalog.StepPath(*catalog.Find(timestep));
+    const std::string map_path = JoinPath(dir, kMetacellMapFileName);
+    if (!fs->FileExists(map_path)) {
+      // An earlier version's step: every partition held the block files of the whole volume.
+      if (fs->FileExists(JoinPath(dir, BlockFileName(8)))) {
+        step->parts.clear();
+        step->block_dir = dir;
+        return step;
+      }
+      return Status::NotFound("time step " + std::to_string(timestep) + " of store " + store +
+                              ": written by an earlier voxstore without block files (no " + map_path +
+                              "); ingest it again to render it");
+    }
+    StepMetacellPart part;
+    VOXSTORE_ASSIGN_OR_RETURN(part.bricks,
+                              BrickFileReader::Open(fs, JoinPath(dir, kBricksFileName), brick_file_options));
+    VOXSTORE_ASSIGN_OR_RETURN(part.map, MetacellMap::Open(fs, map_path, step->grid, step->info.type));
+    if (part.bricks->record_bytes() != step->grid.RecordBytes(step->info.type) ||
+        part.bricks->record_count() != part.map->held()) {
+      return Status::Corruption(part.bricks->path() + ": holds " + std::to_string(part.bricks->record_count()) +
+                                " records of " + std::to_string(part.bricks->record_bytes()) + " bytes, " + map_path +
+                                " locates " + std::to_string(part.map->held()));
+    }
+    step->parts.push_back(std::move(part));
+  }
+  return step;
+}
+
+}  // namespace voxstore::index
