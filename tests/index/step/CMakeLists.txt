@@ -1,2 +1,3 @@
 # Tests of index/step: the ingest pipeline and the time-step reader.
 voxstore_test(time_step_ingest_test time_step_ingest_test.cc voxstore_index)
+voxstore_test(step_box_source_test step_box_source_test.cc voxstore_index)
