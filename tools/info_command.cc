@@ -6,6 +6,7 @@
 #include <ostream>
 
 #include "index/step/partitioned_reader.h"
+#include "index/step/step_metacells.h"
 #include "index/step/time_step_reader.h"
 #include "storage/store/catalog.h"
 #include "tools/command.h"
@@ -56,6 +57,12 @@ Result<std::vector<std::vector<uint64_t>>> PartitionMetacells(FileSystem* fs, co
   return out;
 }
 
+uint64_t SumBytes(const std::map<std::string, uint64_t>& files) {
+  uint64_t sum = 0;
+  for (const auto& [name, n] : files) sum += n;
+  return sum;
+}
+
 std::string JoinNumbers(const std::vector<uint64_t>& values) {
   std::string out;
   for (size_t i = 0; i < values.size(); ++i) out += (i ? ", " : "") + std::to_string(values[i]);
@@ -97,7 +104,19 @@ int RunInfo(const std::vector<std::string>& args, CommandContext& ctx) {
         Status s = step.ok() ? step->bricks->VerifyAll() : step.status();
         if (!s.ok()) return ReportError("info", s, ctx);
       }
+      // The metacell maps (their checksums are checked on opening).
+      auto metacells = index::OpenStepMetacells(ctx.fs, store, e.timestep);
+      if (!metacells.ok()) return ReportError("info", metacells.status(), ctx);
     }
+  }
+  // Bytes on disk: every file of each listed step, and of the whole store.
+  std::vector<std::map<std::string, uint64_t>> files;
+  uint64_t store_bytes = 0;
+  for (const auto& e : partitioned->catalog.entries()) {
+    auto bytes = index::StepFileBytes(ctx.fs, *partitioned, e.timestep);
+    if (!bytes.ok()) return ReportError("info", bytes.status(), ctx);
+    for (const auto& [name, n] : *bytes) store_bytes += n;
+    if (only < 0 || e.timestep == only) files.push_back(std::move(*bytes));
   }
   auto per_partition = PartitionMetacells(ctx.fs, *partitioned, entries);
   if (!per_partition.ok()) return ReportError("info", per_partition.status(), ctx);
@@ -107,6 +126,15 @@ int RunInfo(const std::vector<std::string>& args, CommandContext& ctx) {
   for (const auto& e : catalog->entries()) index_total += e.stats.index_bytes;
   auto catalog_size = ctx.fs->GetFileSize(JoinPath(store, kCatalogFileName));
   const uint64_t catalog_bytes = catalog_size.ok() ? *catalog_size : 0;
+  store_bytes += catalog_bytes;
+  if (partitioned->partitions() > 1) {
+    for (int r = 0; r < partitioned->partitions(); ++r) {
+      auto part_catalog = ctx.fs->GetFileSize(JoinPath(partitioned->layout.PartitionPath(r), kCatalogFileName));
+      if (part_catalog.ok()) store_bytes += *part_catalog;
+    }
+    auto layout_size = ctx.fs->GetFileSize(JoinPath(store, index::kPartitionLayoutFileName));
+    if (layout_size.ok()) store_bytes += *layout_size;
+  }
   if (json) {
     nlohmann::json j = {{"dims", {d.volume.dims.x, d.volume.dims.y, d.volume.dims.z}},
                         {"type", ScalarTypeName(d.volume.type)},
@@ -116,11 +144,14 @@ int RunInfo(const std::vector<std::string>& args, CommandContext& ctx) {
                         {"compression", CompressionName(d.compression)},
                         {"catalog_bytes", catalog_bytes},
                         {"all_index_bytes", index_total},
+                        {"store_bytes", store_bytes},
                         {"timesteps", nlohmann::json::array()}};
     if (verify) j["verified"] = true;
     if (partitioned->partitions() > 1) j["partition_dirs"] = partitioned->layout.dirs;
     for (size_t i = 0; i < entries.size(); ++i) {
       j["timesteps"].push_back(StepJson(entries[i]));
+      j["timesteps"].back()["files"] = files[i];
+      j["timesteps"].back()["step_bytes"] = SumBytes(files[i]);
       if (partitioned->partitions() > 1) j["timesteps"].back()["partition_metacells"] = (*per_partition)[i];
     }
     ctx.out << j.dump() << "\n";
@@ -130,7 +161,8 @@ int RunInfo(const std::vector<std::string>& args, CommandContext& ctx) {
           << ", spacing " << d.volume.spacing[0] << " " << d.volume.spacing[1] << " " << d.volume.spacing[2]
           << ", metacells of " << d.metacell_size << "^3 cells, compression " << CompressionName(d.compression) << ", "
           << catalog->entries().size() << " time step(s) (" << index::DescribeTimesteps(*catalog) << ")\n";
-  ctx.out << "catalog " << FormatBytes(catalog_bytes) << " + indexes of all steps " << FormatBytes(index_total) << "\n";
+  ctx.out << "catalog " << FormatBytes(catalog_bytes) << " + indexes of all steps " << FormatBytes(index_total)
+          << "; the whole store " << FormatBytes(store_bytes) << " on disk\n";
   if (partitioned->partitions() > 1) {
     ctx.out << d.partitions << " partitions:";
     for (int r = 0; r < partitioned->partitions(); ++r) ctx.out << " " << partitioned->layout.PartitionPath(r);
@@ -144,6 +176,9 @@ int RunInfo(const std::vector<std::string>& args, CommandContext& ctx) {
             << " (standard interval tree " << FormatBytes(s.standard_index_bytes) << "), data "
             << FormatBytes(s.data_bytes) << " (records " << FormatBytes(s.raw_bytes) << ", ratio "
             << FormatFixed(s.data_bytes ? static_cast<double>(s.raw_bytes) / s.data_bytes : 1.0, 2) << ")\n";
+    ctx.out << "    files:";
+    for (const auto& [name, n] : files[i]) ctx.out << " " << name << " " << FormatBytes(n);
+    ctx.out << "; step " << FormatBytes(SumBytes(files[i])) << "\n";
     if (partitioned->partitions() > 1) ctx.out << "    metacells per partition: " << JoinNumbers((*per_partition)[i]) << "\n";
   }
   if (verify) {

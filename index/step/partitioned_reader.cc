@@ -63,4 +63,19 @@ Result<TimeStep> OpenPartitionTimeStep(FileSystem* fs, const PartitionedStore& s
   return OpenTimeStep(fs, partition, timestep, brick_file_options);
 }
 
+Result<std::map<std::string, uint64_t>> StepFileBytes(FileSystem* fs, const PartitionedStore& store, int64_t timestep) {
+  std::map<std::string, uint64_t> bytes;
+  for (int r = 0; r < store.partitions(); ++r) {
+    VOXSTORE_ASSIGN_OR_RETURN(Catalog part, OpenPartitionCatalog(fs, store, r));
+    VOXSTORE_RETURN_IF_ERROR(CheckPartitionStep(store, r, part, timestep));
+    const std::string dir = part.StepPath(*part.Find(timestep));
+    VOXSTORE_ASSIGN_OR_RETURN(std::vector<std::string> names, fs->ListDir(dir));
+    for (const std::string& name : names) {
+      VOXSTORE_ASSIGN_OR_RETURN(uint64_t size, fs->GetFileSize(JoinPath(dir, name)));
+      bytes[name] += size;
+    }
+  }
+  return bytes;
+}
+
 }  // namespace voxstore::index

@@ -9,6 +9,8 @@
 // Ownership: the FileSystem is not owned. Thread safety: the values are immutable after opening.
 #pragma once
 
+#include <map>
+
 #include <cstdint>
 #include <string>
 
@@ -34,6 +36,10 @@ Result<Catalog> OpenPartitionCatalog(FileSystem* fs, const PartitionedStore& sto
 // Checks that partition r (its catalog `partition`) holds `timestep` from the ingest the top
 // catalog lists; NotFound when the top catalog does not list the step.
 Status CheckPartitionStep(const PartitionedStore& store, int r, const Catalog& partition, int64_t timestep);
+
+// The bytes on disk of every file of `timestep`, by file name, summed over the partitions (for a
+// step's size table: bricks, index, metacells, and the block files of a step of an earlier version).
+Result<std::map<std::string, uint64_t>> StepFileBytes(FileSystem* fs, const PartitionedStore& store, int64_t timestep);
 
 // OpenPartitionCatalog + CheckPartitionStep + OpenTimeStep: rank r's view of `timestep`.
 Result<TimeStep> OpenPartitionTimeStep(FileSystem* fs, const PartitionedStore& store, int r, int64_t timestep,
