@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 
@@ -40,6 +41,9 @@ class BlockSource {
   virtual Status ReadBlocks(std::span<const uint32_t> ids, const BlockSink& sink) const;
   // Bytes read from storage per block read (for statistics).
   virtual size_t StoredBlockBytes() const = 0;
+  // Bytes this source has read from its files so far, whole chunks included, where it counts them
+  // (cold-frame statistics: read ÷ needed); nullopt otherwise.
+  virtual std::optional<uint64_t> BytesReadFromFiles() const { return std::nullopt; }
 };
 
 // A BlockSource over one block file.

@@ -51,6 +51,7 @@ class BrickBlockSource final : public BlockSource {
   const BlockGrid& grid() const override { return grid_; }
   ScalarType type() const override { return step_->info.type; }
   size_t StoredBlockBytes() const override { return step_->grid.RecordBytes(type()); }
+  std::optional<uint64_t> BytesReadFromFiles() const override { return step_->bytes_read(); }
 
   index::ValueRange range(uint32_t id) const override {
     if (grid_.b() == m_) return step_->range(id);

@@ -105,6 +105,10 @@ nlohmann::json FrameStatsJson(const RenderArgs& a, const render::Camera& camera,
                           {"phase2_seconds", w.phase2_seconds}});
   }
   const auto cache = const_cast<render::PagedVolume&>(volume).cache().stats();
+  nlohmann::json cache_json = {{"hits", cache.hits},         {"misses", cache.misses},
+                               {"prefetched", cache.prefetched}, {"evictions", cache.evictions},
+                               {"bytes_read", cache.bytes_read}};
+  if (auto file_bytes = volume.source().BytesReadFromFiles()) cache_json["file_bytes_read"] = *file_bytes;
   return {{"width", camera.width},
           {"height", camera.height},
           {"k", a.k},
@@ -120,8 +124,7 @@ nlohmann::json FrameStatsJson(const RenderArgs& a, const render::Camera& camera,
           {"tile_groups", s.tile_groups},
           {"bono_bytes", volume.bono().SerializedBytes(volume.source().type())},
           {"spatial_index", volume.stored_index() != nullptr ? "stored" : "built"},
-          {"cache", {{"hits", cache.hits}, {"misses", cache.misses}, {"prefetched", cache.prefetched},
-                     {"evictions", cache.evictions}, {"bytes_read", cache.bytes_read}}},
+          {"cache", cache_json},
           {"per_thread", per_thread}};
 }
 
