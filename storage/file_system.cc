@@ -25,13 +25,17 @@ Result<std::string> ReadFileToString(FileSystem* fs, const std::string& path) {
 
 Status WriteFileAtomically(FileSystem* fs, const std::string& path, const std::string& data) {
   const std::string tmp = path + ".tmp";
-  {
+  Status s = [&]() -> Status {
     VOXSTORE_ASSIGN_OR_RETURN(auto file, fs->NewWritableFile(tmp));
     VOXSTORE_RETURN_IF_ERROR(file->Append(data.data(), data.size()));
     VOXSTORE_RETURN_IF_ERROR(file->Sync());
     VOXSTORE_RETURN_IF_ERROR(file->Close());
+    return fs->RenameFile(tmp, path);
+  }();
+  if (!s.ok()) {
+    (void)fs->RemoveFile(tmp);  // best effort: a full disk gets its space back
+    return s;
   }
-  VOXSTORE_RETURN_IF_ERROR(fs->RenameFile(tmp, path));
   return fs->SyncDir(ParentDir(path));
 }
 

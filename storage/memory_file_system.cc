@@ -1,5 +1,7 @@
-// An in-memory FileSystem for tests: a map from path to shared contents.
+// An in-memory FileSystem for tests: a map from path to shared contents. File locks are a set of
+// locked paths (one process: the lock conflicts between holders, like flock on two descriptors).
 #include <algorithm>
+#include <condition_variable>
 #include <cstring>
 #include <map>
 #include <mutex>
@@ -43,6 +45,17 @@ class MemoryWritableFile final : public WritableFile {
   MemoryFileSystem* fs_;
   std::string path_;
   bool closed_ = false;
+};
+
+class MemoryFileLock final : public FileLock {
+ public:
+  MemoryFileLock(MemoryFileSystem* fs, std::string path) : fs_(fs), path_(std::move(path)) {}
+  ~MemoryFileLock() override;
+  const std::string& path() const override { return path_; }
+
+ private:
+  MemoryFileSystem* fs_;
+  std::string path_;
 };
 
 class MemoryFileSystem final : public FileSystem {
@@ -99,6 +112,14 @@ class MemoryFileSystem final : public FileSystem {
     }
     return Status::Ok();
   }
+  Result<bool> CreateNewDir(const std::string& path) override {
+    std::lock_guard<std::mutex> lock(mu_);
+    const std::string parent = ParentDir(path);
+    if (parent != "." && parent != "/" && !dirs_.count(parent)) return Status::NotFound(parent + ": no such directory");
+    if (files_.count(path) || dirs_.count(path)) return false;
+    dirs_.insert(path);
+    return true;
+  }
   Status RemoveDir(const std::string& path) override {
     std::lock_guard<std::mutex> lock(mu_);
     if (dirs_.erase(path) == 0) return Status::NotFound(path + ": no such directory");
@@ -116,6 +137,16 @@ class MemoryFileSystem final : public FileSystem {
     return std::vector<std::string>(names.begin(), names.end());
   }
   Status SyncDir(const std::string&) override { return Status::Ok(); }
+  Result<std::unique_ptr<FileLock>> LockFile(const std::string& path) override { return Lock(path, true); }
+  Result<std::unique_ptr<FileLock>> TryLockFile(const std::string& path) override { return Lock(path, false); }
+
+  void Unlock(const std::string& path) {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      locked_.erase(path);
+    }
+    unlocked_.notify_all();
+  }
 
   Status AppendTo(const std::string& path, const void* data, size_t n) {
     std::lock_guard<std::mutex> lock(mu_);
@@ -123,6 +154,17 @@ class MemoryFileSystem final : public FileSystem {
     if (it == files_.end()) return Status::IOError(path + ": file was removed while open");
     it->second->append(static_cast<const char*>(data), n);
     return Status::Ok();
+  }
+  Result<std::unique_ptr<FileLock>> Lock(const std::string& path, bool wait) {
+    std::unique_lock<std::mutex> lock(mu_);
+    const std::string parent = ParentDir(path);
+    if (parent != "." && parent != "/" && !dirs_.count(parent)) return Status::NotFound(parent + ": no such directory");
+    if (dirs_.count(path)) return Status::InvalidArgument(path + ": is not a regular file");
+    if (!files_.count(path)) files_[path] = std::make_shared<std::string>();
+    if (!wait && locked_.count(path)) return std::unique_ptr<FileLock>();
+    unlocked_.wait(lock, [&] { return locked_.count(path) == 0; });
+    locked_.insert(path);
+    return std::unique_ptr<FileLock>(new MemoryFileLock(this, path));
   }
   uint64_t SizeOf(const std::string& path) {
     std::lock_guard<std::mutex> lock(mu_);
@@ -134,7 +176,11 @@ class MemoryFileSystem final : public FileSystem {
   std::mutex mu_;
   std::map<std::string, Contents> files_;
   std::set<std::string> dirs_;
+  std::set<std::string> locked_;  // paths whose lock is held
+  std::condition_variable unlocked_;
 };
+
+MemoryFileLock::~MemoryFileLock() { fs_->Unlock(path_); }
 
 Status MemoryWritableFile::Append(const void* data, size_t n) {
   if (closed_) return Status::IOError(path_ + ": append after close");

@@ -1,6 +1,7 @@
-// The POSIX FileSystem: the only file that includes <fcntl.h> and <sys/mman.h>.
+// The POSIX FileSystem: the only file that includes <fcntl.h>, <sys/file.h> (flock) and <sys/mman.h>.
 #include <dirent.h>
 #include <fcntl.h>
+#include <sys/file.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -148,6 +149,33 @@ class PosixWritableFile final : public WritableFile {
   uint64_t size_ = 0;
 };
 
+// flock(2) on a descriptor of its own; closing the descriptor (or the process dying) releases it.
+class PosixFileLock final : public FileLock {
+ public:
+  PosixFileLock(std::string path, int fd) : path_(std::move(path)), fd_(fd) {}
+  ~PosixFileLock() override { close(fd_); }
+  const std::string& path() const override { return path_; }
+
+ private:
+  std::string path_;
+  int fd_;
+};
+
+// Opens (creating) `path` and flocks it; nullptr when `wait` is false and another holder has it.
+Result<std::unique_ptr<FileLock>> LockPosixFile(const std::string& path, bool wait) {
+  const int fd = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) return PosixError(path, "open lock file");
+  while (flock(fd, LOCK_EX | (wait ? 0 : LOCK_NB)) != 0) {
+    if (errno == EINTR) continue;
+    const bool busy = errno == EWOULDBLOCK;
+    Status s = busy ? Status::Ok() : PosixError(path, "flock");
+    close(fd);
+    if (busy) return std::unique_ptr<FileLock>();
+    return s;
+  }
+  return std::unique_ptr<FileLock>(new PosixFileLock(path, fd));
+}
+
 class PosixFileSystem final : public FileSystem {
  public:
   Result<std::unique_ptr<ReadableFile>> NewReadableFile(const std::string& path,
@@ -217,6 +245,11 @@ class PosixFileSystem final : public FileSystem {
     if (mkdir(path.c_str(), 0755) != 0 && errno != EEXIST) return PosixError(path, "mkdir");
     return Status::Ok();
   }
+  Result<bool> CreateNewDir(const std::string& path) override {
+    if (mkdir(path.c_str(), 0755) == 0) return true;
+    if (errno == EEXIST) return false;
+    return PosixError(path, "mkdir");
+  }
   Status RemoveDir(const std::string& path) override {
     if (rmdir(path.c_str()) != 0) return PosixError(path, "rmdir");
     return Status::Ok();
@@ -240,6 +273,12 @@ class PosixFileSystem final : public FileSystem {
     close(fd);
     if (rc != 0) return PosixError(path, "fsync directory");
     return Status::Ok();
+  }
+  Result<std::unique_ptr<FileLock>> LockFile(const std::string& path) override {
+    return LockPosixFile(path, /*wait=*/true);
+  }
+  Result<std::unique_ptr<FileLock>> TryLockFile(const std::string& path) override {
+    return LockPosixFile(path, /*wait=*/false);
   }
 };
 

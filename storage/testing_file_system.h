@@ -9,7 +9,8 @@
 //
 // Both wrappers report MappedData() == nullptr, so a file opened with FileOptions::use_mmap is read
 // through ReadAt and every read is seen (faulted or logged). Directory operations (create, rename,
-// remove) are treated as durable as soon as they return; only file contents can be lost.
+// remove) are treated as durable as soon as they return; only file contents can be lost. File locks
+// and CreateNewDir are forwarded to the base unchanged.
 // Ownership: the base FileSystem is not owned and must outlive the wrapper and its files.
 // Thread safety: both wrappers may be used from many threads, like any FileSystem; fault settings
 // and the log are guarded by a mutex.
@@ -49,9 +50,14 @@ class ForwardingFileSystem : public FileSystem {
   }
   Status RemoveFile(const std::string& path) override { return base_->RemoveFile(path); }
   Status CreateDirs(const std::string& path) override { return base_->CreateDirs(path); }
+  Result<bool> CreateNewDir(const std::string& path) override { return base_->CreateNewDir(path); }
   Status RemoveDir(const std::string& path) override { return base_->RemoveDir(path); }
   Result<std::vector<std::string>> ListDir(const std::string& path) override { return base_->ListDir(path); }
   Status SyncDir(const std::string& path) override { return base_->SyncDir(path); }
+  Result<std::unique_ptr<FileLock>> LockFile(const std::string& path) override { return base_->LockFile(path); }
+  Result<std::unique_ptr<FileLock>> TryLockFile(const std::string& path) override {
+    return base_->TryLockFile(path);
+  }
 
  protected:
   FileSystem* base() const { return base_; }

@@ -42,6 +42,11 @@ class FailingFileSystem final : public FileSystem {
   Status RemoveDir(const std::string& path) override { return base_->RemoveDir(path); }
   Result<std::vector<std::string>> ListDir(const std::string& path) override { return base_->ListDir(path); }
   Status SyncDir(const std::string& path) override { return base_->SyncDir(path); }
+  Result<bool> CreateNewDir(const std::string& path) override { return base_->CreateNewDir(path); }
+  Result<std::unique_ptr<FileLock>> LockFile(const std::string& path) override { return base_->LockFile(path); }
+  Result<std::unique_ptr<FileLock>> TryLockFile(const std::string& path) override {
+    return base_->TryLockFile(path);
+  }
   int appends() const { return appends_; }
 
  private:
