@@ -7,5 +7,6 @@ target_sources(voxstore_storage PRIVATE
   catalog.cc
   catalog_json.cc
   read_buffer_pool.cc
+  writer_directory.cc
 )
 target_link_libraries(voxstore_storage PRIVATE nlohmann_json::nlohmann_json)

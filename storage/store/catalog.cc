@@ -52,16 +52,6 @@ Status ValidateDescription(const std::string& dir, const StoreDescription& d) {
   return Status::Ok();
 }
 
-// Removes `path` and everything below it; stops at the first failure.
-Status RemoveTree(FileSystem* fs, const std::string& path) {
-  VOXSTORE_ASSIGN_OR_RETURN(std::vector<std::string> names, fs->ListDir(path));
-  for (const std::string& name : names) {
-    const std::string child = JoinPath(path, name);
-    VOXSTORE_RETURN_IF_ERROR(fs->IsDirectory(child) ? RemoveTree(fs, child) : fs->RemoveFile(child));
-  }
-  return fs->RemoveDir(path);
-}
-
 }  // namespace
 
 std::string StepDirectoryName(int64_t timestep, uint64_t generation) {
@@ -92,16 +82,20 @@ Catalog::Catalog(FileSystem* fs, std::string dir, StoreDescription description, 
 
 Result<Catalog> Catalog::Create(FileSystem* fs, const std::string& dir, const StoreDescription& description) {
   VOXSTORE_RETURN_IF_ERROR(ValidateDescription(dir, description));
-  if (fs->FileExists(JoinPath(dir, kCatalogFileName))) {
-    VOXSTORE_ASSIGN_OR_RETURN(Catalog catalog, Open(fs, dir));
-    VOXSTORE_RETURN_IF_ERROR(CompareDescriptions(dir, catalog.description(), description));
-    return catalog;
+  const std::string path = JoinPath(dir, kCatalogFileName);
+  if (!fs->FileExists(path)) {
+    VOXSTORE_RETURN_IF_ERROR(fs->CreateDirs(dir));
+    // Two writers creating one store: the first writes catalog.json, the other then opens it.
+    VOXSTORE_ASSIGN_OR_RETURN(std::unique_ptr<FileLock> lock, fs->LockFile(JoinPath(dir, kStoreLockFileName)));
+    if (!fs->FileExists(path)) {
+      CatalogContents contents;
+      contents.description = description;
+      VOXSTORE_RETURN_IF_ERROR(WriteFileAtomically(fs, path, CatalogToJson(contents)));
+    }
   }
-  VOXSTORE_RETURN_IF_ERROR(fs->CreateDirs(dir));
-  CatalogContents contents;
-  contents.description = description;
-  VOXSTORE_RETURN_IF_ERROR(WriteFileAtomically(fs, JoinPath(dir, kCatalogFileName), CatalogToJson(contents)));
-  return Open(fs, dir);
+  VOXSTORE_ASSIGN_OR_RETURN(Catalog catalog, Open(fs, dir));
+  VOXSTORE_RETURN_IF_ERROR(CompareDescriptions(dir, catalog.description(), description));
+  return catalog;
 }
 
 Result<Catalog> Catalog::Open(FileSystem* fs, const std::string& dir) {
@@ -110,9 +104,7 @@ Result<Catalog> Catalog::Open(FileSystem* fs, const std::string& dir) {
   if (!fs->FileExists(path)) return Status::NotFound(dir + ": not a voxstore store (no catalog.json)");
   VOXSTORE_ASSIGN_OR_RETURN(std::string text, ReadFileToString(fs, path));
   VOXSTORE_ASSIGN_OR_RETURN(CatalogContents contents, CatalogFromJson(text, path));
-  Catalog catalog(fs, dir, contents.description, std::move(contents.steps));
-  VOXSTORE_ASSIGN_OR_RETURN(catalog.stale_, catalog.UnpublishedDirectories());
-  return catalog;
+  return Catalog(fs, dir, contents.description, std::move(contents.steps));
 }
 
 std::vector<int64_t> Catalog::timesteps() const {
@@ -135,18 +127,35 @@ std::optional<TimeStepEntry> Catalog::Find(int64_t timestep) const {
   return std::nullopt;
 }
 
-Result<std::vector<std::string>> Catalog::UnpublishedDirectories() const {
-  VOXSTORE_ASSIGN_OR_RETURN(std::vector<std::string> names, fs_->ListDir(dir_));
-  std::vector<std::string> out;
-  for (const std::string& name : names) {
+Result<StoreLock> Catalog::LockStore() const {
+  StoreLock held;
+  held.dir_ = dir_;
+  VOXSTORE_ASSIGN_OR_RETURN(held.lock_, fs_->LockFile(JoinPath(dir_, kStoreLockFileName)));
+  return held;
+}
+
+Result<std::vector<TimeStepEntry>> Catalog::ReadSteps() const {
+  const std::string path = JoinPath(dir_, kCatalogFileName);
+  VOXSTORE_ASSIGN_OR_RETURN(std::string text, ReadFileToString(fs_, path));
+  VOXSTORE_ASSIGN_OR_RETURN(CatalogContents contents, CatalogFromJson(text, path));
+  return std::move(contents.steps);
+}
+
+void Catalog::RemoveAbandonedDirectories(const std::vector<TimeStepEntry>& published, const std::string& keep) {
+  auto names = fs_->ListDir(dir_);
+  if (!names.ok()) return;  // best effort, like every removal here
+  for (const std::string& name : *names) {
     int64_t t = 0;
     uint64_t g = 0;
-    const bool published = std::any_of(steps_.begin(), steps_.end(), [&](const TimeStepEntry& e) { return e.directory == name; });
-    if (ParseStepDirectoryName(name, &t, &g) && !published && fs_->IsDirectory(JoinPath(dir_, name))) {
-      out.push_back(name);
+    if (name == keep || !ParseStepDirectoryName(name, &t, &g)) continue;
+    if (std::any_of(published.begin(), published.end(), [&](const TimeStepEntry& e) { return e.directory == name; })) {
+      continue;
     }
+    const std::string path = JoinPath(dir_, name);
+    if (!fs_->IsDirectory(path)) continue;
+    auto abandoned = WriterDirectory::IsAbandoned(fs_, path);
+    if (abandoned.ok() && *abandoned) RemoveDirectory(name);
   }
-  return out;
 }
 
 Result<StepWriter> Catalog::BeginStep(int64_t timestep) {
@@ -155,6 +164,8 @@ Result<StepWriter> Catalog::BeginStep(int64_t timestep) {
                                    std::to_string(kMaxTimestep) + "]");
   }
   std::lock_guard<std::mutex> lock(*mu_);
+  VOXSTORE_ASSIGN_OR_RETURN(StoreLock held, LockStore());
+  VOXSTORE_ASSIGN_OR_RETURN(std::vector<TimeStepEntry> published, ReadSteps());
   VOXSTORE_ASSIGN_OR_RETURN(std::vector<std::string> names, fs_->ListDir(dir_));
   uint64_t generation = 0;
   for (const std::string& name : names) {
@@ -164,28 +175,52 @@ Result<StepWriter> Catalog::BeginStep(int64_t timestep) {
   }
   StepWriter writer;
   writer.timestep = timestep;
-  writer.directory = StepDirectoryName(timestep, generation + 1);
-  writer.path = JoinPath(dir_, writer.directory);
-  VOXSTORE_RETURN_IF_ERROR(fs_->CreateDirs(writer.path));
+  // Created exclusively: a name taken meanwhile (by a writer outside the lock) is skipped.
+  while (!writer.owner_) {
+    ++generation;
+    writer.directory = StepDirectoryName(timestep, generation);
+    writer.path = JoinPath(dir_, writer.directory);
+    VOXSTORE_ASSIGN_OR_RETURN(writer.owner_, WriterDirectory::CreateNew(fs_, writer.path));
+  }
+  RemoveAbandonedDirectories(published, writer.directory);
+  steps_ = std::move(published);
   return writer;
 }
 
-Status Catalog::PublishStep(const TimeStepEntry& entry) {
+Status Catalog::PublishStep(const TimeStepEntry& entry, StepWriter* step, const StoreLock* held) {
   int64_t t = 0;
   uint64_t g = 0;
   if (!ParseStepDirectoryName(entry.directory, &t, &g) || t != entry.timestep) {
     return Status::InvalidArgument("store " + dir_ + ": '" + entry.directory +
                                    "' is not a step directory of time step " + std::to_string(entry.timestep));
   }
+  if (step != nullptr && (step->published() || step->directory != entry.directory)) {
+    return Status::InvalidArgument("store " + dir_ + ": '" + entry.directory +
+                                   "' is not the directory of this unpublished step writer");
+  }
+  if (held != nullptr && held->dir_ != dir_) {
+    return Status::InvalidArgument("store " + dir_ + ": the writer lock held is that of store " + held->dir_);
+  }
   const std::string step_path = JoinPath(dir_, entry.directory);
-  if (!fs_->IsDirectory(step_path)) return Status::NotFound(step_path + ": no such step directory");
 
   std::lock_guard<std::mutex> lock(*mu_);
-  std::vector<TimeStepEntry> steps = steps_;
+  std::optional<StoreLock> own_lock;
+  if (held == nullptr) {
+    VOXSTORE_ASSIGN_OR_RETURN(own_lock, LockStore());
+  }
+  if (!fs_->IsDirectory(step_path)) return Status::NotFound(step_path + ": no such step directory");
+  // Other writers may have published since this catalog was read: apply this entry to theirs.
+  VOXSTORE_ASSIGN_OR_RETURN(std::vector<TimeStepEntry> steps, ReadSteps());
   auto it = std::lower_bound(steps.begin(), steps.end(), entry.timestep,
-                             [](const TimeStepEntry& e, int64_t step) { return e.timestep < step; });
+                             [](const TimeStepEntry& e, int64_t s) { return e.timestep < s; });
+  const bool present = it != steps.end() && it->timestep == entry.timestep;
+  if (step == nullptr && (!present || it->directory != entry.directory)) {
+    return Status::InvalidArgument("store " + dir_ + ": '" + entry.directory +
+                                   "' is not the published directory of time step " + std::to_string(entry.timestep) +
+                                   (present ? " (another writer published '" + it->directory + "')" : ""));
+  }
   std::string replaced;
-  if (it != steps.end() && it->timestep == entry.timestep) {
+  if (present) {
     if (it->directory != entry.directory) replaced = it->directory;
     *it = entry;
   } else {
@@ -196,18 +231,19 @@ Status Catalog::PublishStep(const TimeStepEntry& entry) {
   VOXSTORE_RETURN_IF_ERROR(fs_->SyncDir(dir_));
   CatalogContents contents{description_, steps};
   VOXSTORE_RETURN_IF_ERROR(WriteFileAtomically(fs_, JoinPath(dir_, kCatalogFileName), CatalogToJson(contents)));
-  steps_ = std::move(steps);
+  if (step != nullptr) {
+    step->owner_->Keep();
+    step->owner_.reset();
+  }
 
   if (!replaced.empty()) RemoveDirectory(replaced);
-  for (const std::string& name : stale_) {
-    if (name != entry.directory) RemoveDirectory(name);
-  }
-  stale_.clear();
+  RemoveAbandonedDirectories(steps, entry.directory);
+  steps_ = std::move(steps);
   return Status::Ok();
 }
 
 void Catalog::RemoveDirectory(const std::string& name) {
-  // Best effort: a directory left behind is unpublished, found again by the next Open().
+  // Best effort: a directory left behind is unpublished and ownerless, removed by a later writer.
   (void)RemoveTree(fs_, JoinPath(dir_, name));
 }
 

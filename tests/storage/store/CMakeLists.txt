@@ -5,5 +5,6 @@ voxstore_test(brick_file_corruption_test brick_file_corruption_test.cc voxstore_
 voxstore_test(brick_file_pipeline_test brick_file_pipeline_test.cc voxstore_storage)
 voxstore_test(catalog_test catalog_test.cc voxstore_storage)
 voxstore_test(catalog_crash_test catalog_crash_test.cc voxstore_storage)
+voxstore_test(catalog_writers_test catalog_writers_test.cc voxstore_storage)
 voxstore_test(read_buffer_pool_test read_buffer_pool_test.cc voxstore_storage)
 voxstore_test(brick_file_coalesced_read_test brick_file_coalesced_read_test.cc voxstore_storage)

@@ -44,7 +44,7 @@ Status WriteStep(FileSystem* fs, Catalog* catalog, int64_t t, int seed) {
   entry.directory = step.directory;
   entry.stats.metacells = summary.records;
   entry.stats.data_bytes = summary.file_bytes;
-  return catalog->PublishStep(entry);
+  return catalog->PublishStep(entry, &step);
 }
 
 // Every file of every published step, by path.
@@ -123,7 +123,7 @@ TEST(CatalogCrashTest, FailingTheNthWriteKeepsEveryPublishedStep) {
     ASSERT_TRUE(WriteStep(base.get(), &*catalog, 9, 9).ok());
     auto names = base->ListDir("/store");
     ASSERT_TRUE(names.ok());
-    EXPECT_EQ(names->size(), catalog->entries().size() + 1);  // published step dirs, catalog.json
+    EXPECT_EQ(names->size(), catalog->entries().size() + 2);  // published step dirs, catalog.json, catalog.lock
   }
   EXPECT_GT(n, 20u);  // the sequence has that many appends; each was failed once
 }
@@ -146,8 +146,9 @@ TEST(CatalogCrashTest, FailedRenameOfTheCatalogKeepsThePreviousOne) {
   ASSERT_TRUE(reopened.ok());
   ASSERT_TRUE(WriteStep(&fs, &*reopened, 1, 4).ok());
   auto names = base->ListDir("/store");
-  ASSERT_TRUE(names.ok());  // the two unpublished attempts are gone
-  EXPECT_EQ(*names, (std::vector<std::string>{"catalog.json", "t000000-000001", "t000001-000002"}));
+  ASSERT_TRUE(names.ok());  // the two failed attempts removed their directories
+  EXPECT_EQ(*names,
+            (std::vector<std::string>{"catalog.json", "catalog.lock", "t000000-000001", "t000001-000001"}));
 }
 
 TEST(CatalogCrashTest, CrashAfterPublishKeepsTheStepOnDisk) {

@@ -41,7 +41,7 @@ TimeStepEntry Publish(FileSystem* fs, Catalog* catalog, int64_t t, uint64_t meta
   EXPECT_TRUE(step.ok()) << step.status().message();
   EXPECT_TRUE(WriteBlobFile(fs, JoinPath(step->path, "index"), "citree", "tree " + std::to_string(metacells)).ok());
   const TimeStepEntry e = Entry(*step, metacells);
-  Status s = catalog->PublishStep(e);
+  Status s = catalog->PublishStep(e, &*step);
   EXPECT_TRUE(s.ok()) << s.message();
   return e;
 }
@@ -103,26 +103,30 @@ TEST_F(CatalogTest, ReplacingAStepWritesANewGenerationAndRemovesTheOldOne) {
   EXPECT_EQ(opened->entries(), (std::vector<TimeStepEntry>{second}));
 }
 
-TEST_F(CatalogTest, UnpublishedDirectoriesAreIgnoredThenRemovedByTheNextPublish) {
+TEST_F(CatalogTest, UnpublishedDirectoriesAreIgnoredThenRemovedByTheNextWriter) {
   {
     auto catalog = Catalog::Create(fs_.get(), dir_, Description());
     ASSERT_TRUE(catalog.ok());
     Publish(fs_.get(), &*catalog, 1, 1);
-    auto killed = catalog->BeginStep(5);  // an ingest killed before publishing
-    ASSERT_TRUE(killed.ok());
-    ASSERT_TRUE(WriteBlobFile(fs_.get(), JoinPath(killed->path, "index"), "citree", "partial").ok());
   }
+  // What an ingest killed before publishing leaves: its directory, files and an unlocked writer.lock
+  // (the kernel released the dead process's lock).
+  const std::string killed = JoinPath(dir_, "t000005-000001");
+  ASSERT_TRUE(fs_->CreateDirs(killed).ok());
+  ASSERT_TRUE(WriteBlobFile(fs_.get(), JoinPath(killed, "index"), "citree", "partial").ok());
+  ASSERT_TRUE(WriteFileAtomically(fs_.get(), JoinPath(killed, kWriterLockFileName), "").ok());
   ASSERT_TRUE(fs_->CreateDirs(JoinPath(dir_, "notes")).ok());  // not a step directory: left alone
   auto catalog = Catalog::Open(fs_.get(), dir_);
   ASSERT_TRUE(catalog.ok());
   EXPECT_EQ(catalog->timesteps(), (std::vector<int64_t>{1}));
   auto in_progress = catalog->BeginStep(9);  // begun in this session: must survive other publishes
   ASSERT_TRUE(in_progress.ok());
+  EXPECT_FALSE(fs_->IsDirectory(killed));  // the dead writer's directory went with the next BeginStep
   auto retry = catalog->BeginStep(5);
   ASSERT_TRUE(retry.ok());
-  EXPECT_EQ(retry->directory, "t000005-000002");  // never reuses an existing generation
-  ASSERT_TRUE(catalog->PublishStep(Entry(*retry, 5)).ok());
-  EXPECT_FALSE(fs_->IsDirectory(JoinPath(dir_, "t000005-000001")));
+  EXPECT_EQ(fs_->ListDir(retry->path).value(), std::vector<std::string>{kWriterLockFileName});  // fresh
+  ASSERT_TRUE(catalog->PublishStep(Entry(*retry, 5), &*retry).ok());
+  EXPECT_EQ(catalog->timesteps(), (std::vector<int64_t>{1, 5}));
   EXPECT_TRUE(fs_->IsDirectory(in_progress->path));
   EXPECT_TRUE(fs_->IsDirectory(JoinPath(dir_, "notes")));
   EXPECT_TRUE(fs_->IsDirectory(JoinPath(dir_, "t000001-000001")));
@@ -226,7 +230,7 @@ TEST(CatalogPosixTest, PublishesOnARealDirectory) {
   EXPECT_FALSE(DefaultFileSystem()->IsDirectory(JoinPath(dir, a.directory)));
   auto names = DefaultFileSystem()->ListDir(dir);
   ASSERT_TRUE(names.ok());
-  EXPECT_EQ(*names, (std::vector<std::string>{"catalog.json", "t000000-000002"}));
+  EXPECT_EQ(*names, (std::vector<std::string>{"catalog.json", "catalog.lock", "t000000-000002"}));
 }
 
 TEST(StepDirectoryNameTest, FormatsAndParsesSixDigitFields) {
