@@ -139,7 +139,12 @@ Result<PartitionedIngestResult> IngestPartitionedTimeStep(FileSystem* fs, const 
 
   VOXSTORE_ASSIGN_OR_RETURN(Catalog top, Catalog::Create(fs, store_dir, StoreDescription{info, options.metacell_size, p,
                                                                                          options.compression}));
-  VOXSTORE_ASSIGN_OR_RETURN(PartitionLayout layout, PrepareLayout(fs, store_dir, partition_options));
+  Result<PartitionLayout> prepared = Status::Cancelled("");
+  {  // two ingests creating one store write partitions.json once
+    VOXSTORE_ASSIGN_OR_RETURN(StoreLock creating, top.LockStore());
+    prepared = PrepareLayout(fs, store_dir, partition_options);
+  }
+  VOXSTORE_ASSIGN_OR_RETURN(PartitionLayout layout, std::move(prepared));
   std::vector<Catalog> parts;
   std::vector<StepWriter> steps;
   for (int r = 0; r < p; ++r) {
@@ -214,7 +219,6 @@ Result<PartitionedIngestResult> IngestPartitionedTimeStep(FileSystem* fs, const 
     auto entry = FinishStepFiles(fs, steps[i], trees[i], standard_bytes[i], bricks[i], source, options, progress);
     if (!entry.ok()) return entry.status().WithContext("partition " + std::to_string(r));
     entry->stats.extra[kIngestTokenKey] = static_cast<double>(result.token);
-    VOXSTORE_RETURN_IF_ERROR(parts[i].PublishStep(*entry).WithContext("partition " + std::to_string(r)));
     TimeStepStats& s = top_entry.stats;
     s.metacells += entry->stats.metacells;
     s.index_bytes += entry->stats.index_bytes;
@@ -223,8 +227,16 @@ Result<PartitionedIngestResult> IngestPartitionedTimeStep(FileSystem* fs, const 
     s.record_bytes = entry->stats.record_bytes;
     result.partition_entries.push_back(std::move(*entry));
   }
+  // The top store's lock is held from the first partition's publish to the top one's, so two
+  // ingests of this step publish one after the other and every partition ends with one token.
+  VOXSTORE_ASSIGN_OR_RETURN(StoreLock publishing, top.LockStore());
+  for (int r = 0; r < p; ++r) {
+    const size_t i = static_cast<size_t>(r);
+    VOXSTORE_RETURN_IF_ERROR(parts[i].PublishStep(result.partition_entries[i], &steps[i])
+                                 .WithContext("partition " + std::to_string(r)));
+  }
   top_entry.stats.extra[kIngestTokenKey] = static_cast<double>(result.token);
-  VOXSTORE_RETURN_IF_ERROR(top.PublishStep(top_entry));
+  VOXSTORE_RETURN_IF_ERROR(top.PublishStep(top_entry, &top_step, &publishing));
 
   result.entry = top_entry;
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

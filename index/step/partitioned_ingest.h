@@ -16,7 +16,12 @@
 // after every partition has published it. A killed ingest thus leaves either the old step or,
 // for partitions already republished, entries whose token the top catalog does not list, which
 // readers reject with one line (index/step/partitioned_reader.h); ingesting the step again repairs it.
-// Thread safety: one ingest per store at a time. The FileSystem, source and progress are not owned.
+// Several writers: the top store's lock is held while partitions.json is created and from the first
+// partition's publish to the top one's, so concurrent ingests (of one step or of several) each
+// publish all their entries in one go and every partition ends with the token the top lists. A
+// failed or cancelled ingest removes its step directories in every partition and the top store.
+// Thread safety: any number of ingests, in any processes, may write one store at once. The
+// FileSystem, source and progress are not owned.
 #pragma once
 
 #include <cstdint>

@@ -1,6 +1,7 @@
 #include "index/step/step_blocks.h"
 
 #include <chrono>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -12,6 +13,7 @@
 #include "storage/blocks/block_file_reader.h"
 #include "storage/blocks/block_file_writer.h"
 #include "storage/blocks/block_format.h"
+#include "storage/store/writer_directory.h"
 
 namespace voxstore::index {
 namespace {
@@ -68,23 +70,27 @@ Status CheckStepSource(VolumeSource* source, const TimeStep& step, const std::st
   return Status::Ok();
 }
 
-// Removes the scratch directory and every file in it (the writers' own temporary files too).
-Status RemoveScratch(FileSystem* fs, const std::string& scratch) {
-  if (!fs->IsDirectory(scratch)) return Status::Ok();
-  VOXSTORE_ASSIGN_OR_RETURN(std::vector<std::string> names, fs->ListDir(scratch));
-  for (const std::string& name : names) VOXSTORE_RETURN_IF_ERROR(fs->RemoveFile(JoinPath(scratch, name)));
-  return fs->RemoveDir(scratch);
+// Claims the step's scratch directory for this process, under the store's writer lock: one left
+// by a killed run (no live owner) is removed first; one that a live run owns is refused.
+Result<WriterDirectory> ClaimScratch(FileSystem* fs, const Catalog& catalog, const std::string& scratch,
+                                     const std::string& what) {
+  VOXSTORE_ASSIGN_OR_RETURN(StoreLock lock, catalog.LockStore());
+  if (fs->IsDirectory(scratch)) {
+    VOXSTORE_ASSIGN_OR_RETURN(bool abandoned, WriterDirectory::IsAbandoned(fs, scratch));
+    if (!abandoned) return Status::InvalidArgument(what + ": another process is adding its block files");
+    VOXSTORE_RETURN_IF_ERROR(RemoveTree(fs, scratch));
+  }
+  VOXSTORE_ASSIGN_OR_RETURN(std::optional<WriterDirectory> owned, WriterDirectory::CreateNew(fs, scratch));
+  if (!owned) return Status::IOError(scratch + ": created by another writer while the store was locked");
+  return std::move(*owned);
 }
 
-// Writes the files into a scratch directory inside the step's and renames them into place.
-Result<StepBlockFiles> PlaceStepBlockFiles(FileSystem* fs, const std::string& dir, VolumeSource* source,
-                                           Progress* progress) {
-  const std::string scratch = JoinPath(dir, kScratchDirectory);
-  VOXSTORE_RETURN_IF_ERROR(RemoveScratch(fs, scratch));  // left by a killed run
-  VOXSTORE_RETURN_IF_ERROR(fs->CreateDirs(scratch));
-  VOXSTORE_ASSIGN_OR_RETURN(StepBlockFiles files, WriteStepBlockFiles(fs, scratch, source, progress));
+// Writes the files into the claimed scratch directory inside the step's and renames them into place.
+Result<StepBlockFiles> PlaceStepBlockFiles(FileSystem* fs, const std::string& dir, const WriterDirectory& scratch,
+                                           VolumeSource* source, Progress* progress) {
+  VOXSTORE_ASSIGN_OR_RETURN(StepBlockFiles files, WriteStepBlockFiles(fs, scratch.path(), source, progress));
   for (const std::string& name : StepBlockFileNames()) {
-    VOXSTORE_RETURN_IF_ERROR(fs->RenameFile(JoinPath(scratch, name), JoinPath(dir, name)));
+    VOXSTORE_RETURN_IF_ERROR(fs->RenameFile(JoinPath(scratch.path(), name), JoinPath(dir, name)));
   }
   VOXSTORE_RETURN_IF_ERROR(fs->SyncDir(dir));
   return files;
@@ -137,10 +143,13 @@ Result<AddBlocksResult> AddStepBlocks(FileSystem* fs, const std::string& store_d
   if (!HasStepBlockFiles(fs, dir, step.entry)) {
     const std::string what = "time step " + std::to_string(timestep) + " of store " + store_dir;
     VOXSTORE_RETURN_IF_ERROR(CheckStepSource(source, step, what, threads, progress));
-    Result<StepBlockFiles> files = PlaceStepBlockFiles(fs, dir, source, progress);
-    const Status removed = RemoveScratch(fs, JoinPath(dir, kScratchDirectory));
+    Result<StepBlockFiles> files = Status::Cancelled("");
+    {  // the scratch directory (and what a failure left in it) is removed when `scratch` goes
+      VOXSTORE_ASSIGN_OR_RETURN(WriterDirectory scratch,
+                                ClaimScratch(fs, catalog, JoinPath(dir, kScratchDirectory), what));
+      files = PlaceStepBlockFiles(fs, dir, scratch, source, progress);
+    }
     VOXSTORE_RETURN_IF_ERROR(files.status());
-    VOXSTORE_RETURN_IF_ERROR(removed);
     RecordStepBlockFiles(*files, &result.entry.stats);
     VOXSTORE_RETURN_IF_ERROR(catalog.PublishStep(result.entry));
     result.added = true;

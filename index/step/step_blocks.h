@@ -8,14 +8,16 @@
 // own data cannot give the blocks back; the input volume is read again instead, after checking that
 // it is the step's volume: same grid, type and spacing, and its metacell intervals build the same
 // compact interval tree as the step's index (byte for byte).
-// The new files are written and synced in a scratch directory inside the step's ("new-blocks.tmp"),
+// The new files are written and synced in a scratch directory inside the step's ("new-blocks.tmp",
+// owned by this process like an in-progress step directory: storage/store/writer_directory.h; a
+// second process adding blocks to the step meanwhile is refused with one line),
 // renamed into place (each spatial index file before its block file, which is what a renderer looks
 // for), and then the step's catalog entry gains their sizes. The step's bricks and index are never
 // touched; a failed or killed command leaves the step queryable and renderable as before (at worst
 // with some complete new files in place, or a scratch directory after a kill; a rerun replaces
 // both). Running it again on a complete step changes nothing.
-// Thread safety: one writer per store at a time (storage/store/catalog.h). The FileSystem, source
-// and progress are not owned.
+// Thread safety: may run beside other writers of the store (storage/store/catalog.h). The
+// FileSystem, source and progress are not owned.
 #pragma once
 
 #include <cstdint>

@@ -249,7 +249,7 @@ Result<IngestResult> IngestTimeStep(FileSystem* fs, const std::string& store_dir
   VOXSTORE_ASSIGN_OR_RETURN(BrickFileSummary bricks, writer->Finish());
   VOXSTORE_ASSIGN_OR_RETURN(TimeStepEntry entry,
                             FinishStepFiles(fs, step, tree, standard.bytes, bricks, source, options, progress));
-  VOXSTORE_RETURN_IF_ERROR(catalog.PublishStep(entry));
+  VOXSTORE_RETURN_IF_ERROR(catalog.PublishStep(entry, &step));
 
   result.entry = entry;
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

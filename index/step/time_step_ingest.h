@@ -11,8 +11,10 @@
 //    permuted in memory and appended to the brick file. A distribution sort: the source is read
 //    twice, the records written twice and read once more, and peak memory stays near the budget.
 // The step's files are written into a fresh step directory and published atomically, so a failed
-// or killed ingest leaves every published step intact (storage/store/catalog.h).
-// Thread safety: one ingest per store at a time. The FileSystem, source and progress are not owned.
+// or killed ingest leaves every published step intact (storage/store/catalog.h); a failed or
+// cancelled one also removes its step directory (bucket files included) before returning.
+// Thread safety: any number of ingests, in any processes, may write one store at once (the catalog's
+// store lock orders their publishes). The FileSystem, source and progress are not owned.
 #pragma once
 
 #include <cstdint>

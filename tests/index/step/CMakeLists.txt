@@ -1,3 +1,4 @@
 # Tests of index/step: the ingest pipeline and the time-step reader.
 voxstore_test(time_step_ingest_test time_step_ingest_test.cc voxstore_index)
 voxstore_test(step_blocks_test step_blocks_test.cc voxstore_index)
+voxstore_test(ingest_failure_test ingest_failure_test.cc voxstore_index)
