@@ -2,6 +2,8 @@
 voxstore_test(synth_command_test synth_command_test.cc voxstore_tools)
 voxstore_test(bench_render_command_test bench_render_command_test.cc voxstore_tools)
 voxstore_test(ingest_kill_test ingest_kill_test.cc voxstore_index)
+voxstore_test(concurrent_ingest_test concurrent_ingest_test.cc voxstore_index)
+add_dependencies(concurrent_ingest_test voxstore)
 voxstore_test(ingest_command_test ingest_command_test.cc voxstore_tools)
 voxstore_test(concurrent_query_test concurrent_query_test.cc voxstore_storage)
 add_subdirectory(cluster)

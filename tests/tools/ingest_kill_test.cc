@@ -106,7 +106,7 @@ TEST(IngestKillTest, KeepsPublishedStepsWhenIngestIsKilled) {
   ASSERT_EQ(testing::RunCommand(bin + " info --store " + store + " --verify", &out), 0) << out;
   auto names = DefaultFileSystem()->ListDir(store);
   ASSERT_TRUE(names.ok());
-  EXPECT_EQ(names->size(), 3u) << "catalog.json and one directory per published step";
+  EXPECT_EQ(names->size(), 4u) << "catalog.json, catalog.lock and one directory per published step";
 }
 
 }  // namespace
