@@ -6,7 +6,7 @@
 # BUILD_DIR holds a build of the voxstore target; DATA_DIR is the shared data folder (one sub-folder
 # per dataset of *.raw.zst inputs; a folder with several inputs is a time series, ingested as steps
 # 0, 1, ... of one store). Stores go to a fresh directory under SCRATCH_PARENT (default $TMPDIR or
-# /tmp), deleted on exit, ingested with. `voxstore bench balance` stripes each step's
+# /tmp), deleted on exit. `voxstore bench balance` stripes each step's
 # stored metacells over p = 2, 4, 8, 16 partitions in memory and counts the active metacells per
 # partition for 11 isovalues across the step's range (ctbunny: across its data range). Printed:
 #   1. per dataset and step, p = 16: N, the bound 2*sqrt(N/p), and "isovalue:max-min" per isovalue;

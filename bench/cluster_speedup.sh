@@ -4,7 +4,7 @@
 # "## cluster speedup (p = 2 over p = 1)").
 #
 # A synthetic rmi step (DIMS, default 512,512,512, uint8, step 250 of 270) is ingested with
-# --partitions 1 and --partitions 2 (--no-blocks) into a fresh directory under SCRATCH_PARENT
+# --partitions 1 and --partitions 2 into a fresh directory under SCRATCH_PARENT
 # (default $TMPDIR or /tmp), deleted on exit. Then RUNS (default 7) rounds, each running, in turn:
 #   p1        one process on the 1-partition store (all cores, the single-machine baseline)
 #   p1-mpirun mpirun -np 1 on it (Open MPI binds a 1- or 2-rank run's ranks to one core each)

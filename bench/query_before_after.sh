@@ -3,7 +3,7 @@
 # two Release builds of voxstore, alternating per repeat so that load hits both alike (results in
 # RESULTS.md, "## query", "Goals, round 2" and "round 3"). Each build reads stores it ingested
 # itself (the index format may differ between them):
-#   cold retrieval: `bench io` on a 1024^3 uint8 rmi store (step 250 of 270,),
+#   cold retrieval: `bench io` on a 1024^3 uint8 rmi store (step 250 of 270),
 #       isovalues 10:210:100, 3 repeats per call, 5 alternating calls per build (median of the calls);
 #   warm queries: vhm_hip_ct at λ = 1000, 1500, 2000 (`query --io mmap --count-only --threads 2`),
 #       9 alternating runs per build, median seconds.total;

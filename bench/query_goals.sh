@@ -2,7 +2,7 @@
 # query_goals.sh BUILD_DIR DATA_DIR [SCRATCH_PARENT]: the three query goals of issue 4 in one run
 # (results in RESULTS.md, "## query", "Goals: before/after"):
 #   (a) cold-cache retrieval vs the raw device: `voxstore bench io` on a 1024^3 uint8 rmi store
-#       (step 250 of 270,), isovalues 10:210:100, medians of 5; the brick reader's
+#       (step 250 of 270), isovalues 10:210:100, medians of 5; the brick reader's
 #       default requests in flight and --query-depth 32, each against one request in flight;
 #   (b), (c) triangles/s vs vtkFlyingEdges3D with 2 threads, dense and sparse isovalues:
 #       bench/query_vs_vtk.py (run with /usr/bin/python3, Debian's python3-vtk9), medians of 7.

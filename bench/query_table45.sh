@@ -5,7 +5,7 @@
 # BUILD_DIR holds a Release build of the voxstore target. Files go to a fresh directory under
 # SCRATCH_PARENT (default $TMPDIR or /tmp), deleted on exit. Steps 180..195 of 270 of SIZE^3 uint8
 # rmi (SIZE default 1024) are written by `voxstore synth` one at a time and ingested as steps
-# 180..195 of one store (--no-blocks; each raw file deleted after its ingest). Then
+# 180..195 of one store (each raw file deleted after its ingest). Then
 # `query --timestep 180:195 --iso 70 --count-only --io direct` (cold cache) runs REPEATS times
 # (default 3), each its own process; medians per step.
 set -euo pipefail

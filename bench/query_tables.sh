@@ -7,7 +7,7 @@
 # BUILD_DIR holds a Release build of the voxstore target. Files go to a fresh directory under
 # SCRATCH_PARENT (default $TMPDIR or /tmp), deleted on exit. The volume is 2048x2048x1920 uint8 rmi
 # step 250 of 270 (7.5 GiB, the dissertation's §4.7.3 step; 1024^3 when the scratch file system lacks
-# room), ingested with; the raw file is deleted before the queries.
+# room); the raw file is deleted before the queries.
 #   1. ISO_SWEEP (default 10:210:40) with --count-only, cold cache (--io direct: O_DIRECT brick reads),
 #      REPEATS (default 3) runs of the whole sweep, each its own process; medians per isovalue;
 #      peak RSS (max over the runs) from /usr/bin/time -v vs the query's default --memory-budget 1G;

@@ -15,7 +15,7 @@ under PARENT (default $TMPDIR or /tmp), deleted at the end.
   vtkFlyingEdges3D: the volume is read into a vtkImageData once; the timed part is Update() alone
     (normals, gradients, scalars off), with vtkSMPTools.Initialize(threads) on its default backend.
   voxstore: `voxstore query --io mmap --count-only --threads N --json` on a store of the same volume
-    (--no-blocks), after one untimed query that brings the brick file into the page cache (warm);
+    after one untimed query that brings the brick file into the page cache (warm);
     the time is the query's own seconds.total (index lookup, retrieval, triangulation, merging;
     the store already open, as FE's volume is already in memory). The last column, "process s", is
     the whole `voxstore query` process as a user waits for it (start-up, opening the store and its
@@ -134,7 +134,7 @@ def main():
                 subprocess.run(["zstd", "-q", "-d", "-f", src, "-o", raw], check=True)
             store = os.path.join(scratch, "store")
             subprocess.run([voxstore, "ingest", "--input", raw, "--dims", ",".join(map(str, dims)),
-                            "--type", scalar_type, "--store", store, "--no-blocks"],
+                            "--type", scalar_type, "--store", store],
                            check=True, capture_output=True)
             image = read_image(raw, dims, scalar_type)
             os.remove(raw)

@@ -2,8 +2,7 @@
 # render_rmi_large.sh BUILD_DIR [SCRATCH_PARENT] [BUDGET]: out-of-core isosurface ray casting (issue 6).
 #
 # rmi 2048 x 2048 x 1920 uint8 (time step 250 of 270, 8.05 GB) is written by `voxstore synth` into a
-# fresh directory under SCRATCH_PARENT (default $TMPDIR or /tmp), ingested with the renderer's block
-# files, the raw file deleted, then rendered at 1024^2 (iso 70, hybrid k = 22, all threads, block
+# fresh directory under SCRATCH_PARENT (default $TMPDIR or /tmp), ingested, the raw file deleted, then rendered at 1024^2 (iso 70, hybrid k = 22, all threads, block
 # size auto: 8 far, 4 close) for the six views of §5.6, far and close, with --cache-budget BUDGET
 # (default 2G, below the data size), two frames per view in one process: the first pages its blocks in
 # from disk (cold: the store's pages are dropped with posix_fadvise(DONTNEED) before), the second runs on what the cache kept. Prints a Markdown row per view: first-frame

@@ -1,6 +1,6 @@
 # Sourced by the bench scripts that tabulate every shared dataset. Needs $voxstore, $data, $scratch.
 # for_each_shared_dataset FN: ingests each dataset folder of $data (its *.raw.zst files as time steps
-# 0, 1, …, without block files) into $scratch/NAME, calls FN NAME STORE, then removes the store.
+# 0, 1, …) into $scratch/NAME, calls FN NAME STORE, then removes the store.
 for_each_shared_dataset() {
   local dir name t input
   for dir in "$data"/*/; do

@@ -7,7 +7,7 @@
 # of 270, 1 GiB) written once by `voxstore synth`; it stays in the page cache (warm input), so the
 # figures are those of the ingest itself. Every run ingests into a fresh store. Configurations:
 # default --memory-budget (2G: in memory) and 256M (external distribution sort), --compress none and
-# zstd, all with, and the default with the renderer's block files. Each runs REPEATS
+# zstd (what every ingest writes: bricks, index and metacell map). Each runs REPEATS
 # times (default 3); the medians are printed: the tool's own seconds and input MB/s, wall seconds
 # from /usr/bin/time -v, peak RSS.
 set -euo pipefail
@@ -23,20 +23,19 @@ echo "voxstore: $(git -C "$(dirname "$0")" rev-parse --short HEAD 2>/dev/null ||
 "$voxstore" synth --kind rmi --dims 1024,1024,1024 --timestep 250 --out "$scratch/rmi.raw" >/dev/null
 cat "$scratch/rmi.raw" >/dev/null  # warm the page cache
 echo
-echo "| budget | compress | blocks | path | seconds (tool) | input MB/s (tool) | wall s | wall MB/s | peak RSS MiB | store data B | block files B |"
-echo "|---|---|---|---|---|---|---|---|---|---|---|"
+echo "| budget | compress | path | seconds (tool) | input MB/s (tool) | wall s | wall MB/s | peak RSS MiB | brick data B | step files B |"
+echo "|---|---|---|---|---|---|---|---|---|---|"
 
 median() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2 ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2) }'; }
 
-# One configuration: budget compress blocks(yes|no).
+# One configuration: budget compress.
 run() {
-  local budget=$1 compress=$2 blocks=$3 flags=()
-  [[ $blocks == no ]] && flags+=(--no-blocks)
+  local budget=$1 compress=$2
   : >"$scratch/runs.txt"
   for ((r = 0; r < repeats; ++r)); do
     rm -rf "$scratch/store"
     /usr/bin/time -v "$voxstore" ingest --input "$scratch/rmi.nhdr" --store "$scratch/store" \
-      --memory-budget "$budget" --compress "$compress" "${flags[@]}" --json \
+      --memory-budget "$budget" --compress "$compress" --json \
       >"$scratch/ingest.json" 2>"$scratch/time.txt"
     wall=$(awk -F': ' '/Elapsed \(wall clock\)/ { n = split($2, p, ":"); s = 0; for (i = 1; i <= n; ++i) s = s * 60 + p[i]; print s }' "$scratch/time.txt")
     rss=$(awk -F': ' '/Maximum resident set size/ { printf "%.0f", $2 / 1024 }' "$scratch/time.txt")
@@ -44,21 +43,20 @@ run() {
       '"\(.seconds) \(.input_mb_per_s) \($wall) \(.input_bytes / ($wall | tonumber) / 1e6) \($rss) \(.external) \(.data_bytes)"' \
       "$scratch/ingest.json" >>"$scratch/runs.txt"
   done
-  local block_bytes
-  block_bytes=$("$voxstore" info --store "$scratch/store" --json | jq -r '.timesteps[0].block_file_bytes // 0')
-  printf "| %s | %s | %s | %s | %.2f | %.0f | %.2f | %.0f | %.0f | %s | %.0f |\n" "$budget" "$compress" "$blocks" \
+  local step_bytes
+  step_bytes=$("$voxstore" info --store "$scratch/store" --json | jq -r '.timesteps[0].step_bytes')
+  printf "| %s | %s | %s | %.2f | %.0f | %.2f | %.0f | %.0f | %s | %.0f |\n" "$budget" "$compress" \
     "$(awk '{ print ($6 == "true" ? "external" : "in memory") }' "$scratch/runs.txt" | sort -u | paste -sd/)" \
     "$(cut -d' ' -f1 "$scratch/runs.txt" | median)" "$(cut -d' ' -f2 "$scratch/runs.txt" | median)" \
     "$(cut -d' ' -f3 "$scratch/runs.txt" | median)" "$(cut -d' ' -f4 "$scratch/runs.txt" | median)" \
     "$(cut -d' ' -f5 "$scratch/runs.txt" | median)" "$(cut -d' ' -f7 "$scratch/runs.txt" | sort -u | paste -sd/)" \
-    "$block_bytes"
+    "$step_bytes"
   rm -rf "$scratch/store"
 }
 
-run 2G none no
-run 2G zstd no
-run 256M none no
-run 256M zstd no
-run 2G none yes
+run 2G none
+run 2G zstd
+run 256M none
+run 256M zstd
 echo
 echo "input: 1024^3 uint8 rmi t=250, 1073741824 B, warm in the page cache; medians of $repeats runs"

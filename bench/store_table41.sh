@@ -7,7 +7,7 @@
 # sub-folder per dataset, inputs *.raw.zst named name_NXxNYxNZ_type[...].raw.zst; a folder with
 # several inputs is a time series, ingested as steps 0, 1, ... of one store). Stores go to a fresh
 # directory under SCRATCH_PARENT (default $TMPDIR or /tmp), deleted on exit. Every store is ingested
-# with (the renderer's block files do not change the index or the brick data).
+# with the default options.
 #   1. every dataset: one row per time step from `voxstore info --json`;
 #   2. `synth --kind rmi` 2048x2048x1920 uint8, step 250 of 270 (the dissertation's §4.7.3 step),
 #      or 1024^3 when the scratch file system lacks room (the row says which);
@@ -66,6 +66,6 @@ for ((t = 0; t < 270; ++t)); do
 done
 rm -f "$scratch"/step.raw "$scratch"/step.nhdr
 echo
-echo "rmi $big_dims uint8 t=250 ingest (--no-blocks, default --memory-budget 2G): $big_ingest, peak RSS $big_rss MiB; $big_info"
+echo "rmi $big_dims uint8 t=250 ingest (default --memory-budget 2G): $big_ingest, peak RSS $big_rss MiB; $big_info"
 "$voxstore" info --store "$scratch/series" --json | jq -r '
   "rmi 256^3 uint8, \(.timesteps | length) steps (0..269): catalog \(.catalog_bytes) B + indexes \(.all_index_bytes) B = \((.catalog_bytes + .all_index_bytes) / 1e6 * 1000 | round / 1000) MB; per step compact \([.timesteps[].index_bytes] | min)..\([.timesteps[].index_bytes] | max) B, standard \([.timesteps[].standard_index_bytes] | min)..\([.timesteps[].standard_index_bytes] | max) B (sum \([.timesteps[].standard_index_bytes] | add) B); n \([.timesteps[].distinct_endpoints] | min)..\([.timesteps[].distinct_endpoints] | max); data \([.timesteps[].data_bytes] | add) B"'
