@@ -2,6 +2,7 @@
 target_sources(voxstore_index PRIVATE
   partitioned_ingest.cc
   partitioned_reader.cc
+  record_chunk_cache.cc
   step_box_source.cc
   step_metacells.cc
   time_step_ingest.cc

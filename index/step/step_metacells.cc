@@ -33,30 +33,59 @@ Status StepMetacells::ReadMetacells(std::span<const uint32_t> ids, const Metacel
   }
   for (size_t p = 0; p < parts.size(); ++p) {
     auto& records = wanted[p];
-    if (records.empty()) continue;
     std::sort(records.begin(), records.end());
     records.erase(std::unique(records.begin(), records.end()), records.end());
-    std::vector<RecordRange> ranges;
-    for (const auto& [record, id] : records) {
-      if (!ranges.empty() && ranges.back().first + ranges.back().count == record) {
-        ++ranges.back().count;
-      } else {
-        ranges.push_back({record, 1});
-      }
-    }
     const BrickFileReader& bricks = *parts[p].bricks;
     const size_t rb = bricks.record_bytes();
-    size_t next = 0;  // the records arrive in `records` order
+    const uint64_t per = bricks.records_per_chunk();
+    auto serve = [&](const std::pair<uint64_t, uint32_t>& want, const char* chunk_records) -> Status {
+      const char* record = chunk_records + (want.first % per) * rb;
+      if (RecordId(record) != want.second) {
+        return Status::Corruption(bricks.path() + ": record " + std::to_string(want.first) + " holds metacell " +
+                                  std::to_string(RecordId(record)) + ", its metacell map says " +
+                                  std::to_string(want.second));
+      }
+      return sink(want.second, record);
+    };
+    // Records of cached chunks first; the others' chunks are read whole, adjacent ones together.
+    std::vector<std::pair<uint64_t, uint32_t>> pending;
+    for (const auto& want : records) {
+      if (auto chunk = chunks->Find(p, want.first / per)) {
+        VOXSTORE_RETURN_IF_ERROR(serve(want, chunk->data()));
+      } else {
+        pending.push_back(want);
+      }
+    }
+    if (pending.empty()) continue;
+    std::vector<RecordRange> ranges;
+    for (const auto& [record, id] : pending) {
+      const uint64_t first = record / per * per;
+      if (!ranges.empty() && ranges.back().first + ranges.back().count > first) continue;  // chunk already listed
+      const uint64_t count = std::min(per, bricks.record_count() - first);
+      if (!ranges.empty() && ranges.back().first + ranges.back().count == first) {
+        ranges.back().count += count;
+      } else {
+        ranges.push_back({first, count});
+      }
+    }
+    // The records stream in range order; each chunk, once complete, serves its records and is kept.
+    size_t range_at = 0, pending_at = 0;
+    uint64_t next = ranges[0].first;
+    auto chunk = std::make_shared<std::vector<char>>();
     VOXSTORE_RETURN_IF_ERROR(bricks.ReadRanges(ranges, {}, [&](const char* recs, size_t n) -> Status {
-      for (size_t i = 0; i < n; ++i, ++next) {
-        const char* record = recs + i * rb;
-        const auto [at, id] = records[next];
-        if (RecordId(record) != id) {
-          return Status::Corruption(bricks.path() + ": record " + std::to_string(at) + " holds metacell " +
-                                    std::to_string(RecordId(record)) + ", its metacell map says " +
-                                    std::to_string(id));
+      for (size_t i = 0; i < n; ++i) {
+        const uint64_t r = next++;
+        if (next == ranges[range_at].first + ranges[range_at].count && range_at + 1 < ranges.size()) {
+          next = ranges[++range_at].first;
         }
-        VOXSTORE_RETURN_IF_ERROR(sink(id, record));
+        chunk->insert(chunk->end(), recs + i * rb, recs + (i + 1) * rb);
+        const uint64_t c = r / per;
+        if (r + 1 != std::min((c + 1) * per, bricks.record_count())) continue;
+        for (; pending_at < pending.size() && pending[pending_at].first / per == c; ++pending_at) {
+          VOXSTORE_RETURN_IF_ERROR(serve(pending[pending_at], chunk->data()));
+        }
+        chunks->Insert(p, c, std::move(chunk));
+        chunk = std::make_shared<std::vector<char>>();
       }
       return Status::Ok();
     }).status());
@@ -78,6 +107,7 @@ Result<std::unique_ptr<StepMetacells>> OpenStepMetacells(FileSystem* fs, const s
                                                          const FileOptions& brick_file_options) {
   VOXSTORE_ASSIGN_OR_RETURN(PartitionedStore partitioned, OpenPartitionedStore(fs, store));
   auto step = std::make_unique<StepMetacells>();
+  step->chunks = std::make_unique<RecordChunkCache>(kStepChunkCacheBytes);
   step->store = store;
   step->timestep = timestep;
   step->info = partitioned.catalog.description().volume;

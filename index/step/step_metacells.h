@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "index/spatial/metacell_map.h"
+#include "index/step/record_chunk_cache.h"
 #include "storage/base/status.h"
 #include "storage/base/volume_info.h"
 #include "storage/file_system.h"
@@ -33,6 +34,9 @@ struct StepMetacellPart {
   std::unique_ptr<MetacellMap> map;
 };
 
+// Decoded chunks a step keeps for its record look-ups (RecordChunkCache).
+inline constexpr size_t kStepChunkCacheBytes = size_t{32} << 20;
+
 struct StepMetacells {
   std::string store;
   int64_t timestep = 0;
@@ -40,6 +44,7 @@ struct StepMetacells {
   MetacellGrid grid{{}, 8};
   std::vector<StepMetacellPart> parts;  // one per partition; empty for a step of an earlier version
   std::string block_dir;                // such a step's directory with its block files; else empty
+  std::unique_ptr<RecordChunkCache> chunks;  // the chunks ReadMetacells() read last
 
   // Metacell id's (vmin, vmax); a constant metacell's value is its vmin. REQUIRES: !parts.empty().
   ValueRange range(uint32_t id) const { return parts.front().map->range(id); }
@@ -50,8 +55,9 @@ struct StepMetacells {
   // metacell (no brick holds it: its value is range(id).vmin).
   using MetacellSink = std::function<Status(uint32_t id, const char* record)>;
   // Hands every metacell of `ids` to `sink` once, in any order: the constant ones first, then each
-  // partition's records in file order, read as coalesced ranges with requests in flight. A record
-  // that is not the metacell its map names is corruption (one line naming the file).
+  // partition's records in file order — those of chunks still in `chunks`, then the others, their
+  // chunks read whole as coalesced ranges with requests in flight and kept in `chunks`. A record that
+  // is not the metacell its map names is corruption (one line naming the file).
   Status ReadMetacells(std::span<const uint32_t> ids, const MetacellSink& sink) const;
   // The same for one metacell.
   Status ReadMetacell(uint32_t id, const MetacellSink& sink) const;
