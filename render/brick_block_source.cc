@@ -55,6 +55,15 @@ class BrickBlockSource final : public BlockSource {
 
   index::ValueRange range(uint32_t id) const override {
     if (grid_.b() == m_) return step_->range(id);
+    if (grid_.b() < m_) {
+      // A sub-block of one metacell: its exact range is in the metacell map.
+      const auto o = grid_.Origin(id);
+      const int n = m_ / grid_.b();
+      int sub[3];
+      for (int a = 0; a < 3; ++a) sub[a] = static_cast<int>(o[a] % m_) / grid_.b();
+      const uint32_t mc = step_->grid.Id(o[0] / m_, o[1] / m_, o[2] / m_);
+      return step_->SubBlockRange(mc, index::FirstSubBlock(m_, grid_.b()) + sub[0] + n * (sub[1] + n * sub[2]));
+    }
     index::ValueRange r;
     ForEachMetacell(id, [&](uint32_t mc) { r.Extend(step_->range(mc)); });
     return r;

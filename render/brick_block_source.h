@@ -7,9 +7,8 @@
 // with the brick reader's coalesced requests in flight, so a prefetched frame is a few long reads.
 // With b != m (a 4³ block of a store of 8³ metacells, or an 8³ block of 4³ metacells) each block's
 // vertices are gathered from the metacells holding them (b < m: one; b > m: up to 8) through a small
-// cache of decoded metacells; its range is the union of theirs, which contains its samples' range,
-// so BONO culling stays conservative and images exact (the block octrees, built from the samples
-// on load, are exact).
+// cache of decoded metacells. Ranges are exact: for b < m the metacell map's sub-block ranges, for
+// b > m the union of the metacells' ranges (they cover the block's vertices exactly).
 // Thread safety: every method may be called concurrently; the step is shared, not copied.
 #pragma once
 

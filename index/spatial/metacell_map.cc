@@ -4,6 +4,7 @@
 
 #include "storage/base/checksum.h"
 #include "storage/base/endian.h"
+#include "storage/metacell/metacell_record.h"
 
 namespace voxstore::index {
 namespace {
@@ -21,6 +22,7 @@ struct Header {
 };
 
 uint64_t BitmapWords(uint64_t metacells) { return (metacells + 63) / 64; }
+size_t SubBlockBytes(int m, ScalarType type) { return static_cast<size_t>(SubBlockCount(m)) * 2 * ScalarSize(type); }
 
 void EncodeHeader(const Header& h, char* p) {
   std::memset(p, 0, kHeaderBytes);
@@ -52,21 +54,79 @@ Result<Header> DecodeHeader(const char* p, const std::string& what) {
 
 }  // namespace
 
+std::vector<int> SubBlockSizes(int m) {
+  std::vector<int> sizes;
+  for (int b : {4, 8}) {
+    if (b < m) sizes.push_back(b);
+  }
+  return sizes;
+}
+
+int SubBlockCount(int m) { return FirstSubBlock(m, m); }
+
+int FirstSubBlock(int m, int b) {
+  int first = 0;
+  for (int s : SubBlockSizes(m)) {
+    if (s >= b) break;
+    first += (m / s) * (m / s) * (m / s);
+  }
+  return first;
+}
+
+void EncodeSubBlockRanges(const char* record, const MetacellGrid& grid, ScalarType type, char* out) {
+  const int m = grid.m(), side = m + 1;
+  VisitScalarType(type, [&]<typename T>() {
+    for (int b : SubBlockSizes(m)) {
+      const int n = m / b;
+      for (int k = 0; k < n; ++k)
+        for (int j = 0; j < n; ++j)
+          for (int i = 0; i < n; ++i) {
+            ValueRange r;
+            for (int z = k * b; z <= k * b + b; ++z)
+              for (int y = j * b; y <= j * b + b; ++y)
+                for (int x = i * b; x <= i * b + b; ++x) {
+                  r.Extend(static_cast<float>(RecordValue<T>(record, static_cast<size_t>(x + side * (y + side * z)))));
+                }
+            StoreRangeLE<T>(r, out);
+            out += 2 * sizeof(T);
+          }
+    }
+  });
+}
+
+ValueRange MetacellMap::SubBlockRange(uint32_t id, int index) const {
+  const uint64_t word = held_[id / 64], bit = uint64_t{1} << (id % 64);
+  if (!(word & bit)) return ranges_[id];
+  const uint64_t rank = held_before_[id / 64] + static_cast<uint64_t>(__builtin_popcountll(word & (bit - 1)));
+  const size_t sample = ScalarSize(type_);
+  const char* p = sub_blocks_.data() + (rank * static_cast<uint64_t>(sub_count_) + index) * 2 * sample;
+  return VisitScalarType(type_, [&]<typename T>() { return LoadRangeLE<T>(p); });
+}
+
 Result<MetacellMapSummary> MetacellMap::Write(FileSystem* fs, const std::string& path, const MetacellGrid& grid,
                                               ScalarType type, std::span<const ValueRange> ranges,
-                                              std::span<const uint32_t> record_order) {
+                                              std::span<const uint32_t> record_order,
+                                              std::span<const char> sub_blocks) {
   const uint64_t count = static_cast<uint64_t>(grid.total());
   const std::string bono = BonoTree::Build(grid.counts(), ranges).Serialize(type);
   // The location of each held metacell, then the bitmap and table in id order.
   std::vector<uint32_t> record_of(count, UINT32_MAX);
   for (size_t r = 0; r < record_order.size(); ++r) record_of[record_order[r]] = static_cast<uint32_t>(r);
-  std::string table(BitmapWords(count) * 8 + record_order.size() * 4, '\0');
+  const size_t sub_bytes = SubBlockBytes(grid.m(), type);
+  std::string table(BitmapWords(count) * 8 + record_order.size() * (4 + sub_bytes), '\0');
   char* locations = table.data() + BitmapWords(count) * 8;
-  for (uint64_t id = 0, held = 0; id < count; ++id) {
-    if (record_of[id] == UINT32_MAX) continue;
-    char* word = table.data() + (id / 64) * 8;
-    StoreLE<uint64_t>(word, LoadLE<uint64_t>(word) | (uint64_t{1} << (id % 64)));
-    StoreLE<uint32_t>(locations + 4 * held++, record_of[id]);
+  char* subs = locations + record_order.size() * 4;
+  // `stored` counts the non-constant metacells before id: the index of id's sub-blocks.
+  for (uint64_t id = 0, held = 0, stored = 0; id < count; ++id) {
+    const bool constant = !(ranges[id].vmin < ranges[id].vmax);
+    if (record_of[id] != UINT32_MAX) {
+      char* word = table.data() + (id / 64) * 8;
+      StoreLE<uint64_t>(word, LoadLE<uint64_t>(word) | (uint64_t{1} << (id % 64)));
+      StoreLE<uint32_t>(locations + 4 * held, record_of[id]);
+      std::memcpy(subs + sub_bytes * held, sub_blocks.data() + sub_bytes * stored, sub_bytes);
+      ++held;
+    }
+    if (!constant) ++stored;
   }
   char header[kHeaderBytes];
   EncodeHeader({grid.m(), type, count, bono.size(), record_order.size()}, header);
@@ -101,7 +161,8 @@ Result<std::unique_ptr<MetacellMap>> MetacellMap::Open(FileSystem* fs, const std
                               std::to_string(grid.m()) + "^3 of " + std::string(ScalarTypeName(type)));
   }
   const uint64_t words = BitmapWords(count);
-  const uint64_t table_bytes = words * 8 + h.held * 4;
+  const size_t sub_bytes = SubBlockBytes(h.m, h.type);
+  const uint64_t table_bytes = words * 8 + h.held * (4 + sub_bytes);
   if (h.held > count || h.bono_bytes > bytes.size() ||
       bytes.size() != kHeaderBytes + h.bono_bytes + table_bytes + kFooterBytes) {
     return Status::Corruption(path + ": holds " + std::to_string(bytes.size()) +
@@ -145,6 +206,9 @@ Result<std::unique_ptr<MetacellMap>> MetacellMap::Open(FileSystem* fs, const std
       return Status::Corruption(path + ": metacell " + std::to_string(id) + " is held but its range is constant");
     }
   }
+  map->sub_blocks_.assign(table + words * 8 + h.held * 4, h.held * sub_bytes);
+  map->type_ = h.type;
+  map->sub_count_ = SubBlockCount(h.m);
   map->summary_ = {h.bono_bytes, table_bytes, bytes.size()};
   return map;
 }

@@ -17,6 +17,13 @@ std::optional<std::pair<size_t, uint64_t>> StepMetacells::Locate(uint32_t id) co
   return std::nullopt;
 }
 
+ValueRange StepMetacells::SubBlockRange(uint32_t id, int index) const {
+  for (const StepMetacellPart& part : parts) {
+    if (part.map->RecordOf(id)) return part.map->SubBlockRange(id, index);
+  }
+  return range(id);
+}
+
 Status StepMetacells::ReadMetacells(std::span<const uint32_t> ids, const MetacellSink& sink) const {
   std::vector<std::vector<std::pair<uint64_t, uint32_t>>> wanted(parts.size());  // (record, id)
   for (uint32_t id : ids) {

@@ -48,6 +48,8 @@ struct StepMetacells {
 
   // Metacell id's (vmin, vmax); a constant metacell's value is its vmin. REQUIRES: !parts.empty().
   ValueRange range(uint32_t id) const { return parts.front().map->range(id); }
+  // The range of sub-block `index` of metacell id (MetacellMap::SubBlockRange), exact.
+  ValueRange SubBlockRange(uint32_t id, int index) const;
   // (partition, record index) of metacell id's record, or nullopt for a constant metacell.
   std::optional<std::pair<size_t, uint64_t>> Locate(uint32_t id) const;
 

@@ -39,7 +39,8 @@ uint64_t IngestFixedMemoryBytes(const VolumeInfo& info, int metacell_size) {
                            static_cast<uint64_t>(g.x * g.y) * grid.RecordBytes(info.type);
   // An interval, the id → position table and the range kept for the metacell map (whose writer
   // needs another id → record table).
-  const uint64_t per_metacell = sizeof(MetacellInterval) + sizeof(uint32_t) + sizeof(ValueRange) + sizeof(uint32_t);
+  const uint64_t per_metacell = sizeof(MetacellInterval) + sizeof(uint32_t) + sizeof(ValueRange) + sizeof(uint32_t) +
+                                static_cast<uint64_t>(SubBlockCount(metacell_size)) * 2 * ScalarSize(info.type);
   return encoder + static_cast<uint64_t>(grid.total()) * per_metacell + kWriterBytes;
 }
 
@@ -47,6 +48,7 @@ Status ReadStoredMetacells(VolumeSource* source, const MetacellGrid& grid, Scala
                            int threads, Progress* progress, IngestRecords* out) {
   const size_t rb = grid.RecordBytes(type);
   out->ranges.resize(static_cast<size_t>(grid.total()));
+  const size_t sub_bytes = static_cast<size_t>(SubBlockCount(grid.m())) * 2 * ScalarSize(type);
   return ForEachMetacellLayer(
       source, grid, progress,
       [&](int64_t, const char* records, size_t count) -> Status {
@@ -56,6 +58,8 @@ Status ReadStoredMetacells(VolumeSource* source, const MetacellGrid& grid, Scala
           out->ranges[interval.id] = {static_cast<float>(interval.vmin), static_cast<float>(interval.vmax)};
           if (interval.vmin == interval.vmax) continue;
           out->intervals.push_back(interval);
+          out->sub_blocks.resize(out->sub_blocks.size() + sub_bytes);
+          EncodeSubBlockRanges(r, grid, type, out->sub_blocks.data() + out->sub_blocks.size() - sub_bytes);
           if (!out->records_fit) continue;
           if (out->records.size() + rb > record_budget) {
             out->records_fit = false;
@@ -168,11 +172,12 @@ BrickFileOptions StepBrickFileOptions(const IngestOptions& options, size_t recor
 
 Result<TimeStepEntry> FinishStepFiles(FileSystem* fs, const StepWriter& step, const CompactIntervalTree& tree,
                                       uint64_t standard_index_bytes, const BrickFileSummary& bricks,
-                                      const MetacellGrid& grid, ScalarType type, std::span<const ValueRange> ranges) {
+                                      const MetacellGrid& grid, ScalarType type, const IngestRecords& pass) {
   const std::string index_bytes = tree.Serialize();
   VOXSTORE_RETURN_IF_ERROR(WriteBlobFile(fs, JoinPath(step.path, kIndexFileName), kIndexBlobKind, index_bytes));
   VOXSTORE_ASSIGN_OR_RETURN(MetacellMapSummary map, MetacellMap::Write(fs, JoinPath(step.path, kMetacellMapFileName),
-                                                                       grid, type, ranges, tree.RecordOrder()));
+                                                                       grid, type, pass.ranges, tree.RecordOrder(),
+                                                                       pass.sub_blocks));
 
   const CompactIntervalTreeStats tree_stats = tree.stats();
   TimeStepEntry entry;
@@ -252,7 +257,7 @@ Result<IngestResult> IngestTimeStep(FileSystem* fs, const std::string& store_dir
   }
   VOXSTORE_ASSIGN_OR_RETURN(BrickFileSummary bricks, writer->Finish());
   VOXSTORE_ASSIGN_OR_RETURN(TimeStepEntry entry,
-                            FinishStepFiles(fs, step, tree, standard.bytes, bricks, grid, type, pass.ranges));
+                            FinishStepFiles(fs, step, tree, standard.bytes, bricks, grid, type, pass));
   VOXSTORE_RETURN_IF_ERROR(catalog.PublishStep(entry, &step));
 
   result.entry = entry;

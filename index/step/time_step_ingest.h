@@ -78,6 +78,7 @@ Status ValidateIngestInput(const VolumeInfo& info, int64_t timestep, const Inges
 struct IngestRecords {
   std::vector<MetacellInterval> intervals;  // in id order
   std::vector<ValueRange> ranges;           // every metacell's (vmin, vmax), constant ones too, by id
+  std::vector<char> sub_blocks;             // the stored ones' sub-block ranges (index/spatial/metacell_map.h), by id
   std::vector<char> records;                // their records, same order; empty when they did not fit
   bool records_fit = true;                  // false: the records exceeded record_budget (external path)
 };
@@ -98,10 +99,10 @@ Status WriteExternally(FileSystem* fs, VolumeSource* source, const MetacellGrid&
                        int threads, Progress* progress, const PositionedRecordSink& sink, uint64_t* bucket_count);
 // The brick file layout of a step (chunk size, compression).
 BrickFileOptions StepBrickFileOptions(const IngestOptions& options, size_t record_bytes);
-// Writes the step's index blob and metacell map (from `ranges`, every metacell's range) into
-// step.path, and returns the entry to publish.
+// Writes the step's index blob and metacell map (from the first pass's ranges and sub-block ranges)
+// into step.path, and returns the entry to publish.
 Result<TimeStepEntry> FinishStepFiles(FileSystem* fs, const StepWriter& step, const CompactIntervalTree& tree,
                                       uint64_t standard_index_bytes, const BrickFileSummary& bricks,
-                                      const MetacellGrid& grid, ScalarType type, std::span<const ValueRange> ranges);
+                                      const MetacellGrid& grid, ScalarType type, const IngestRecords& pass);
 
 }  // namespace voxstore::index

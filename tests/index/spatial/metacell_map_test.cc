@@ -16,16 +16,28 @@ struct MapCase {
   MetacellGrid grid{{45, 30, 20}, 8};  // 6 x 4 x 3 metacells, partial at the +faces
   std::vector<ValueRange> ranges;
   std::vector<uint32_t> order;  // record r holds metacell order[r]
+  std::vector<char> sub_blocks;  // of every non-constant metacell, id order (uint8 or uint16 samples)
+  std::vector<std::vector<ValueRange>> sub_ranges;  // the same, decoded, by id
 };
 
 // Every third metacell constant; half of the others held by this file, in a shuffled order.
+template <typename T>
 MapCase MakeCase() {
   MapCase c;
   std::mt19937 rng(11);
+  c.sub_ranges.resize(c.grid.total());
   for (uint32_t id = 0; id < c.grid.total(); ++id) {
     const float lo = static_cast<float>(rng() % 200);
     c.ranges.push_back(id % 3 == 0 ? ValueRange{lo, lo} : ValueRange{lo, lo + 1 + static_cast<float>(rng() % 50)});
-    if (id % 3 != 0 && rng() % 2 == 0) c.order.push_back(id);
+    if (id % 3 != 0) {
+      for (int s = 0; s < SubBlockCount(8); ++s) {
+        const ValueRange r{lo + static_cast<float>(s % 3), lo + 3 + static_cast<float>(s % 5)};
+        c.sub_ranges[id].push_back(r);
+        c.sub_blocks.resize(c.sub_blocks.size() + 2 * sizeof(T));
+        StoreRangeLE<T>(r, c.sub_blocks.data() + c.sub_blocks.size() - 2 * sizeof(T));
+      }
+      if (rng() % 2 == 0) c.order.push_back(id);
+    }
   }
   std::shuffle(c.order.begin(), c.order.end(), rng);
   return c;
@@ -33,8 +45,8 @@ MapCase MakeCase() {
 
 TEST(MetacellMapTest, ReadsBackRangesTreeAndRecordLocations) {
   auto fs = NewMemoryFileSystem();
-  const MapCase c = MakeCase();
-  auto written = MetacellMap::Write(fs.get(), "map", c.grid, ScalarType::kUint8, c.ranges, c.order);
+  const MapCase c = MakeCase<uint8_t>();
+  auto written = MetacellMap::Write(fs.get(), "map", c.grid, ScalarType::kUint8, c.ranges, c.order, c.sub_blocks);
   ASSERT_TRUE(written.ok()) << written.status().message();
   EXPECT_FALSE(fs->FileExists("map.tmp"));
   auto map = MetacellMap::Open(fs.get(), "map", c.grid, ScalarType::kUint8);
@@ -46,6 +58,9 @@ TEST(MetacellMapTest, ReadsBackRangesTreeAndRecordLocations) {
   for (uint32_t id = 0; id < c.ranges.size(); ++id) {
     EXPECT_EQ((*map)->range(id), c.ranges[id]) << id;
     EXPECT_EQ((*map)->RecordOf(id), expected[id]) << id;
+    for (int s = 0; s < SubBlockCount(8); ++s) {
+      EXPECT_EQ((*map)->SubBlockRange(id, s), expected[id] ? c.sub_ranges[id][s] : c.ranges[id]) << id << " " << s;
+    }
   }
   const BonoTree rebuilt = BonoTree::Build(c.grid.counts(), c.ranges);
   ASSERT_EQ((*map)->bono().nodes().size(), rebuilt.nodes().size());
@@ -54,8 +69,8 @@ TEST(MetacellMapTest, ReadsBackRangesTreeAndRecordLocations) {
 
 TEST(MetacellMapTest, DamageAndTruncationAreOneLineNamingTheFile) {
   auto fs = NewMemoryFileSystem();
-  const MapCase c = MakeCase();
-  ASSERT_TRUE(MetacellMap::Write(fs.get(), "map", c.grid, ScalarType::kUint16, c.ranges, c.order).ok());
+  const MapCase c = MakeCase<uint16_t>();
+  ASSERT_TRUE(MetacellMap::Write(fs.get(), "map", c.grid, ScalarType::kUint16, c.ranges, c.order, c.sub_blocks).ok());
   auto good = ReadFileToString(fs.get(), "map");
   ASSERT_TRUE(good.ok());
   for (size_t at = 0; at < good->size(); at += 7) {
