@@ -42,11 +42,14 @@ struct RawLayout {
 
 // What the user named on the command line.
 struct SourceSpec {
-  // A file (.raw, .raw.zst, .nrrd, .nhdr, .mhd, .mha), or for a slice stack a directory.
+  // A file (.raw, .raw.zst, .nrrd, .nhdr, .mhd, .mha, .nii, .nii.gz, .hdr), or for a slice stack a
+  // directory.
   std::string path;
   // For slice stacks: printf-style pattern of the slice names inside `path`, e.g. "CThead.%d".
   std::string slice_pattern;
   RawLayout raw;
+  // For 4-D files (NIfTI): which volume (time step) to read, from 0.
+  int64_t volume = 0;
 };
 
 // Opens the source the spec names, chosen by the file name's extension (.nrrd/.nhdr → NRRD,

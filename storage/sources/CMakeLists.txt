@@ -7,7 +7,32 @@ target_sources(voxstore_storage PRIVATE
   nrrd_source.cc
   open_volume_source.cc
   raw_source.cc
+  rescaled_source.cc
   slice_stack_source.cc
   stream_volume_source.cc
   zstd_decoder.cc
 )
+
+# Optional formats read with Debian's libraries (scripts/install_deps.sh installs them). Each is on
+# by default and left out with a warning when its library is missing; VOXSTORE_HAVE_<FORMAT> (a
+# definition of open_volume_source.cc, and a cache variable for tests/) says which ones were built.
+option(VOXSTORE_WITH_NIFTI "Read NIfTI-1/NIfTI-2 volumes with libnifti2 (libnifti2-dev)" ON)
+
+set(VOXSTORE_HAVE_NIFTI OFF CACHE INTERNAL "")
+if(VOXSTORE_WITH_NIFTI)
+  # Found by hand: Debian 12's NIFTIConfig.cmake names library paths that the package does not ship.
+  find_path(VOXSTORE_NIFTI_INCLUDE_DIR nifti2_io.h PATH_SUFFIXES nifti)
+  find_library(VOXSTORE_NIFTI2_LIBRARY nifti2)
+  find_library(VOXSTORE_ZNZ_LIBRARY znz)
+  if(VOXSTORE_NIFTI_INCLUDE_DIR AND VOXSTORE_NIFTI2_LIBRARY AND VOXSTORE_ZNZ_LIBRARY)
+    target_sources(voxstore_storage PRIVATE nifti_source.cc)
+    set_property(SOURCE nifti_source.cc TARGET_DIRECTORY voxstore_storage APPEND PROPERTY
+      INCLUDE_DIRECTORIES "${VOXSTORE_NIFTI_INCLUDE_DIR}")
+    target_link_libraries(voxstore_storage PRIVATE ${VOXSTORE_NIFTI2_LIBRARY} ${VOXSTORE_ZNZ_LIBRARY} ZLIB::ZLIB m)
+    set_property(SOURCE open_volume_source.cc TARGET_DIRECTORY voxstore_storage APPEND PROPERTY
+      COMPILE_DEFINITIONS VOXSTORE_HAVE_NIFTI=1)
+    set(VOXSTORE_HAVE_NIFTI ON CACHE INTERNAL "")
+  else()
+    message(WARNING "libnifti2 not found: NIfTI input is left out (install libnifti2-dev, or -DVOXSTORE_WITH_NIFTI=OFF)")
+  endif()
+endif()

@@ -4,12 +4,29 @@
 #include "storage/sources/raw_source.h"
 #include "storage/sources/slice_stack_source.h"
 #include "storage/volume_source.h"
+#ifdef VOXSTORE_HAVE_NIFTI
+#include "storage/sources/nifti_source.h"
+#endif
 
 namespace voxstore {
 namespace {
 
 bool HasExtension(const std::string& path, std::string_view ext) {
   return path.size() >= ext.size() && path.compare(path.size() - ext.size(), ext.size(), ext) == 0;
+}
+
+// A format this build left out: names the file and the package that brings it.
+[[maybe_unused]] Status NotBuilt(const std::string& path, const std::string& format, const std::string& package) {
+  return Status::Unsupported(path + ": " + format + " input needs a build with " + package);
+}
+
+Result<std::unique_ptr<VolumeSource>> OpenNifti(FileSystem* fs, const SourceSpec& spec) {
+#ifdef VOXSTORE_HAVE_NIFTI
+  return OpenNiftiSource(fs, spec.path, spec.volume);
+#else
+  (void)fs;
+  return NotBuilt(spec.path, "NIfTI", "libnifti2-dev");
+#endif
 }
 
 }  // namespace
@@ -25,6 +42,9 @@ Result<std::unique_ptr<VolumeSource>> OpenVolumeSource(FileSystem* fs, const Sou
     return OpenNrrdSource(fs, spec.path);
   if (HasExtension(spec.path, ".mhd") || HasExtension(spec.path, ".mha"))
     return OpenMetaImageSource(fs, spec.path);
+  if (HasExtension(spec.path, ".nii") || HasExtension(spec.path, ".nii.gz") || HasExtension(spec.path, ".hdr") ||
+      HasExtension(spec.path, ".hdr.gz") || HasExtension(spec.path, ".img"))
+    return OpenNifti(fs, spec);
   return OpenRawSource(fs, spec.path, spec.raw);
 }
 

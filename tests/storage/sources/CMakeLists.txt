@@ -8,3 +8,13 @@ voxstore_test(nrrd_source_test nrrd_source_test.cc voxstore_storage voxstore_sou
 voxstore_test(metaimage_source_test metaimage_source_test.cc voxstore_storage voxstore_sources_test_util)
 voxstore_test(slice_stack_source_test slice_stack_source_test.cc voxstore_storage voxstore_sources_test_util)
 voxstore_test(shared_data_test shared_data_test.cc voxstore_storage voxstore_test_support)
+
+# The independent writers of the optional formats: Python scripts beside these tests.
+add_library(voxstore_python_writer STATIC python_writer.cc)
+target_link_libraries(voxstore_python_writer PUBLIC voxstore_test_support GTest::gtest)
+target_compile_definitions(voxstore_python_writer PRIVATE VOXSTORE_SOURCES_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+if(VOXSTORE_HAVE_NIFTI)
+  voxstore_test(nifti_source_test nifti_source_test.cc voxstore_storage voxstore_sources_test_util
+    voxstore_python_writer)
+endif()

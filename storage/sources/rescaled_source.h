@@ -1,0 +1,31 @@
+// RescaledSource: a VolumeSource that maps every sample v of another source to slope·v + intercept
+// (NIfTI scl_slope/scl_inter, DICOM Rescale Slope/Intercept), as samples of a wider type when the
+// mapped values need one.
+//
+// Internal to storage/sources. Owns the wrapped source. Not thread-safe. A read of z_count slices
+// of a wider output type holds one slab of the stored samples besides the caller's buffer.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "storage/base/scalar_type.h"
+#include "storage/volume_source.h"
+
+namespace voxstore {
+
+// True when (slope, intercept) changes values: slope is not 1 (a slope of 0 or NaN means "no
+// scaling" in NIfTI and counts as 1) or intercept is not 0.
+bool IsRescaling(double slope, double intercept);
+
+// The type that holds slope·v + intercept for every v of `stored`: `stored` itself when nothing
+// changes; int16 when slope and intercept are integers, the stored type is an integer one and the
+// mapped range of that type fits int16; float32 otherwise.
+ScalarType RescaledType(ScalarType stored, double slope, double intercept);
+
+// Wraps `stored` (any type); info() is stored's with type RescaledType(...); Describe() is
+// `description`. Integer outputs are rounded to nearest.
+std::unique_ptr<VolumeSource> NewRescaledSource(std::unique_ptr<VolumeSource> stored, double slope,
+                                                double intercept, std::string description);
+
+}  // namespace voxstore
