@@ -42,14 +42,19 @@ struct RawLayout {
 
 // What the user named on the command line.
 struct SourceSpec {
-  // A file (.raw, .raw.zst, .nrrd, .nhdr, .mhd, .mha, .nii, .nii.gz, .hdr), or for a slice stack a
-  // directory.
+  // A file (.raw, .raw.zst, .nrrd, .nhdr, .mhd, .mha, .nii, .nii.gz, .hdr, .h5), or for a
+  // slice stack a directory.
   std::string path;
   // For slice stacks: printf-style pattern of the slice names inside `path`, e.g. "CThead.%d".
   std::string slice_pattern;
   RawLayout raw;
-  // For 4-D files (NIfTI): which volume (time step) to read, from 0.
+  // For 4-D files (NIfTI, HDF5 with time_axis): which volume (time step) to read, from 0.
   int64_t volume = 0;
+  // For HDF5: the dataset's path inside the file, e.g. "/scan/density" (required).
+  std::string dataset;
+  // For 4-D HDF5 datasets: the axis (0-3, in the file's C order) that is time; the other three are
+  // z, y, x in that order. Ignored for 3-D datasets.
+  int time_axis = 0;
 };
 
 // Opens the source the spec names, chosen by the file name's extension (.nrrd/.nhdr → NRRD,

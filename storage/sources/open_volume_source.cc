@@ -7,6 +7,9 @@
 #ifdef VOXSTORE_HAVE_NIFTI
 #include "storage/sources/nifti_source.h"
 #endif
+#ifdef VOXSTORE_HAVE_HDF5
+#include "storage/sources/hdf5_source.h"
+#endif
 
 namespace voxstore {
 namespace {
@@ -29,6 +32,14 @@ Result<std::unique_ptr<VolumeSource>> OpenNifti(FileSystem* fs, const SourceSpec
 #endif
 }
 
+Result<std::unique_ptr<VolumeSource>> OpenHdf5(const SourceSpec& spec) {
+#ifdef VOXSTORE_HAVE_HDF5
+  return OpenHdf5Source(spec.path, spec.dataset, spec.time_axis, spec.volume);
+#else
+  return NotBuilt(spec.path, "HDF5", "libhdf5-dev");
+#endif
+}
+
 }  // namespace
 
 Result<std::unique_ptr<VolumeSource>> OpenVolumeSource(FileSystem* fs, const SourceSpec& spec) {
@@ -45,6 +56,8 @@ Result<std::unique_ptr<VolumeSource>> OpenVolumeSource(FileSystem* fs, const Sou
   if (HasExtension(spec.path, ".nii") || HasExtension(spec.path, ".nii.gz") || HasExtension(spec.path, ".hdr") ||
       HasExtension(spec.path, ".hdr.gz") || HasExtension(spec.path, ".img"))
     return OpenNifti(fs, spec);
+  if (HasExtension(spec.path, ".h5") || HasExtension(spec.path, ".hdf5") || HasExtension(spec.path, ".he5"))
+    return OpenHdf5(spec);
   return OpenRawSource(fs, spec.path, spec.raw);
 }
 
