@@ -42,7 +42,7 @@ struct RawLayout {
 
 // What the user named on the command line.
 struct SourceSpec {
-  // A file (.raw, .raw.zst, .nrrd, .nhdr, .mhd, .mha, .nii, .nii.gz, .hdr, .h5), or for a
+  // A file (.raw, .raw.zst, .nrrd, .nhdr, .mhd, .mha, .nii, .nii.gz, .hdr, .h5, .tif), or for a
   // slice stack a directory.
   std::string path;
   // For slice stacks: printf-style pattern of the slice names inside `path`, e.g. "CThead.%d".

@@ -10,6 +10,9 @@
 #ifdef VOXSTORE_HAVE_HDF5
 #include "storage/sources/hdf5_source.h"
 #endif
+#ifdef VOXSTORE_HAVE_TIFF
+#include "storage/sources/tiff_source.h"
+#endif
 
 namespace voxstore {
 namespace {
@@ -40,6 +43,15 @@ Result<std::unique_ptr<VolumeSource>> OpenHdf5(const SourceSpec& spec) {
 #endif
 }
 
+Result<std::unique_ptr<VolumeSource>> OpenTiff(FileSystem* fs, const SourceSpec& spec) {
+#ifdef VOXSTORE_HAVE_TIFF
+  return OpenTiffSource(fs, spec.path);
+#else
+  (void)fs;
+  return NotBuilt(spec.path, "TIFF", "libtiff-dev (4.5 or later)");
+#endif
+}
+
 }  // namespace
 
 Result<std::unique_ptr<VolumeSource>> OpenVolumeSource(FileSystem* fs, const SourceSpec& spec) {
@@ -58,6 +70,9 @@ Result<std::unique_ptr<VolumeSource>> OpenVolumeSource(FileSystem* fs, const Sou
     return OpenNifti(fs, spec);
   if (HasExtension(spec.path, ".h5") || HasExtension(spec.path, ".hdf5") || HasExtension(spec.path, ".he5"))
     return OpenHdf5(spec);
+  if (HasExtension(spec.path, ".tif") || HasExtension(spec.path, ".tiff") || HasExtension(spec.path, ".btf") ||
+      HasExtension(spec.path, ".tf8"))
+    return OpenTiff(fs, spec);
   return OpenRawSource(fs, spec.path, spec.raw);
 }
 

@@ -22,3 +22,7 @@ if(VOXSTORE_HAVE_HDF5)
   voxstore_test(hdf5_source_test hdf5_source_test.cc voxstore_storage voxstore_sources_test_util
     voxstore_python_writer)
 endif()
+if(VOXSTORE_HAVE_TIFF)
+  voxstore_test(tiff_source_test tiff_source_test.cc voxstore_storage voxstore_sources_test_util
+    voxstore_python_writer)
+endif()
