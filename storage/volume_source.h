@@ -58,7 +58,9 @@ struct SourceSpec {
 };
 
 // Opens the source the spec names, chosen by the file name's extension (.nrrd/.nhdr → NRRD,
-// .mhd/.mha → MetaImage, a pattern → slice stack, anything else → raw). Raw files need dims and
+// .mhd/.mha → MetaImage, .nii/.nii.gz/.hdr/.img → NIfTI, .h5/.hdf5/.he5 → HDF5,
+// .tif/.tiff/.btf/.tf8 → TIFF stack, a pattern → slice stack, anything else → raw; a format this
+// build left out is refused as kUnsupported). Raw files need dims and
 // type, given in `raw` or encoded in the name as "_NXxNYxNZ_type" (the shared data's convention).
 // Errors are one line naming the file and what was expected.
 Result<std::unique_ptr<VolumeSource>> OpenVolumeSource(FileSystem* fs, const SourceSpec& spec);

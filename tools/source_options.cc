@@ -9,12 +9,16 @@ namespace po = boost::program_options;
 void AddSourceOptions(po::options_description* options, SourceArgs* args) {
   options->add_options()
       ("input", po::value(&args->input),
-       "input volume: .raw[.zst], .nrrd, .nhdr, .mhd, .mha, or a directory of slices (with --slices)")
+       "input volume: .raw[.zst|.gz], .nrrd, .nhdr, .mhd, .mha, .nii[.gz], .hdr (+ .img), .h5 (with --dataset), "
+       ".tif/.tiff stacks (one page per slice), or a directory of slices (with --slices)")
       ("slices", po::value(&args->slices), "printf-style pattern of the slice files in --input, e.g. CThead.%d")
       ("dims", po::value(&args->dims), "raw input grid X,Y,Z (default: from a name like vol_64x64x64_uint8.raw)")
       ("type", po::value(&args->type), "raw sample type: uint8, uint16, int16, float32")
       ("endian", po::value(&args->endian)->default_value("little"), "raw byte order: little or big")
-      ("header-bytes", po::value(&args->header_bytes)->default_value(0), "raw bytes to skip at the start of each file");
+      ("header-bytes", po::value(&args->header_bytes)->default_value(0), "raw bytes to skip at the start of each file")
+      ("volume", po::value(&args->volume)->default_value(0), "4-D input (NIfTI, HDF5): the volume (time step) to read, from 0")
+      ("dataset", po::value(&args->dataset), "HDF5: the dataset to read, e.g. /scan/density (the error lists them)")
+      ("time-axis", po::value(&args->time_axis)->default_value(0), "4-D HDF5 dataset: its time axis (0-3, C order); the others are z, y, x");
 }
 
 Result<SourceSpec> MakeSourceSpec(const SourceArgs& args) {
@@ -23,6 +27,10 @@ Result<SourceSpec> MakeSourceSpec(const SourceArgs& args) {
   spec.path = args.input;
   spec.slice_pattern = args.slices;
   spec.raw.header_bytes = args.header_bytes;
+  spec.volume = args.volume;
+  spec.dataset = args.dataset;
+  spec.time_axis = args.time_axis;
+  if (args.volume < 0) return Status::InvalidArgument("--volume " + std::to_string(args.volume) + ": expected 0 or more");
   if (args.endian == "little") {
     spec.raw.endian = Endian::kLittle;
   } else if (args.endian == "big") {
