@@ -10,3 +10,6 @@ target_compile_definitions(mpi_query_test PRIVATE VOXSTORE_WITH_MPI=$<BOOL:${VOX
 voxstore_test(demo_command_test demo_command_test.cc voxstore_query)
 target_compile_definitions(demo_command_test PRIVATE VOXSTORE_WITH_MPI=$<BOOL:${VOXSTORE_WITH_MPI}>)
 add_dependencies(demo_command_test voxstore)
+voxstore_test(source_options_test source_options_test.cc voxstore_tools voxstore_sources_test_util
+  voxstore_python_writer)
+target_compile_definitions(source_options_test PRIVATE VOXSTORE_HAVE_HDF5=$<BOOL:${VOXSTORE_HAVE_HDF5}>)
