@@ -42,8 +42,8 @@ struct RawLayout {
 
 // What the user named on the command line.
 struct SourceSpec {
-  // A file (.raw, .raw.zst, .nrrd, .nhdr, .mhd, .mha, .nii, .nii.gz, .hdr, .h5, .tif), or for a
-  // slice stack a directory.
+  // A file (.raw, .raw.zst, .nrrd, .nhdr, .mhd, .mha, .nii, .nii.gz, .hdr, .h5, .tif), or a
+  // directory: a slice stack (with slice_pattern) or a DICOM series.
   std::string path;
   // For slice stacks: printf-style pattern of the slice names inside `path`, e.g. "CThead.%d".
   std::string slice_pattern;
@@ -55,12 +55,14 @@ struct SourceSpec {
   // For 4-D HDF5 datasets: the axis (0-3, in the file's C order) that is time; the other three are
   // z, y, x in that order. Ignored for 3-D datasets.
   int time_axis = 0;
+  // For a DICOM directory holding several series: the SeriesInstanceUID to read (the error lists them).
+  std::string series;
 };
 
 // Opens the source the spec names, chosen by the file name's extension (.nrrd/.nhdr → NRRD,
 // .mhd/.mha → MetaImage, .nii/.nii.gz/.hdr/.img → NIfTI, .h5/.hdf5/.he5 → HDF5,
-// .tif/.tiff/.btf/.tf8 → TIFF stack, a pattern → slice stack, anything else → raw; a format this
-// build left out is refused as kUnsupported). Raw files need dims and
+// .tif/.tiff/.btf/.tf8 → TIFF stack, a pattern → slice stack, a directory without one → DICOM
+// series, anything else → raw; a format this build left out is refused as kUnsupported). Raw files need dims and
 // type, given in `raw` or encoded in the name as "_NXxNYxNZ_type" (the shared data's convention).
 // Errors are one line naming the file and what was expected.
 Result<std::unique_ptr<VolumeSource>> OpenVolumeSource(FileSystem* fs, const SourceSpec& spec);

@@ -12,14 +12,14 @@
 namespace voxstore::tools {
 
 struct SourceArgs {
-  std::string input, slices, dims, type, endian = "little", dataset;
+  std::string input, slices, dims, type, endian = "little", dataset, series;
   uint64_t header_bytes = 0;
   int64_t volume = 0;
   int time_axis = 0;
 };
 
-// Adds --input, --slices, --dims, --type, --endian, --header-bytes, --volume, --dataset and
-// --time-axis bound to *args.
+// Adds --input, --slices, --dims, --type, --endian, --header-bytes, --volume, --dataset,
+// --time-axis and --series bound to *args.
 void AddSourceOptions(boost::program_options::options_description* options, SourceArgs* args);
 
 // Validates the parsed options into a spec: dims "X,Y,Z" (slice stacks: "X,Y" or "X,Y,Z"), a known

@@ -13,6 +13,9 @@
 #ifdef VOXSTORE_HAVE_TIFF
 #include "storage/sources/tiff_source.h"
 #endif
+#ifdef VOXSTORE_HAVE_GDCM
+#include "storage/sources/dicom_series_source.h"
+#endif
 
 namespace voxstore {
 namespace {
@@ -52,15 +55,22 @@ Result<std::unique_ptr<VolumeSource>> OpenTiff(FileSystem* fs, const SourceSpec&
 #endif
 }
 
+// A directory without a slice pattern: a DICOM series.
+Result<std::unique_ptr<VolumeSource>> OpenDirectory(const SourceSpec& spec) {
+#ifdef VOXSTORE_HAVE_GDCM
+  return OpenDicomSeriesSource(spec.path, spec.series);
+#else
+  return Status::InvalidArgument(spec.path + ": is a directory; a slice stack needs a slice pattern (e.g. " +
+                                 "CThead.%d), a DICOM series a build with libgdcm-dev");
+#endif
+}
+
 }  // namespace
 
 Result<std::unique_ptr<VolumeSource>> OpenVolumeSource(FileSystem* fs, const SourceSpec& spec) {
   if (!spec.slice_pattern.empty()) return OpenSliceStackSource(fs, spec.path, spec.slice_pattern, spec.raw);
   if (!fs->FileExists(spec.path)) return Status::NotFound(spec.path + ": no such file or directory");
-  if (fs->IsDirectory(spec.path)) {
-    return Status::InvalidArgument(spec.path +
-                                   ": is a directory; a slice stack needs a slice pattern (e.g. CThead.%d)");
-  }
+  if (fs->IsDirectory(spec.path)) return OpenDirectory(spec);
   if (HasExtension(spec.path, ".nrrd") || HasExtension(spec.path, ".nhdr"))
     return OpenNrrdSource(fs, spec.path);
   if (HasExtension(spec.path, ".mhd") || HasExtension(spec.path, ".mha"))

@@ -15,8 +15,16 @@ double EffectiveSlope(double slope) { return std::isfinite(slope) && slope != 0 
 
 bool IsInteger(double v) { return std::isfinite(v) && v == std::nearbyint(v); }
 
-// The stored type's range [lo, hi], for integer types.
-void TypeRange(ScalarType type, double* lo, double* hi) {
+// The stored values' range [lo, hi]: the type's, or that of `bits` bits when 0 < bits < its width.
+void TypeRange(ScalarType type, int bits, double* lo, double* hi) {
+  const int width = static_cast<int>(ScalarSize(type)) * 8;
+  if (type != ScalarType::kFloat32 && bits > 0 && bits < width) {
+    const double span = std::ldexp(1.0, bits);
+    const bool is_signed = type == ScalarType::kInt16;
+    *lo = is_signed ? -span / 2 : 0;
+    *hi = is_signed ? span / 2 - 1 : span - 1;
+    return;
+  }
   switch (type) {
     case ScalarType::kUint8:
       *lo = 0, *hi = 255;
@@ -40,7 +48,8 @@ void Map(const void* in, void* out, size_t count, double slope, double intercept
   for (size_t i = 0; i < count; ++i) {
     const double v = slope * static_cast<double>(src[i]) + intercept;
     if constexpr (std::is_integral_v<Out>) {
-      dst[i] = static_cast<Out>(std::lround(v));
+      constexpr double kLo = std::numeric_limits<Out>::min(), kHi = std::numeric_limits<Out>::max();
+      dst[i] = static_cast<Out>(std::lround(std::clamp(v, kLo, kHi)));
     } else {
       dst[i] = static_cast<Out>(v);
     }
@@ -63,13 +72,14 @@ void MapFrom(ScalarType in_type, const void* in, void* out, size_t count, double
 
 class RescaledSource final : public VolumeSource {
  public:
-  RescaledSource(std::unique_ptr<VolumeSource> stored, double slope, double intercept, std::string description)
+  RescaledSource(std::unique_ptr<VolumeSource> stored, double slope, double intercept, std::string description,
+                 int stored_bits)
       : stored_(std::move(stored)),
         info_(stored_->info()),
         slope_(EffectiveSlope(slope)),
         intercept_(intercept),
         description_(std::move(description)) {
-    info_.type = RescaledType(stored_->info().type, slope, intercept);
+    info_.type = RescaledType(stored_->info().type, slope, intercept, stored_bits);
   }
 
   const VolumeInfo& info() const override { return info_; }
@@ -118,20 +128,20 @@ bool IsRescaling(double slope, double intercept) {
   return EffectiveSlope(slope) != 1.0 || (std::isfinite(intercept) && intercept != 0);
 }
 
-ScalarType RescaledType(ScalarType stored, double slope, double intercept) {
+ScalarType RescaledType(ScalarType stored, double slope, double intercept, int stored_bits) {
   if (!IsRescaling(slope, intercept)) return stored;
   slope = EffectiveSlope(slope);
   if (stored == ScalarType::kFloat32 || !IsInteger(slope) || !IsInteger(intercept)) return ScalarType::kFloat32;
   double lo = 0, hi = 0;
-  TypeRange(stored, &lo, &hi);
+  TypeRange(stored, stored_bits, &lo, &hi);
   const double a = slope * lo + intercept, b = slope * hi + intercept;
   return std::min(a, b) >= -32768 && std::max(a, b) <= 32767 ? ScalarType::kInt16 : ScalarType::kFloat32;
 }
 
 std::unique_ptr<VolumeSource> NewRescaledSource(std::unique_ptr<VolumeSource> stored, double slope,
-                                                double intercept, std::string description) {
+                                                double intercept, std::string description, int stored_bits) {
   return std::make_unique<RescaledSource>(std::move(stored), slope, std::isfinite(intercept) ? intercept : 0.0,
-                                          std::move(description));
+                                          std::move(description), stored_bits);
 }
 
 }  // namespace voxstore

@@ -20,12 +20,15 @@ bool IsRescaling(double slope, double intercept);
 
 // The type that holds slope·v + intercept for every v of `stored`: `stored` itself when nothing
 // changes; int16 when slope and intercept are integers, the stored type is an integer one and the
-// mapped range of that type fits int16; float32 otherwise.
-ScalarType RescaledType(ScalarType stored, double slope, double intercept);
+// mapped range of its values fits int16; float32 otherwise. The values' range is the type's, or
+// with `stored_bits` > 0 that of so many bits (DICOM BitsStored; signed when the type is).
+ScalarType RescaledType(ScalarType stored, double slope, double intercept, int stored_bits = 0);
 
 // Wraps `stored` (any type); info() is stored's with type RescaledType(...); Describe() is
-// `description`. Integer outputs are rounded to nearest.
+// `description`. Integer outputs are rounded to nearest (and clamped to the type, for stored values
+// outside `stored_bits`).
 std::unique_ptr<VolumeSource> NewRescaledSource(std::unique_ptr<VolumeSource> stored, double slope,
-                                                double intercept, std::string description);
+                                                double intercept, std::string description,
+                                                int stored_bits = 0);
 
 }  // namespace voxstore

@@ -26,3 +26,7 @@ if(VOXSTORE_HAVE_TIFF)
   voxstore_test(tiff_source_test tiff_source_test.cc voxstore_storage voxstore_sources_test_util
     voxstore_python_writer)
 endif()
+if(VOXSTORE_HAVE_GDCM)
+  voxstore_test(dicom_series_source_test dicom_series_source_test.cc voxstore_storage voxstore_sources_test_util
+    voxstore_python_writer)
+endif()

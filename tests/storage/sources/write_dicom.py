@@ -1,0 +1,91 @@
+"""Writes a DICOM series with pydicom, the independent writer of dicom_series_source_test.
+
+usage: write_dicom.py RAW DIR --dims X,Y,Z --dtype uint8|uint16|int16 --series UID
+                      [--spacing DX,DY,DZ] [--orientation R1,R2,R3,C1,C2,C3] [--slope S --inter I]
+                      [--bits-stored N] [--prefix NAME] [--skip K] [--odd-size K]
+
+RAW holds little-endian samples, x fastest, then y, z. Slice k goes to a file whose name comes from
+a fixed shuffle (so name order is not z order), at ImagePositionPatient = k·DZ along the normal
+row × column. --skip K leaves slice K out; --odd-size K writes slice K one column narrower.
+"""
+import argparse
+import os
+import random
+import sys
+
+import numpy as np
+
+try:
+    import pydicom
+    from pydicom.dataset import FileDataset, FileMetaDataset
+    from pydicom.uid import CTImageStorage, ExplicitVRLittleEndian, generate_uid
+except ImportError:
+    sys.exit("write_dicom.py: python3-pydicom is not installed")
+
+
+def main():
+    p = argparse.ArgumentParser()
+    p.add_argument("raw")
+    p.add_argument("dir")
+    p.add_argument("--dims", required=True)
+    p.add_argument("--dtype", required=True)
+    p.add_argument("--series", required=True)
+    p.add_argument("--spacing", default="1,1,1")
+    p.add_argument("--orientation", default="1,0,0,0,1,0")
+    p.add_argument("--slope", type=float)
+    p.add_argument("--inter", type=float, default=0.0)
+    p.add_argument("--bits-stored", type=int)
+    p.add_argument("--prefix", default="IM")
+    p.add_argument("--skip", type=int, default=-1)
+    p.add_argument("--odd-size", type=int, default=-1)
+    a = p.parse_args()
+
+    x, y, z = (int(v) for v in a.dims.split(","))
+    dx, dy, dz = (float(v) for v in a.spacing.split(","))
+    o = np.array([float(v) for v in a.orientation.split(",")])
+    normal = np.cross(o[:3], o[3:])
+    dtype = np.dtype(a.dtype).newbyteorder("<")
+    data = np.fromfile(a.raw, dtype=dtype).reshape(z, y, x)
+    os.makedirs(a.dir, exist_ok=True)
+    names = list(range(z))
+    random.Random(7).shuffle(names)
+    study = generate_uid()
+    bits = dtype.itemsize * 8
+    for k in range(z):
+        if k == a.skip:
+            continue
+        pixels = data[k][:, :-1] if k == a.odd_size else data[k]
+        meta = FileMetaDataset()
+        meta.MediaStorageSOPClassUID = CTImageStorage
+        meta.MediaStorageSOPInstanceUID = generate_uid()
+        meta.TransferSyntaxUID = ExplicitVRLittleEndian
+        path = os.path.join(a.dir, "%s%04d" % (a.prefix, names[k]))
+        ds = FileDataset(path, {}, file_meta=meta, preamble=b"\0" * 128)
+        ds.SOPClassUID = CTImageStorage
+        ds.SOPInstanceUID = meta.MediaStorageSOPInstanceUID
+        ds.StudyInstanceUID = study
+        ds.SeriesInstanceUID = a.series
+        ds.Modality = "CT"
+        ds.InstanceNumber = names[k] + 1  # deliberately not the slice order either
+        ds.ImageOrientationPatient = [float(v) for v in o]
+        ds.ImagePositionPatient = [float(v) for v in (10.0, -20.0, 5.0) + k * dz * normal]
+        ds.PixelSpacing = [dy, dx]  # row spacing (between rows), column spacing
+        ds.SliceThickness = dz
+        ds.Rows, ds.Columns = pixels.shape
+        ds.SamplesPerPixel = 1
+        ds.PhotometricInterpretation = "MONOCHROME2"
+        ds.BitsAllocated = bits
+        ds.BitsStored = a.bits_stored or bits
+        ds.HighBit = ds.BitsStored - 1
+        ds.PixelRepresentation = 1 if dtype.kind == "i" else 0
+        if a.slope is not None:
+            ds.RescaleSlope = a.slope
+            ds.RescaleIntercept = a.inter
+        ds.PixelData = np.ascontiguousarray(pixels).tobytes()
+        ds.is_little_endian = True
+        ds.is_implicit_VR = False
+        ds.save_as(path, write_like_original=False)
+
+
+if __name__ == "__main__":
+    main()
