@@ -128,7 +128,8 @@ std::string SeriesList(const std::map<std::string, std::vector<std::string>>& se
 
 }  // namespace
 
-Result<std::unique_ptr<VolumeSource>> OpenDicomSeriesSource(const std::string& directory, const std::string& series) {
+Result<std::unique_ptr<VolumeSource>> OpenDicomSeriesSource(const std::string& directory,
+                                                            const std::string& series) {
   gdcm::Directory listing;
   listing.Load(directory, /*recursive=*/false);
   GdcmMessages messages;  // the scan's complaints about non-DICOM files are not ours to print
@@ -138,14 +139,19 @@ Result<std::unique_ptr<VolumeSource>> OpenDicomSeriesSource(const std::string& d
     scanner.AddTag(tag);
   }
   if (listing.GetFilenames().empty() || !scanner.Scan(listing.GetFilenames())) {
-    return Status::InvalidArgument(directory + ": no DICOM files; a slice stack needs a slice pattern (e.g. CThead.%d)");
+    return Status::InvalidArgument(
+        directory +
+        ": is a directory with no DICOM files; a slice stack needs a slice pattern (e.g. CThead.%d)");
   }
   std::map<std::string, std::vector<std::string>> by_series;
   for (const std::string& file : listing.GetFilenames()) {
-    if (scanner.IsKey(file.c_str())) by_series[Trimmed(scanner.GetValue(file.c_str(), kSeriesUid))].push_back(file);
+    if (scanner.IsKey(file.c_str()))
+      by_series[Trimmed(scanner.GetValue(file.c_str(), kSeriesUid))].push_back(file);
   }
   if (by_series.empty()) {
-    return Status::InvalidArgument(directory + ": no DICOM files; a slice stack needs a slice pattern (e.g. CThead.%d)");
+    return Status::InvalidArgument(
+        directory +
+        ": is a directory with no DICOM files; a slice stack needs a slice pattern (e.g. CThead.%d)");
   }
   const std::vector<std::string>* files = nullptr;
   if (series.empty()) {
@@ -157,25 +163,31 @@ Result<std::unique_ptr<VolumeSource>> OpenDicomSeriesSource(const std::string& d
   } else {
     auto it = by_series.find(series);
     if (it == by_series.end()) {
-      return Status::NotFound(directory + ": no series " + series + "; the directory holds " + SeriesList(by_series));
+      return Status::NotFound(directory + ": no series " + series + "; the directory holds " +
+                              SeriesList(by_series));
     }
     files = &it->second;
   }
-  auto value = [&](const std::string& file, const gdcm::Tag& tag) { return scanner.GetValue(file.c_str(), tag); };
+  auto value = [&](const std::string& file, const gdcm::Tag& tag) {
+    return scanner.GetValue(file.c_str(), tag);
+  };
   const std::string& first = files->front();
   const std::vector<double> orientation = Numbers(value(first, kOrientation));
   const std::vector<double> pixel_spacing = Numbers(value(first, kPixelSpacing));
-  if (orientation.size() != 6) return Status::Corruption(first + ": ImageOrientationPatient: expected 6 numbers");
+  if (orientation.size() != 6)
+    return Status::Corruption(first + ": ImageOrientationPatient: expected 6 numbers");
   const std::array<double, 3> normal = {orientation[1] * orientation[5] - orientation[2] * orientation[4],
                                         orientation[2] * orientation[3] - orientation[0] * orientation[5],
                                         orientation[0] * orientation[4] - orientation[1] * orientation[3]};
   const std::string rows = Trimmed(value(first, kRows)), columns = Trimmed(value(first, kColumns));
-  const std::string bits = Trimmed(value(first, kBitsAllocated)), signedness = Trimmed(value(first, kPixelRepresentation));
+  const std::string bits = Trimmed(value(first, kBitsAllocated)),
+                    signedness = Trimmed(value(first, kPixelRepresentation));
   const std::string samples = Trimmed(value(first, kSamples)), slope_text = Trimmed(value(first, kSlope));
   const std::string intercept_text = Trimmed(value(first, kIntercept));
   VolumeInfo info;
   if (samples != "1" && !samples.empty()) {
-    return Status::Unsupported(first + ": " + samples + " samples per pixel are not supported (one grey channel)");
+    return Status::Unsupported(first + ": " + samples +
+                               " samples per pixel are not supported (one grey channel)");
   }
   if (bits == "8" && signedness != "1") {
     info.type = ScalarType::kUint8;
@@ -196,10 +208,12 @@ Result<std::unique_ptr<VolumeSource>> OpenDicomSeriesSource(const std::string& d
   std::vector<Slice> slices;
   for (const std::string& file : *files) {
     if (Trimmed(value(file, kRows)) != rows || Trimmed(value(file, kColumns)) != columns ||
-        Trimmed(value(file, kBitsAllocated)) != bits || Trimmed(value(file, kPixelRepresentation)) != signedness) {
-      return Status::Corruption(file + ": " + Trimmed(value(file, kColumns)) + "x" + Trimmed(value(file, kRows)) +
-                                " pixels of " + Trimmed(value(file, kBitsAllocated)) + " bits, expected " + columns +
-                                "x" + rows + " of " + bits + " like " + first);
+        Trimmed(value(file, kBitsAllocated)) != bits ||
+        Trimmed(value(file, kPixelRepresentation)) != signedness) {
+      return Status::Corruption(file + ": " + Trimmed(value(file, kColumns)) + "x" +
+                                Trimmed(value(file, kRows)) + " pixels of " +
+                                Trimmed(value(file, kBitsAllocated)) + " bits, expected " + columns + "x" +
+                                rows + " of " + bits + " like " + first);
     }
     if (Trimmed(value(file, kSlope)) != slope_text || Trimmed(value(file, kIntercept)) != intercept_text) {
       return Status::Unsupported(file + ": Rescale Slope/Intercept differ from " + first +
@@ -209,14 +223,16 @@ Result<std::unique_ptr<VolumeSource>> OpenDicomSeriesSource(const std::string& d
     if (position.size() != 3) return Status::Corruption(file + ": ImagePositionPatient: expected 3 numbers");
     slices.push_back({file, position[0] * normal[0] + position[1] * normal[1] + position[2] * normal[2]});
   }
-  std::sort(slices.begin(), slices.end(), [](const Slice& a, const Slice& b) { return a.position < b.position; });
+  std::sort(slices.begin(), slices.end(),
+            [](const Slice& a, const Slice& b) { return a.position < b.position; });
   VOXSTORE_RETURN_IF_ERROR(ValidateDims(info.dims, directory + ": columns x rows x slices"));
-  const double mean_gap = (slices.back().position - slices.front().position) / static_cast<double>(slices.size() - 1);
+  const double mean_gap =
+      (slices.back().position - slices.front().position) / static_cast<double>(slices.size() - 1);
   for (size_t i = 1; i < slices.size(); ++i) {
     const double gap = slices[i].position - slices[i - 1].position;
     if (!(mean_gap > 0) || std::fabs(gap - mean_gap) > 0.01 * mean_gap) {
-      return Status::Corruption(directory + ": slices " + slices[i - 1].file + " and " + slices[i].file + " are " +
-                                std::to_string(gap) + " apart along the slice normal, expected " +
+      return Status::Corruption(directory + ": slices " + slices[i - 1].file + " and " + slices[i].file +
+                                " are " + std::to_string(gap) + " apart along the slice normal, expected " +
                                 std::to_string(mean_gap) + " (evenly spaced, distinct positions)");
     }
   }

@@ -23,6 +23,7 @@
 
 namespace voxstore {
 
-Result<std::unique_ptr<VolumeSource>> OpenDicomSeriesSource(const std::string& directory, const std::string& series);
+Result<std::unique_ptr<VolumeSource>> OpenDicomSeriesSource(const std::string& directory,
+                                                            const std::string& series);
 
 }  // namespace voxstore

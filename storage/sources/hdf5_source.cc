@@ -137,11 +137,13 @@ class Hdf5Source final : public VolumeSource {
         ++spatial;
       }
     }
-    const std::array<hsize_t, 3> memory_dims = {static_cast<hsize_t>(z_count), static_cast<hsize_t>(info_.dims.y),
+    const std::array<hsize_t, 3> memory_dims = {static_cast<hsize_t>(z_count),
+                                                static_cast<hsize_t>(info_.dims.y),
                                                 static_cast<hsize_t>(info_.dims.x)};
     Handle memory_space(H5Screate_simple(3, memory_dims.data(), nullptr), H5Sclose);
     if (!memory_space.ok() ||
-        H5Sselect_hyperslab(file_space_.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr) < 0 ||
+        H5Sselect_hyperslab(file_space_.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr) <
+            0 ||
         H5Dread(dataset_.get(), memory_type_, memory_space.get(), file_space_.get(), H5P_DEFAULT, out) < 0) {
       return Status::Corruption(description_ + ": reading slices [" + std::to_string(z_begin) + ", " +
                                 std::to_string(z_begin + z_count) + ") failed: " + LibraryError());
@@ -203,12 +205,14 @@ Result<std::unique_ptr<VolumeSource>> OpenHdf5Source(const std::string& path, co
   Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   if (!file.ok()) return Status::Corruption(path + ": cannot open as HDF5: " + LibraryError());
   if (dataset_path.empty()) {
-    return Status::InvalidArgument(path + ": --dataset is required; the file holds " + ListDatasets(file.get()));
+    return Status::InvalidArgument(path + ": --dataset is required; the file holds " +
+                                   ListDatasets(file.get()));
   }
   const std::string name = path + " " + dataset_path;
   const htri_t exists = H5Lexists(file.get(), dataset_path.c_str(), H5P_DEFAULT);
   H5Eclear2(H5E_DEFAULT);
-  Handle probe(exists > 0 ? H5Oopen(file.get(), dataset_path.c_str(), H5P_DEFAULT) : H5I_INVALID_HID, H5Oclose);
+  Handle probe(exists > 0 ? H5Oopen(file.get(), dataset_path.c_str(), H5P_DEFAULT) : H5I_INVALID_HID,
+               H5Oclose);
   if (!probe.ok() || H5Iget_type(probe.get()) != H5I_DATASET) {
     H5Eclear2(H5E_DEFAULT);
     return Status::NotFound(name + ": no such dataset; the file holds " + ListDatasets(file.get()));
@@ -216,7 +220,8 @@ Result<std::unique_ptr<VolumeSource>> OpenHdf5Source(const std::string& path, co
   Handle dataset(H5Dopen2(file.get(), dataset_path.c_str(), H5P_DEFAULT), H5Dclose);
   Handle file_space(H5Dget_space(dataset.get()), H5Sclose);
   Handle type(H5Dget_type(dataset.get()), H5Tclose);
-  if (!dataset.ok() || !file_space.ok() || !type.ok()) return Status::Corruption(name + ": " + LibraryError());
+  if (!dataset.ok() || !file_space.ok() || !type.ok())
+    return Status::Corruption(name + ": " + LibraryError());
   const int rank = H5Sget_simple_extent_ndims(file_space.get());
   if (rank != 3 && rank != 4) {
     return Status::Unsupported(name + ": rank " + std::to_string(rank) +
@@ -234,13 +239,15 @@ Result<std::unique_ptr<VolumeSource>> OpenHdf5Source(const std::string& path, co
   }
   const int64_t volumes = rank == 4 ? static_cast<int64_t>(dims[static_cast<size_t>(time_axis)]) : 1;
   if (volume < 0 || volume >= volumes) {
-    return Status::InvalidArgument(name + ": volume " + std::to_string(volume) + " out of range; the dataset holds " +
-                                   std::to_string(volumes) + (volumes == 1 ? " volume" : " volumes along axis " +
-                                                                                            std::to_string(time_axis)));
+    return Status::InvalidArgument(
+        name + ": volume " + std::to_string(volume) + " out of range; the dataset holds " +
+        std::to_string(volumes) +
+        (volumes == 1 ? " volume" : " volumes along axis " + std::to_string(time_axis)));
   }
   std::vector<int64_t> zyx;
   for (int axis = 0; axis < rank; ++axis) {
-    if (!(rank == 4 && axis == time_axis)) zyx.push_back(static_cast<int64_t>(dims[static_cast<size_t>(axis)]));
+    if (!(rank == 4 && axis == time_axis))
+      zyx.push_back(static_cast<int64_t>(dims[static_cast<size_t>(axis)]));
   }
   VolumeInfo info;
   info.type = sample->first;
@@ -253,9 +260,9 @@ Result<std::unique_ptr<VolumeSource>> OpenHdf5Source(const std::string& path, co
   if (!dataset.ok()) return Status::Corruption(name + ": " + LibraryError());
   std::string description = "hdf5 " + name;
   if (volumes > 1) description += " volume " + std::to_string(volume) + " of " + std::to_string(volumes);
-  return std::unique_ptr<VolumeSource>(new Hdf5Source(std::move(file), std::move(dataset), std::move(file_space),
-                                                      sample->second, info, rank, time_axis, volume,
-                                                      std::move(description)));
+  return std::unique_ptr<VolumeSource>(new Hdf5Source(std::move(file), std::move(dataset),
+                                                      std::move(file_space), sample->second, info, rank,
+                                                      time_axis, volume, std::move(description)));
 }
 
 }  // namespace voxstore

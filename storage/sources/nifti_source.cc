@@ -46,13 +46,14 @@ bool EndsWith(const std::string& s, std::string_view suffix) {
 
 }  // namespace
 
-Result<std::unique_ptr<VolumeSource>> OpenNiftiSource(FileSystem* fs, const std::string& path, int64_t volume) {
+Result<std::unique_ptr<VolumeSource>> OpenNiftiSource(FileSystem* fs, const std::string& path,
+                                                      int64_t volume) {
   if (!fs->FileExists(path)) return Status::NotFound(path + ": no such file or directory");
   nifti_set_debug_level(0);  // the library's messages go to stderr; ours is the one line below
   std::unique_ptr<nifti_image, NiftiImageFree> nim(nifti_image_read(path.c_str(), /*read_data=*/0));
   if (!nim) {
-    return Status::Corruption(path +
-                              ": expected a NIfTI-1, NIfTI-2 or Analyze header (with its .img beside a .hdr)");
+    return Status::Corruption(
+        path + ": expected a NIfTI-1, NIfTI-2 or Analyze header (with its .img beside a .hdr)");
   }
   const std::optional<ScalarType> stored = StoredType(nim->datatype);
   if (!stored) {
@@ -67,8 +68,9 @@ Result<std::unique_ptr<VolumeSource>> OpenNiftiSource(FileSystem* fs, const std:
   }
   const int64_t volumes = ndim >= 4 ? std::max<int64_t>(nim->nt, 1) : 1;
   if (volume < 0 || volume >= volumes) {
-    return Status::InvalidArgument(path + ": volume " + std::to_string(volume) + " out of range; the file holds " +
-                                   std::to_string(volumes) + (volumes == 1 ? " volume" : " volumes (dim[4])"));
+    return Status::InvalidArgument(path + ": volume " + std::to_string(volume) +
+                                   " out of range; the file holds " + std::to_string(volumes) +
+                                   (volumes == 1 ? " volume" : " volumes (dim[4])"));
   }
   VolumeInfo info;
   info.type = *stored;
@@ -84,10 +86,11 @@ Result<std::unique_ptr<VolumeSource>> OpenNiftiSource(FileSystem* fs, const std:
   data.skip_bytes = nim->iname_offset + volume * static_cast<int64_t>(volume_bytes);
   if (data.codec == Codec::kNone) {  // every volume must be there, not just the one asked for
     VOXSTORE_ASSIGN_OR_RETURN(uint64_t size, fs->GetFileSize(data.path));
-    VOXSTORE_RETURN_IF_ERROR(CheckFileSize(data.path, size, static_cast<uint64_t>(nim->iname_offset),
-                                           volume_bytes * static_cast<uint64_t>(volumes),
-                                           ShapeString(info) + (volumes > 1 ? " x " + std::to_string(volumes) : ""),
-                                           /*exact=*/false));
+    VOXSTORE_RETURN_IF_ERROR(
+        CheckFileSize(data.path, size, static_cast<uint64_t>(nim->iname_offset),
+                      volume_bytes * static_cast<uint64_t>(volumes),
+                      ShapeString(info) + (volumes > 1 ? " x " + std::to_string(volumes) : ""),
+                      /*exact=*/false));
   }
   VOXSTORE_ASSIGN_OR_RETURN(std::unique_ptr<VolumeSource> source, OpenStreamVolume(fs, data, info, "nifti"));
   std::string description = source->Describe();

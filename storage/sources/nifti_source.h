@@ -23,6 +23,7 @@
 namespace voxstore {
 
 // Built only with libnifti2 (VOXSTORE_WITH_NIFTI); without it OpenVolumeSource refuses .nii files.
-Result<std::unique_ptr<VolumeSource>> OpenNiftiSource(FileSystem* fs, const std::string& path, int64_t volume);
+Result<std::unique_ptr<VolumeSource>> OpenNiftiSource(FileSystem* fs, const std::string& path,
+                                                      int64_t volume);
 
 }  // namespace voxstore

@@ -25,7 +25,8 @@ bool HasExtension(const std::string& path, std::string_view ext) {
 }
 
 // A format this build left out: names the file and the package that brings it.
-[[maybe_unused]] Status NotBuilt(const std::string& path, const std::string& format, const std::string& package) {
+[[maybe_unused]] Status NotBuilt(const std::string& path, const std::string& format,
+                                 const std::string& package) {
   return Status::Unsupported(path + ": " + format + " input needs a build with " + package);
 }
 
@@ -75,13 +76,14 @@ Result<std::unique_ptr<VolumeSource>> OpenVolumeSource(FileSystem* fs, const Sou
     return OpenNrrdSource(fs, spec.path);
   if (HasExtension(spec.path, ".mhd") || HasExtension(spec.path, ".mha"))
     return OpenMetaImageSource(fs, spec.path);
-  if (HasExtension(spec.path, ".nii") || HasExtension(spec.path, ".nii.gz") || HasExtension(spec.path, ".hdr") ||
-      HasExtension(spec.path, ".hdr.gz") || HasExtension(spec.path, ".img"))
+  if (HasExtension(spec.path, ".nii") || HasExtension(spec.path, ".nii.gz") ||
+      HasExtension(spec.path, ".hdr") || HasExtension(spec.path, ".hdr.gz") ||
+      HasExtension(spec.path, ".img"))
     return OpenNifti(fs, spec);
   if (HasExtension(spec.path, ".h5") || HasExtension(spec.path, ".hdf5") || HasExtension(spec.path, ".he5"))
     return OpenHdf5(spec);
-  if (HasExtension(spec.path, ".tif") || HasExtension(spec.path, ".tiff") || HasExtension(spec.path, ".btf") ||
-      HasExtension(spec.path, ".tf8"))
+  if (HasExtension(spec.path, ".tif") || HasExtension(spec.path, ".tiff") ||
+      HasExtension(spec.path, ".btf") || HasExtension(spec.path, ".tf8"))
     return OpenTiff(fs, spec);
   return OpenRawSource(fs, spec.path, spec.raw);
 }

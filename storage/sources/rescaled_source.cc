@@ -72,8 +72,8 @@ void MapFrom(ScalarType in_type, const void* in, void* out, size_t count, double
 
 class RescaledSource final : public VolumeSource {
  public:
-  RescaledSource(std::unique_ptr<VolumeSource> stored, double slope, double intercept, std::string description,
-                 int stored_bits)
+  RescaledSource(std::unique_ptr<VolumeSource> stored, double slope, double intercept,
+                 std::string description, int stored_bits)
       : stored_(std::move(stored)),
         info_(stored_->info()),
         slope_(EffectiveSlope(slope)),
@@ -131,7 +131,8 @@ bool IsRescaling(double slope, double intercept) {
 ScalarType RescaledType(ScalarType stored, double slope, double intercept, int stored_bits) {
   if (!IsRescaling(slope, intercept)) return stored;
   slope = EffectiveSlope(slope);
-  if (stored == ScalarType::kFloat32 || !IsInteger(slope) || !IsInteger(intercept)) return ScalarType::kFloat32;
+  if (stored == ScalarType::kFloat32 || !IsInteger(slope) || !IsInteger(intercept))
+    return ScalarType::kFloat32;
   double lo = 0, hi = 0;
   TypeRange(stored, stored_bits, &lo, &hi);
   const double a = slope * lo + intercept, b = slope * hi + intercept;
@@ -140,8 +141,9 @@ ScalarType RescaledType(ScalarType stored, double slope, double intercept, int s
 
 std::unique_ptr<VolumeSource> NewRescaledSource(std::unique_ptr<VolumeSource> stored, double slope,
                                                 double intercept, std::string description, int stored_bits) {
-  return std::make_unique<RescaledSource>(std::move(stored), slope, std::isfinite(intercept) ? intercept : 0.0,
-                                          std::move(description), stored_bits);
+  return std::make_unique<RescaledSource>(std::move(stored), slope,
+                                          std::isfinite(intercept) ? intercept : 0.0, std::move(description),
+                                          stored_bits);
 }
 
 }  // namespace voxstore

@@ -71,16 +71,22 @@ Result<ScalarType> PageType(TIFF* tif, const std::string& where) {
   if (bits == 16 && format == SAMPLEFORMAT_UINT) return ScalarType::kUint16;
   if (bits == 16 && format == SAMPLEFORMAT_INT) return ScalarType::kInt16;
   if (bits == 32 && format == SAMPLEFORMAT_IEEEFP) return ScalarType::kFloat32;
-  const char* kind = format == SAMPLEFORMAT_IEEEFP ? "float" : format == SAMPLEFORMAT_INT ? "signed" : "unsigned";
+  const char* kind = format == SAMPLEFORMAT_IEEEFP ? "float"
+                     : format == SAMPLEFORMAT_INT  ? "signed"
+                                                   : "unsigned";
   return Status::Unsupported(where + ": " + std::to_string(bits) + "-bit " + kind +
                              " samples are not supported (8-bit unsigned, 16-bit, 32-bit float)");
 }
 
 class TiffSource final : public VolumeSource {
  public:
-  TiffSource(std::unique_ptr<ClientFile> client, std::unique_ptr<TIFF, TiffClose> tif, std::vector<uint64_t> pages,
-             const VolumeInfo& info, std::string path)
-      : client_(std::move(client)), tif_(std::move(tif)), pages_(std::move(pages)), info_(info), path_(std::move(path)) {}
+  TiffSource(std::unique_ptr<ClientFile> client, std::unique_ptr<TIFF, TiffClose> tif,
+             std::vector<uint64_t> pages, const VolumeInfo& info, std::string path)
+      : client_(std::move(client)),
+        tif_(std::move(tif)),
+        pages_(std::move(pages)),
+        info_(info),
+        path_(std::move(path)) {}
 
   const VolumeInfo& info() const override { return info_; }
 
@@ -105,7 +111,8 @@ class TiffSource final : public VolumeSource {
 
   Status ReadPage(int64_t z, char* slice) {
     TIFF* tif = tif_.get();
-    if (!TIFFSetSubDirectory(tif, pages_[static_cast<size_t>(z)])) return Fail(z, "cannot read the directory");
+    if (!TIFFSetSubDirectory(tif, pages_[static_cast<size_t>(z)]))
+      return Fail(z, "cannot read the directory");
     const size_t elem = ScalarSize(info_.type);
     const size_t row_bytes = static_cast<size_t>(info_.dims.x) * elem;
     const uint32_t height = static_cast<uint32_t>(info_.dims.y), width = static_cast<uint32_t>(info_.dims.x);
@@ -116,7 +123,8 @@ class TiffSource final : public VolumeSource {
       for (uint32_t row = 0; row < height; row += rows_per_strip) {
         const uint32_t rows = std::min(rows_per_strip, height - row);
         const tmsize_t want = static_cast<tmsize_t>(rows * row_bytes);
-        const tmsize_t got = TIFFReadEncodedStrip(tif, TIFFComputeStrip(tif, row, 0), slice + row * row_bytes, want);
+        const tmsize_t got =
+            TIFFReadEncodedStrip(tif, TIFFComputeStrip(tif, row, 0), slice + row * row_bytes, want);
         if (got != want) return Fail(z, "strip at row " + std::to_string(row) + " is truncated or corrupt");
       }
       return Status::Ok();
@@ -131,7 +139,8 @@ class TiffSource final : public VolumeSource {
         const tmsize_t got = TIFFReadEncodedTile(tif, TIFFComputeTile(tif, tx, ty, 0, 0), tile_.data(),
                                                  static_cast<tmsize_t>(tile_.size()));
         if (got < static_cast<tmsize_t>(static_cast<size_t>(tile_w) * tile_h * elem))
-          return Fail(z, "tile at (" + std::to_string(tx) + ", " + std::to_string(ty) + ") is truncated or corrupt");
+          return Fail(
+              z, "tile at (" + std::to_string(tx) + ", " + std::to_string(ty) + ") is truncated or corrupt");
         const uint32_t w = std::min(tile_w, width - tx), h = std::min(tile_h, height - ty);
         for (uint32_t r = 0; r < h; ++r) {
           std::memcpy(slice + (ty + r) * row_bytes + tx * elem, tile_.data() + r * tile_w * elem, w * elem);
@@ -157,9 +166,9 @@ Result<std::unique_ptr<VolumeSource>> OpenTiffSource(FileSystem* fs, const std::
   TIFFOpenOptions* options = TIFFOpenOptionsAlloc();
   TIFFOpenOptionsSetErrorHandlerExtR(options, KeepError, client.get());
   TIFFOpenOptionsSetWarningHandlerExtR(options, DropWarning, client.get());
-  std::unique_ptr<TIFF, TiffClose> tif(TIFFClientOpenExt(path.c_str(), "rm", client.get(), ClientRead, ClientWrite,
-                                                         ClientSeek, ClientClose, ClientSize, ClientMap, ClientUnmap,
-                                                         options));
+  std::unique_ptr<TIFF, TiffClose> tif(TIFFClientOpenExt(path.c_str(), "rm", client.get(), ClientRead,
+                                                         ClientWrite, ClientSeek, ClientClose, ClientSize,
+                                                         ClientMap, ClientUnmap, options));
   TIFFOpenOptionsFree(options);
   if (!tif) {
     return Status::Corruption(path + ": expected a TIFF or BigTIFF file" +
@@ -177,18 +186,20 @@ Result<std::unique_ptr<VolumeSource>> OpenTiffSource(FileSystem* fs, const std::
       info.dims.x = width, info.dims.y = height, info.type = type;
     } else if (width != info.dims.x || height != info.dims.y || type != info.type) {
       return Status::Corruption(where + ": " + std::to_string(width) + "x" + std::to_string(height) + " " +
-                                std::string(ScalarTypeName(type)) + ", expected " + std::to_string(info.dims.x) + "x" + std::to_string(info.dims.y) +
-                                " " + std::string(ScalarTypeName(info.type)) + " like page 0");
+                                std::string(ScalarTypeName(type)) + ", expected " +
+                                std::to_string(info.dims.x) + "x" + std::to_string(info.dims.y) + " " +
+                                std::string(ScalarTypeName(info.type)) + " like page 0");
     }
     pages.push_back(TIFFCurrentDirOffset(tif.get()));
   } while (TIFFReadDirectory(tif.get()));
   if (!client->last_error.empty()) {
-    return Status::Corruption(path + ": page " + std::to_string(pages.size()) + ": cannot read the directory (" +
-                              client->last_error + ")");
+    return Status::Corruption(path + ": page " + std::to_string(pages.size()) +
+                              ": cannot read the directory (" + client->last_error + ")");
   }
   info.dims.z = static_cast<int64_t>(pages.size());
   VOXSTORE_RETURN_IF_ERROR(ValidateDims(info.dims, path + ": pages of width x height, page count"));
-  return std::unique_ptr<VolumeSource>(new TiffSource(std::move(client), std::move(tif), std::move(pages), info, path));
+  return std::unique_ptr<VolumeSource>(
+      new TiffSource(std::move(client), std::move(tif), std::move(pages), info, path));
 }
 
 }  // namespace voxstore

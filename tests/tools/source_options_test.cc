@@ -27,7 +27,8 @@ TEST(SourceOptionsTest, PassesVolumeDatasetAndTimeAxisToTheSpec) {
   EXPECT_EQ(spec->volume, 3);
   EXPECT_EQ(spec->time_axis, 2);
   args.volume = -1;
-  EXPECT_TRUE(testing::FailsWith(tools::MakeSourceSpec(args).status(), {"--volume -1", "expected 0 or more"}));
+  EXPECT_TRUE(
+      testing::FailsWith(tools::MakeSourceSpec(args).status(), {"--volume -1", "expected 0 or more"}));
 }
 
 TEST(SourceOptionsTest, IngestReadsAVolumeOfA4DHdf5DatasetAndListsDatasetsWhenNoneIsNamed) {
@@ -39,21 +40,22 @@ TEST(SourceOptionsTest, IngestReadsAVolumeOfA4DHdf5DatasetAndListsDatasetsWhenNo
   for (int t = 0; t < 2; ++t) steps += testing::MakeSamples(ScalarType::kUint8, dims, 30 + t);
   testing::WriteFile(DefaultFileSystem(), dir.File("in.raw"), steps);
   const std::string h5 = dir.File("t.h5");
-  ASSERT_TRUE(testing::RunPythonWriter("write_hdf5.py", testing::ShellQuote(dir.File("in.raw")) + " " +
-                                                            testing::ShellQuote(h5) +
-                                                            " --shape 2,10,12,17 --dtype uint8 --dataset /series"));
+  ASSERT_TRUE(testing::RunPythonWriter(
+      "write_hdf5.py", testing::ShellQuote(dir.File("in.raw")) + " " + testing::ShellQuote(h5) +
+                           " --shape 2,10,12,17 --dtype uint8 --dataset /series"));
   std::ostringstream out, err;
   tools::CommandContext ctx{DefaultFileSystem(), out, err};
   const std::string store = dir.File("store");
-  ASSERT_EQ(tools::RunVoxstore({"ingest", "--input", h5, "--dataset", "/series", "--volume", "1", "--time-axis",
-                                "0", "--store", store, "--timestep", "1", "--no-blocks"},
+  ASSERT_EQ(tools::RunVoxstore({"ingest", "--input", h5, "--dataset", "/series", "--volume", "1",
+                                "--time-axis", "0", "--store", store, "--timestep", "1", "--no-blocks"},
                                ctx),
             0)
       << err.str();
   EXPECT_NE(out.str().find("hdf5 " + h5 + " /series volume 1 of 2"), std::string::npos) << out.str();
 
   EXPECT_NE(tools::RunVoxstore({"ingest", "--input", h5, "--store", store}, ctx), 0);
-  EXPECT_NE(err.str().find("--dataset is required; the file holds /series (2x10x12x17 uint8)"), std::string::npos)
+  EXPECT_NE(err.str().find("--dataset is required; the file holds /series (2x10x12x17 uint8)"),
+            std::string::npos)
       << err.str();
 }
 

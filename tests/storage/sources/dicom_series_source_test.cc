@@ -23,9 +23,9 @@ const Dims kDims{9, 7, 6};
 ::testing::AssertionResult WriteSeries(const testing::ScratchDir& scratch, const std::string& native,
                                        const std::string& dir, const std::string& args) {
   testing::WriteFile(DefaultFileSystem(), scratch.File("in.raw"), native);
-  return testing::RunPythonWriter("write_dicom.py",
-                                  testing::ShellQuote(scratch.File("in.raw")) + " " + testing::ShellQuote(dir) + " " +
-                                      "--dims 9,7,6 " + args);
+  return testing::RunPythonWriter("write_dicom.py", testing::ShellQuote(scratch.File("in.raw")) + " " +
+                                                        testing::ShellQuote(dir) + " " + "--dims 9,7,6 " +
+                                                        args);
 }
 
 Result<std::unique_ptr<VolumeSource>> OpenSeries(const std::string& dir, const std::string& series = "") {
@@ -74,9 +74,11 @@ TEST(DicomSeriesSourceTest, OrdersShuffledFilesByPositionAndAppliesTheRescale) {
   for (const std::string orientation : {"1,0,0,0,1,0", "1,0,0,0,0.8660254037844387,0.5"}) {
     SCOPED_TRACE(orientation);
     const std::string dir = scratch.File("ct" + std::to_string(orientation.size()));
-    ASSERT_TRUE(WriteSeries(scratch, native, dir,
-                            "--dtype uint16 --series 1.2.826.0.1.1 --spacing 0.7,0.6,2.5 --slope 1 --inter -1024 "
-                            "--bits-stored 12 --orientation " + orientation));
+    ASSERT_TRUE(
+        WriteSeries(scratch, native, dir,
+                    "--dtype uint16 --series 1.2.826.0.1.1 --spacing 0.7,0.6,2.5 --slope 1 --inter -1024 "
+                    "--bits-stored 12 --orientation " +
+                        orientation));
     testing::WriteFile(DefaultFileSystem(), dir + "/README.txt", "not a DICOM file\n");
     auto source = OpenSeries(dir);
     ASSERT_TRUE(source.ok()) << source.status().message();
@@ -97,14 +99,16 @@ TEST(DicomSeriesSourceTest, ReadsUnscaledAndFractionallyScaledSeries) {
     SCOPED_TRACE(std::string(ScalarTypeName(type)));
     const std::string native = testing::MakeSamples(type, kDims, 2);
     const std::string dir = scratch.File(std::string(ScalarTypeName(type)));
-    ASSERT_TRUE(WriteSeries(scratch, native, dir, "--dtype " + std::string(ScalarTypeName(type)) + " --series 1.2.3"));
+    ASSERT_TRUE(WriteSeries(scratch, native, dir,
+                            "--dtype " + std::string(ScalarTypeName(type)) + " --series 1.2.3"));
     auto source = OpenSeries(dir);
     ASSERT_TRUE(source.ok()) << source.status().message();
     EXPECT_EQ((*source)->info().type, type);
     EXPECT_TRUE(ReadsVolume(source->get(), native));
   }
   const std::string native = testing::MakeSamples(ScalarType::kInt16, kDims, 3);
-  ASSERT_TRUE(WriteSeries(scratch, native, scratch.File("pet"), "--dtype int16 --series 1.2.4 --slope 0.5 --inter 3"));
+  ASSERT_TRUE(WriteSeries(scratch, native, scratch.File("pet"),
+                          "--dtype int16 --series 1.2.4 --slope 0.5 --inter 3"));
   auto source = OpenSeries(scratch.File("pet"));
   ASSERT_TRUE(source.ok()) << source.status().message();
   ASSERT_EQ((*source)->info().type, ScalarType::kFloat32);
@@ -140,11 +144,13 @@ TEST(DicomSeriesSourceTest, MalformedSeriesFailInOneLineNamingTheFolderOrFile) {
   testing::ScratchDir scratch;
   const std::string native = testing::MakeSamples(ScalarType::kUint16, kDims, 6);
   ASSERT_TRUE(WriteSeries(scratch, native, scratch.File("gap"), "--dtype uint16 --series 1.5 --skip 3"));
-  EXPECT_TRUE(FailsWith(OpenSeries(scratch.File("gap")).status(), {"gap", "apart along the slice normal", "evenly"}));
+  EXPECT_TRUE(
+      FailsWith(OpenSeries(scratch.File("gap")).status(), {"gap", "apart along the slice normal", "evenly"}));
   ASSERT_TRUE(WriteSeries(scratch, native, scratch.File("odd"), "--dtype uint16 --series 1.6 --odd-size 2"));
   EXPECT_TRUE(FailsWith(OpenSeries(scratch.File("odd")).status(), {"odd/", "8x7", "expected 9x7"}));
   testing::WriteFile(DefaultFileSystem(), scratch.File("none/a.txt"), "text");
-  EXPECT_TRUE(FailsWith(OpenSeries(scratch.File("none")).status(), {"none", "no DICOM files", "slice pattern"}));
+  EXPECT_TRUE(
+      FailsWith(OpenSeries(scratch.File("none")).status(), {"none", "no DICOM files", "slice pattern"}));
   ASSERT_TRUE(WriteSeries(scratch, native, scratch.File("cut"), "--dtype uint16 --series 1.7"));
   // Cut one file's pixel data short: found when that slice is read.
   auto source = OpenSeries(scratch.File("cut"));

@@ -26,7 +26,8 @@ std::string NumpyType(ScalarType type) {
 ::testing::AssertionResult WriteHdf5(const testing::ScratchDir& dir, const std::string& native,
                                      const std::string& out, const std::string& args) {
   testing::WriteFile(DefaultFileSystem(), dir.File("in.raw"), native);
-  return testing::RunPythonWriter("write_hdf5.py", testing::ShellQuote(dir.File("in.raw")) + " " + testing::ShellQuote(out) + " " + args);
+  return testing::RunPythonWriter(
+      "write_hdf5.py", testing::ShellQuote(dir.File("in.raw")) + " " + testing::ShellQuote(out) + " " + args);
 }
 
 Result<std::unique_ptr<VolumeSource>> OpenDataset(const std::string& path, const std::string& dataset,
@@ -50,8 +51,8 @@ TEST(Hdf5SourceTest, ReadsH5pyDatasetsInEveryTypeLayoutAndByteOrder) {
         const std::string native = testing::MakeSamples(type, kDims, 3);
         const std::string out = dir.File("v.h5");
         ASSERT_TRUE(WriteHdf5(dir, native, out,
-                              "--shape 6,5,7 --dtype " + NumpyType(type) + " --dataset /scan/density " + layout +
-                                  (big ? " --big-endian" : "")));
+                              "--shape 6,5,7 --dtype " + NumpyType(type) + " --dataset /scan/density " +
+                                  layout + (big ? " --big-endian" : "")));
         auto source = OpenDataset(out, "/scan/density");
         ASSERT_TRUE(source.ok()) << source.status().message();
         EXPECT_EQ((*source)->info().dims, kDims);
@@ -156,10 +157,12 @@ TEST(Hdf5SourceTest, MalformedFilesFailInOneLineNamingTheFile) {
 
   ASSERT_TRUE(WriteHdf5(dir, testing::MakeSamples(ScalarType::kFloat32, Dims{7, 5, 12}), dir.File("f64.h5"),
                         "--shape 6,5,7 --dtype float64 --dataset /v"));
-  EXPECT_TRUE(FailsWith(OpenDataset(dir.File("f64.h5"), "/v").status(), {"f64.h5", "float64", "not supported"}));
+  EXPECT_TRUE(
+      FailsWith(OpenDataset(dir.File("f64.h5"), "/v").status(), {"f64.h5", "float64", "not supported"}));
   ASSERT_TRUE(WriteHdf5(dir, testing::MakeSamples(ScalarType::kFloat32, kDims), dir.File("i32.h5"),
                         "--shape 6,5,7 --dtype int32 --dataset /v"));
-  EXPECT_TRUE(FailsWith(OpenDataset(dir.File("i32.h5"), "/v").status(), {"i32.h5", "int32", "not supported"}));
+  EXPECT_TRUE(
+      FailsWith(OpenDataset(dir.File("i32.h5"), "/v").status(), {"i32.h5", "int32", "not supported"}));
   ASSERT_TRUE(WriteHdf5(dir, testing::MakeSamples(ScalarType::kUint8, kDims), dir.File("thin.h5"),
                         "--shape 1,35,6 --dtype uint8 --dataset /v"));
   EXPECT_FALSE(OpenDataset(dir.File("thin.h5"), "/v").ok());
@@ -168,7 +171,8 @@ TEST(Hdf5SourceTest, MalformedFilesFailInOneLineNamingTheFile) {
   EXPECT_TRUE(FailsWith(OpenDataset(dir.File("t.h5"), "/v", 0, 4).status(), {"t.h5", "--time-axis 4"}));
 
   testing::WriteFile(fs, dir.File("junk.h5"), std::string(4096, 'x'));
-  EXPECT_TRUE(FailsWith(OpenDataset(dir.File("junk.h5"), "/v").status(), {"junk.h5", "expected an HDF5 file"}));
+  EXPECT_TRUE(
+      FailsWith(OpenDataset(dir.File("junk.h5"), "/v").status(), {"junk.h5", "expected an HDF5 file"}));
 
   // Truncated: the chunks at the end of the file are missing.
   const Dims dims{32, 32, 32};

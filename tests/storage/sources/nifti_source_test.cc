@@ -34,7 +34,8 @@ std::string ReadAll(const std::string& path) {
 ::testing::AssertionResult WriteNifti(const testing::ScratchDir& dir, const std::string& native,
                                       const std::string& out, const std::string& args) {
   testing::WriteFile(DefaultFileSystem(), dir.File("in.raw"), native);
-  return testing::RunPythonWriter("write_nifti.py", testing::ShellQuote(dir.File("in.raw")) + " " + testing::ShellQuote(out) + " " + args);
+  return testing::RunPythonWriter("write_nifti.py", testing::ShellQuote(dir.File("in.raw")) + " " +
+                                                        testing::ShellQuote(out) + " " + args);
 }
 
 Result<std::unique_ptr<VolumeSource>> OpenVolume(const std::string& path, int64_t volume = 0) {
@@ -83,13 +84,15 @@ TEST(NiftiSourceTest, ReadsEachVolumeOfA4DFileAsATimeStep) {
     for (int version : {1, 2}) {
       SCOPED_TRACE(name + " NIfTI-" + std::to_string(version));
       const std::string out = dir.File(std::to_string(version) + name);
-      ASSERT_TRUE(WriteNifti(dir, all, out, "--dims 7,5,6,3 --dtype uint16 --version " + std::to_string(version)));
+      ASSERT_TRUE(
+          WriteNifti(dir, all, out, "--dims 7,5,6,3 --dtype uint16 --version " + std::to_string(version)));
       for (int t = kSteps - 1; t >= 0; --t) {
         auto source = OpenVolume(out, t);
         ASSERT_TRUE(source.ok()) << source.status().message();
         EXPECT_EQ((*source)->info().dims, kDims);
         const size_t bytes = static_cast<size_t>(kDims.Voxels()) * 2;
-        EXPECT_TRUE(ReadsVolume(source->get(), all.substr(static_cast<size_t>(t) * bytes, bytes))) << "t=" << t;
+        EXPECT_TRUE(ReadsVolume(source->get(), all.substr(static_cast<size_t>(t) * bytes, bytes)))
+            << "t=" << t;
       }
       EXPECT_TRUE(FailsWith(OpenVolume(out, kSteps).status(), {out, "volume 3 out of range", "3 volumes"}));
     }
@@ -125,11 +128,11 @@ TEST(NiftiSourceTest, AppliesSlopeAndInterceptInTheTypeTheyNeed) {
     ScalarType expected;
   };
   const Case cases[] = {
-      {ScalarType::kUint8, 2, -100, ScalarType::kInt16},       // [-100, 410] fits int16
-      {ScalarType::kInt16, 1, -1024, ScalarType::kFloat32},    // [-33792, 31743] does not
-      {ScalarType::kUint16, 0.25, 3, ScalarType::kFloat32},    // fractional slope
+      {ScalarType::kUint8, 2, -100, ScalarType::kInt16},     // [-100, 410] fits int16
+      {ScalarType::kInt16, 1, -1024, ScalarType::kFloat32},  // [-33792, 31743] does not
+      {ScalarType::kUint16, 0.25, 3, ScalarType::kFloat32},  // fractional slope
       {ScalarType::kFloat32, 2, 0.5, ScalarType::kFloat32},
-      {ScalarType::kInt16, -1, 0, ScalarType::kFloat32},       // -(-32768) does not fit
+      {ScalarType::kInt16, -1, 0, ScalarType::kFloat32},  // -(-32768) does not fit
   };
   testing::ScratchDir dir;
   for (const Case& c : cases) {
@@ -138,8 +141,9 @@ TEST(NiftiSourceTest, AppliesSlopeAndInterceptInTheTypeTheyNeed) {
                    std::to_string(c.inter) + " " + name);
       const std::string out = dir.File(name);
       ASSERT_TRUE(WriteNifti(dir, testing::MakeSamples(c.stored, kDims), out,
-                             "--dims 7,5,6 --dtype " + NumpyType(c.stored) + " --slope " + std::to_string(c.slope) +
-                                 " --inter " + std::to_string(c.inter) + " --expected " + testing::ShellQuote(dir.File("e.f32"))));
+                             "--dims 7,5,6 --dtype " + NumpyType(c.stored) + " --slope " +
+                                 std::to_string(c.slope) + " --inter " + std::to_string(c.inter) +
+                                 " --expected " + testing::ShellQuote(dir.File("e.f32"))));
       auto source = OpenVolume(out);
       ASSERT_TRUE(source.ok()) << source.status().message();
       EXPECT_EQ((*source)->info().type, c.expected);
@@ -169,7 +173,8 @@ TEST(NiftiSourceTest, MalformedFilesFailInOneLineNamingTheFile) {
   ASSERT_TRUE(WriteNifti(dir, native, dir.File("full.nii"), "--dims 7,5,6 --dtype uint8"));
   const std::string full = ReadAll(dir.File("full.nii"));
   testing::WriteFile(fs, dir.File("cut.nii"), full.substr(0, full.size() - 10));
-  EXPECT_TRUE(FailsWith(OpenVolume(dir.File("cut.nii")).status(), {dir.File("cut.nii"), "expected at least"}));
+  EXPECT_TRUE(
+      FailsWith(OpenVolume(dir.File("cut.nii")).status(), {dir.File("cut.nii"), "expected at least"}));
 
   // Truncated gzip: fails when the missing slices are read.
   ASSERT_TRUE(WriteNifti(dir, native, dir.File("full.nii.gz"), "--dims 7,5,6 --dtype uint8"));
@@ -183,16 +188,20 @@ TEST(NiftiSourceTest, MalformedFilesFailInOneLineNamingTheFile) {
 
   // A truncated header, and bytes that are not a header at all.
   testing::WriteFile(fs, dir.File("short.nii"), full.substr(0, 100));
-  EXPECT_TRUE(FailsWith(OpenVolume(dir.File("short.nii")).status(), {dir.File("short.nii"), "expected a NIfTI"}));
+  EXPECT_TRUE(
+      FailsWith(OpenVolume(dir.File("short.nii")).status(), {dir.File("short.nii"), "expected a NIfTI"}));
   testing::WriteFile(fs, dir.File("junk.nii"), std::string(1000, 'x'));
-  EXPECT_TRUE(FailsWith(OpenVolume(dir.File("junk.nii")).status(), {dir.File("junk.nii"), "expected a NIfTI"}));
+  EXPECT_TRUE(
+      FailsWith(OpenVolume(dir.File("junk.nii")).status(), {dir.File("junk.nii"), "expected a NIfTI"}));
 
   // Unsupported sample type and shapes.
   ASSERT_TRUE(WriteNifti(dir, testing::MakeSamples(ScalarType::kFloat32, Dims{7, 5, 12}), dir.File("f64.nii"),
                          "--dims 7,5,6 --dtype float64"));
-  EXPECT_TRUE(FailsWith(OpenVolume(dir.File("f64.nii")).status(), {dir.File("f64.nii"), "FLOAT64", "not supported"}));
+  EXPECT_TRUE(
+      FailsWith(OpenVolume(dir.File("f64.nii")).status(), {dir.File("f64.nii"), "FLOAT64", "not supported"}));
   ASSERT_TRUE(WriteNifti(dir, native.substr(0, 35), dir.File("flat.nii"), "--dims 7,5 --dtype uint8"));
-  EXPECT_TRUE(FailsWith(OpenVolume(dir.File("flat.nii")).status(), {dir.File("flat.nii"), "2-D", "not supported"}));
+  EXPECT_TRUE(
+      FailsWith(OpenVolume(dir.File("flat.nii")).status(), {dir.File("flat.nii"), "2-D", "not supported"}));
   ASSERT_TRUE(WriteNifti(dir, native.substr(0, 7 * 5), dir.File("thin.nii"), "--dims 7,5,1 --dtype uint8"));
   EXPECT_FALSE(OpenVolume(dir.File("thin.nii")).ok());
 

@@ -21,8 +21,8 @@ std::string ShellQuote(const std::string& text);
 }  // namespace voxstore::testing
 
 // Skips the current test unless /usr/bin/python3 has `module` (from the Debian package `package`).
-#define VOXSTORE_REQUIRE_PYTHON_MODULE(module, package)                                          \
-  do {                                                                                            \
-    if (!::voxstore::testing::PythonHasModule(module))                                           \
-      GTEST_SKIP() << "needs /usr/bin/python3 with " module " (Debian package " package ")";     \
+#define VOXSTORE_REQUIRE_PYTHON_MODULE(module, package)                                      \
+  do {                                                                                       \
+    if (!::voxstore::testing::PythonHasModule(module))                                       \
+      GTEST_SKIP() << "needs /usr/bin/python3 with " module " (Debian package " package ")"; \
   } while (0)

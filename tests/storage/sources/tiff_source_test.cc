@@ -25,7 +25,8 @@ std::string NumpyType(ScalarType type) {
 ::testing::AssertionResult WriteTiff(const testing::ScratchDir& dir, const std::string& native,
                                      const std::string& out, const std::string& args) {
   testing::WriteFile(DefaultFileSystem(), dir.File("in.raw"), native);
-  return testing::RunPythonWriter("write_tiff.py", testing::ShellQuote(dir.File("in.raw")) + " " + testing::ShellQuote(out) + " " + args);
+  return testing::RunPythonWriter(
+      "write_tiff.py", testing::ShellQuote(dir.File("in.raw")) + " " + testing::ShellQuote(out) + " " + args);
 }
 
 std::string ReadAll(const std::string& path) {
@@ -46,8 +47,9 @@ TEST(TiffSourceTest, ReadsTifffileStacksInEveryTypeAndLayout) {
         SCOPED_TRACE(std::string(ScalarTypeName(type)) + " " + layout + (big ? " big-endian" : ""));
         const std::string native = testing::MakeSamples(type, kDims, 5);
         const std::string out = dir.File("s.tif");
-        ASSERT_TRUE(WriteTiff(dir, native, out,
-                              "--dims 37,21,6 --dtype " + NumpyType(type) + " " + layout + (big ? " --big-endian" : "")));
+        ASSERT_TRUE(WriteTiff(
+            dir, native, out,
+            "--dims 37,21,6 --dtype " + NumpyType(type) + " " + layout + (big ? " --big-endian" : "")));
         auto source = testing::Open(DefaultFileSystem(), out);
         ASSERT_TRUE(source.ok()) << source.status().message();
         EXPECT_EQ((*source)->info().dims, kDims);
@@ -82,8 +84,8 @@ TEST(TiffSourceTest, MalformedFilesFailInOneLineNamingTheFile) {
   ASSERT_TRUE(WriteTiff(dir, native, dir.File("rgb.tif"), "--dims 37,21,6 --dtype uint8 --rgb"));
   EXPECT_TRUE(FailsWith(testing::Open(DefaultFileSystem(), dir.File("rgb.tif")).status(),
                         {"rgb.tif", "page 0", "3 samples per pixel", "not supported"}));
-  ASSERT_TRUE(WriteTiff(dir, testing::MakeSamples(ScalarType::kFloat32, Dims{37, 21, 12}), dir.File("f64.tif"),
-                        "--dims 37,21,6 --dtype float64"));
+  ASSERT_TRUE(WriteTiff(dir, testing::MakeSamples(ScalarType::kFloat32, Dims{37, 21, 12}),
+                        dir.File("f64.tif"), "--dims 37,21,6 --dtype float64"));
   EXPECT_TRUE(FailsWith(testing::Open(DefaultFileSystem(), dir.File("f64.tif")).status(),
                         {"f64.tif", "64-bit float", "not supported"}));
   ASSERT_TRUE(WriteTiff(dir, native.substr(0, 37 * 21), dir.File("one.tif"), "--dims 37,21,1 --dtype uint8"));
