@@ -4,6 +4,18 @@
 #include "storage/sources/raw_source.h"
 #include "storage/sources/slice_stack_source.h"
 #include "storage/volume_source.h"
+#ifdef VOXSTORE_HAVE_NIFTI
+#include "storage/sources/nifti_source.h"
+#endif
+#ifdef VOXSTORE_HAVE_HDF5
+#include "storage/sources/hdf5_source.h"
+#endif
+#ifdef VOXSTORE_HAVE_TIFF
+#include "storage/sources/tiff_source.h"
+#endif
+#ifdef VOXSTORE_HAVE_GDCM
+#include "storage/sources/dicom_series_source.h"
+#endif
 
 namespace voxstore {
 namespace {
@@ -12,19 +24,67 @@ bool HasExtension(const std::string& path, std::string_view ext) {
   return path.size() >= ext.size() && path.compare(path.size() - ext.size(), ext.size(), ext) == 0;
 }
 
+// A format this build left out: names the file and the package that brings it.
+[[maybe_unused]] Status NotBuilt(const std::string& path, const std::string& format,
+                                 const std::string& package) {
+  return Status::Unsupported(path + ": " + format + " input needs a build with " + package);
+}
+
+Result<std::unique_ptr<VolumeSource>> OpenNifti(FileSystem* fs, const SourceSpec& spec) {
+#ifdef VOXSTORE_HAVE_NIFTI
+  return OpenNiftiSource(fs, spec.path, spec.volume);
+#else
+  (void)fs;
+  return NotBuilt(spec.path, "NIfTI", "libnifti2-dev");
+#endif
+}
+
+Result<std::unique_ptr<VolumeSource>> OpenHdf5(const SourceSpec& spec) {
+#ifdef VOXSTORE_HAVE_HDF5
+  return OpenHdf5Source(spec.path, spec.dataset, spec.time_axis, spec.volume);
+#else
+  return NotBuilt(spec.path, "HDF5", "libhdf5-dev");
+#endif
+}
+
+Result<std::unique_ptr<VolumeSource>> OpenTiff(FileSystem* fs, const SourceSpec& spec) {
+#ifdef VOXSTORE_HAVE_TIFF
+  return OpenTiffSource(fs, spec.path);
+#else
+  (void)fs;
+  return NotBuilt(spec.path, "TIFF", "libtiff-dev (4.5 or later)");
+#endif
+}
+
+// A directory without a slice pattern: a DICOM series.
+Result<std::unique_ptr<VolumeSource>> OpenDirectory(const SourceSpec& spec) {
+#ifdef VOXSTORE_HAVE_GDCM
+  return OpenDicomSeriesSource(spec.path, spec.series);
+#else
+  return Status::InvalidArgument(spec.path + ": is a directory; a slice stack needs a slice pattern (e.g. " +
+                                 "CThead.%d), a DICOM series a build with libgdcm-dev");
+#endif
+}
+
 }  // namespace
 
 Result<std::unique_ptr<VolumeSource>> OpenVolumeSource(FileSystem* fs, const SourceSpec& spec) {
   if (!spec.slice_pattern.empty()) return OpenSliceStackSource(fs, spec.path, spec.slice_pattern, spec.raw);
   if (!fs->FileExists(spec.path)) return Status::NotFound(spec.path + ": no such file or directory");
-  if (fs->IsDirectory(spec.path)) {
-    return Status::InvalidArgument(spec.path +
-                                   ": is a directory; a slice stack needs a slice pattern (e.g. CThead.%d)");
-  }
+  if (fs->IsDirectory(spec.path)) return OpenDirectory(spec);
   if (HasExtension(spec.path, ".nrrd") || HasExtension(spec.path, ".nhdr"))
     return OpenNrrdSource(fs, spec.path);
   if (HasExtension(spec.path, ".mhd") || HasExtension(spec.path, ".mha"))
     return OpenMetaImageSource(fs, spec.path);
+  if (HasExtension(spec.path, ".nii") || HasExtension(spec.path, ".nii.gz") ||
+      HasExtension(spec.path, ".hdr") || HasExtension(spec.path, ".hdr.gz") ||
+      HasExtension(spec.path, ".img"))
+    return OpenNifti(fs, spec);
+  if (HasExtension(spec.path, ".h5") || HasExtension(spec.path, ".hdf5") || HasExtension(spec.path, ".he5"))
+    return OpenHdf5(spec);
+  if (HasExtension(spec.path, ".tif") || HasExtension(spec.path, ".tiff") ||
+      HasExtension(spec.path, ".btf") || HasExtension(spec.path, ".tf8"))
+    return OpenTiff(fs, spec);
   return OpenRawSource(fs, spec.path, spec.raw);
 }
 
