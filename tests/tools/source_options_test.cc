@@ -47,7 +47,7 @@ TEST(SourceOptionsTest, IngestReadsAVolumeOfA4DHdf5DatasetAndListsDatasetsWhenNo
   tools::CommandContext ctx{DefaultFileSystem(), out, err};
   const std::string store = dir.File("store");
   ASSERT_EQ(tools::RunVoxstore({"ingest", "--input", h5, "--dataset", "/series", "--volume", "1",
-                                "--time-axis", "0", "--store", store, "--timestep", "1", "--no-blocks"},
+                                "--time-axis", "0", "--store", store, "--timestep", "1"},
                                ctx),
             0)
       << err.str();
