@@ -80,6 +80,8 @@ Status AgreeOnStatus(Communicator& comm, int tag, const Status& mine) {
     if (!agreed.ok()) return agreed.status();
     return DecodeStatus(*agreed).value_or(MalformedStatus(0));
   }
+  // One rank agrees with itself: its error is the run's, and naming the rank would only add noise.
+  if (comm.size() == 1) return mine;
   // The root decides: its own failure first, then the lowest failing (or unreachable) rank.
   Status agreed = mine.ok() ? Status::Ok() : NamedByRank(mine, 0);
   for (int from = 1; from < comm.size(); ++from) {

@@ -43,8 +43,9 @@ Result<std::vector<std::vector<std::byte>>> GatherToRoot(Communicator& comm, int
 Result<std::vector<std::byte>> BroadcastFromRoot(Communicator& comm, int tag,
                                                  std::span<const std::byte> bytes_at_root);
 // Every rank returns the same Status: OK when every rank passed OK, else the failure of the lowest
-// failing rank with its message prefixed "rank r: " (once). Called after each local phase, it lets one
-// rank's error stop all ranks cleanly. A rank that cannot reach the others returns its own error.
+// failing rank with its message prefixed "rank r: " (once; a communicator of one rank returns its own
+// status unprefixed). Called after each local phase, it lets one rank's error stop all ranks cleanly.
+// A rank that cannot reach the others returns its own error.
 Status AgreeOnStatus(Communicator& comm, int tag, const Status& mine);
 
 // `size` communicators wired to each other inside this process; hand one to each thread.

@@ -98,6 +98,14 @@ TEST(CommunicatorTest, AFailureThatNamesItsRankIsNotPrefixedTwice) {
   for (const auto& s : agreed) EXPECT_EQ(s.message(), "rank 1: no message from rank 0 (tag 9) within 1 s");
 }
 
+TEST(CommunicatorTest, ASingleRankKeepsItsOwnErrorUnprefixed) {
+  auto ranks = MakeInProcessCommunicators(1, 10s);
+  const Status agreed = AgreeOnStatus(*ranks[0], 5, Status::NotFound("store s: no time step 7"));
+  EXPECT_EQ(agreed.code(), Status::Code::kNotFound);
+  EXPECT_EQ(agreed.message(), "store s: no time step 7");
+  EXPECT_TRUE(AgreeOnStatus(*ranks[0], 5, Status::Ok()).ok());
+}
+
 TEST(CommunicatorTest, ReceiveFromASilentRankTimesOutWithOneLine) {
   auto ranks = MakeInProcessCommunicators(2, 50ms);
   auto got = ranks[1]->Receive(0, 7);
