@@ -45,11 +45,12 @@ int RunBench(const std::vector<std::string>& args, CommandContext& ctx) {
       if (args[0] == w.name) return w.run(std::vector<std::string>(args.begin() + 1, args.end()), ctx);
     }
   }
-  std::ostream& os = args.empty() || args[0] == "--help" ? ctx.out : ctx.err;
-  if (!args.empty() && args[0] != "--help") os << "voxstore bench: unknown workload '" << args[0] << "'\n";
-  os << "usage: voxstore bench <workload> [options]\n";
+  const bool help = args.empty() || args[0] == "--help" || args[0] == "-h";
+  std::ostream& os = help ? ctx.out : ctx.err;
+  if (!help) os << "voxstore bench: unknown workload '" << args[0] << "'\n";
+  os << "usage: voxstore bench <workload> [options]   (voxstore bench <workload> --help for its options)\n";
   for (const auto& w : workloads) os << "  " << w.name << std::string(8 - std::string(w.name).size(), ' ') << w.summary << "\n";
-  return args.empty() || args[0] == "--help" ? 0 : 2;
+  return help ? 0 : 2;
 }
 
 }  // namespace voxstore::tools

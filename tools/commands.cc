@@ -15,10 +15,10 @@ const std::vector<Command>& Commands() {
   static const std::vector<Command> commands = {
       {"ingest", "turn a volume into a time step of a store", RunIngest},
       {"info", "describe a store: grid, time steps, index and data sizes (--verify)", RunInfo},
-      {"render", "ray-cast an isosurface of a time step into a PNG or OpenEXR image", RunRender},
+      {"render", "ray-cast a time step (isosurface or direct volume rendering) into a PNG or OpenEXR image", RunRender},
       {"query", "isosurfaces of (time step, isovalue) pairs as PLY meshes, with statistics", RunQuery},
       {"synth", "generate a synthetic volume (rmi, sphere, marschner-lobb, noise)", RunSynth},
-      {"bench", "benchmarks against baselines in the same run: io, query", RunBench},
+      {"bench", "benchmarks against baselines in the same run: io, query, balance, render", RunBench},
       {"demo", "a tour of what voxstore does, on a generated time-varying volume", RunDemo},
   };
   return commands;

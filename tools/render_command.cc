@@ -281,7 +281,7 @@ int RunRender(const std::vector<std::string>& args, CommandContext& ctx) {
       ("iso", po::value(&a.iso), "iso: isovalue λ, the surface where the field crosses it (required)")
       ("tf", po::value(&a.tf), "dvr: transfer function JSON file, or preset:ct-bone|ct-skin|rmi (required)")
       ("step", po::value(&a.step)->default_value(0.5), "dvr: sample distance Δt (voxels)")
-      ("ert", po::value(&a.ert)->default_value(0.99), "dvr: early ray termination opacity (1 = off)")
+      ("ert", po::value(&a.ert)->default_value(0.99, "0.99"), "dvr: early ray termination opacity (1 = off)")
       ("epsilon", po::value(&a.epsilon)->default_value(0), "dvr: opacity ε under which blocks count as transparent")
       ("preintegrate", po::bool_switch(&a.preintegrate), "dvr: pre-integrated 1D transfer function")
       ("shading", po::bool_switch(&a.shading), "dvr: gradient (headlight) shading")

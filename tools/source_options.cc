@@ -9,7 +9,7 @@ namespace po = boost::program_options;
 void AddSourceOptions(po::options_description* options, SourceArgs* args) {
   options->add_options()
       ("input", po::value(&args->input),
-       "input volume: .raw[.zst], .nrrd, .nhdr, .mhd, .mha, or a directory of slices (with --slices)")
+       "input volume: .raw[.zst|.gz], .nrrd, .nhdr, .mhd, .mha, or a directory of slices (with --slices)")
       ("slices", po::value(&args->slices), "printf-style pattern of the slice files in --input, e.g. CThead.%d")
       ("dims", po::value(&args->dims), "raw input grid X,Y,Z (default: from a name like vol_64x64x64_uint8.raw)")
       ("type", po::value(&args->type), "raw sample type: uint8, uint16, int16, float32")

@@ -1,7 +1,8 @@
 # Tests of tools/ (subcommands run in-process or as the built binary).
+voxstore_test(command_test command_test.cc voxstore_tools)
 voxstore_test(synth_command_test synth_command_test.cc voxstore_tools)
 voxstore_test(bench_render_command_test bench_render_command_test.cc voxstore_tools)
-voxstore_test(ingest_kill_test ingest_kill_test.cc voxstore_index)
+voxstore_test(ingest_kill_test ingest_kill_test.cc voxstore_index LABELS slow)
 voxstore_test(ingest_command_test ingest_command_test.cc voxstore_tools)
 voxstore_test(concurrent_query_test concurrent_query_test.cc voxstore_storage)
 add_subdirectory(cluster)
