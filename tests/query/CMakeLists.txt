@@ -17,5 +17,5 @@ target_compile_definitions(vtk_flying_edges_test PRIVATE
   VOXSTORE_VTK_PYTHON="${VOXSTORE_VTK_PYTHON}"
   VOXSTORE_VTK_SCRIPT="${PROJECT_SOURCE_DIR}/bench/vtk_flying_edges_check.py")
 voxstore_test(isosurface_query_test isosurface_query_test.cc voxstore_query_test_support)
-voxstore_test(shared_data_query_test shared_data_query_test.cc voxstore_query_test_support)
+voxstore_test(shared_data_query_test shared_data_query_test.cc voxstore_query_test_support LABELS shared_data)
 voxstore_test(distributed_query_test distributed_query_test.cc voxstore_query_test_support)
