@@ -24,8 +24,9 @@ voxstore_library(voxstore_tools
 target_link_libraries(voxstore_tools PUBLIC voxstore_query voxstore_render voxstore_index voxstore_storage Boost::program_options
   PRIVATE nlohmann_json::nlohmann_json)
 add_subdirectory(cluster)
+# No VOXSTORE_WITH_MPI macro here: tools/ asks BuiltWithMpi() (tools/cluster/mpi_world.h), so
+# switching the option rebuilds tools/cluster/ and the tests that ask, not every subcommand.
 target_link_libraries(voxstore_tools PUBLIC voxstore_cluster)
-target_compile_definitions(voxstore_tools PRIVATE VOXSTORE_WITH_MPI=$<BOOL:${VOXSTORE_WITH_MPI}>)
 
 add_executable(voxstore main.cc)
 target_link_libraries(voxstore PRIVATE voxstore_tools)

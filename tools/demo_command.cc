@@ -17,6 +17,7 @@
 #include "query/ply_reader.h"
 #include "render/camera.h"
 #include "storage/store/catalog.h"
+#include "tools/cluster/mpi_world.h"
 #include "tools/command.h"
 
 namespace voxstore::tools {
@@ -49,16 +50,13 @@ std::string ShellWord(const std::string& word) {
 
 // Why the 2-rank run cannot happen here, or empty when it can.
 std::string WhyNoMpirun() {
-#if !VOXSTORE_WITH_MPI
-  return "this voxstore was built without MPI (VOXSTORE_WITH_MPI=OFF)";
-#else
+  if (!BuiltWithMpi()) return "this voxstore was built without MPI (VOXSTORE_WITH_MPI=OFF)";
   const char* path = std::getenv("PATH");
   std::istringstream dirs(path ? path : "");
   for (std::string dir; std::getline(dirs, dir, ':');) {
     if (!dir.empty() && access((dir + "/mpirun").c_str(), X_OK) == 0) return "";
   }
   return "mpirun is not on PATH (install Open MPI to see it)";
-#endif
 }
 
 // Runs the shell command `line`, echoing it and copying its stdout and stderr to ctx.out.

@@ -7,6 +7,8 @@
 
 namespace voxstore::tools {
 
+bool BuiltWithMpi() { return true; }
+
 Result<std::unique_ptr<MpiSession>> MpiSession::StartIfLaunched(int* argc, char*** argv) {
   if (!LaunchedByMpirun()) return std::unique_ptr<MpiSession>(new MpiSession(false));
   int provided = 0;

@@ -21,6 +21,10 @@
 
 namespace voxstore::tools {
 
+// True when this voxstore was built with MPI (VOXSTORE_WITH_MPI=ON): decided by which of this
+// folder's sources was linked, so no other code needs the option as a macro.
+bool BuiltWithMpi();
+
 // True when this process was started by mpirun/mpiexec: OMPI_COMM_WORLD_SIZE (Open MPI),
 // PMIX_RANK (PMIx) or PMI_SIZE (MPICH / Slurm's PMI) is set.
 bool LaunchedByMpirun();

@@ -3,6 +3,8 @@
 
 namespace voxstore::tools {
 
+bool BuiltWithMpi() { return false; }
+
 Result<std::unique_ptr<MpiSession>> MpiSession::StartIfLaunched(int*, char***) {
   if (LaunchedByMpirun()) {
     return Status::Unsupported("mpirun: this voxstore was built without MPI (VOXSTORE_WITH_MPI=OFF)");
