@@ -1,8 +1,9 @@
 # Tests of tools/ (subcommands run in-process or as the built binary).
+voxstore_test(command_test command_test.cc voxstore_tools)
 voxstore_test(synth_command_test synth_command_test.cc voxstore_tools)
 voxstore_test(bench_render_command_test bench_render_command_test.cc voxstore_tools)
-voxstore_test(ingest_kill_test ingest_kill_test.cc voxstore_index)
-voxstore_test(concurrent_ingest_test concurrent_ingest_test.cc voxstore_index)
+voxstore_test(ingest_kill_test ingest_kill_test.cc voxstore_index LABELS slow)
+voxstore_test(concurrent_ingest_test concurrent_ingest_test.cc voxstore_index LABELS slow)
 add_dependencies(concurrent_ingest_test voxstore)
 voxstore_test(ingest_command_test ingest_command_test.cc voxstore_tools)
 voxstore_test(extract_command_test extract_command_test.cc voxstore_tools)

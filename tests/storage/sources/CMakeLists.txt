@@ -7,7 +7,7 @@ voxstore_test(raw_source_test raw_source_test.cc voxstore_storage voxstore_sourc
 voxstore_test(nrrd_source_test nrrd_source_test.cc voxstore_storage voxstore_sources_test_util)
 voxstore_test(metaimage_source_test metaimage_source_test.cc voxstore_storage voxstore_sources_test_util)
 voxstore_test(slice_stack_source_test slice_stack_source_test.cc voxstore_storage voxstore_sources_test_util)
-voxstore_test(shared_data_test shared_data_test.cc voxstore_storage voxstore_test_support)
+voxstore_test(shared_data_test shared_data_test.cc voxstore_storage voxstore_test_support LABELS shared_data)
 
 # The independent writers of the optional formats: Python scripts beside these tests.
 add_library(voxstore_python_writer STATIC python_writer.cc)
@@ -16,17 +16,17 @@ target_compile_definitions(voxstore_python_writer PRIVATE VOXSTORE_SOURCES_TEST_
 
 if(VOXSTORE_HAVE_NIFTI)
   voxstore_test(nifti_source_test nifti_source_test.cc voxstore_storage voxstore_sources_test_util
-    voxstore_python_writer)
+    voxstore_python_writer LABELS slow)
 endif()
 if(VOXSTORE_HAVE_HDF5)
   voxstore_test(hdf5_source_test hdf5_source_test.cc voxstore_storage voxstore_sources_test_util
-    voxstore_python_writer)
+    voxstore_python_writer LABELS slow)
 endif()
 if(VOXSTORE_HAVE_TIFF)
   voxstore_test(tiff_source_test tiff_source_test.cc voxstore_storage voxstore_sources_test_util
-    voxstore_python_writer)
+    voxstore_python_writer LABELS slow)
 endif()
 if(VOXSTORE_HAVE_GDCM)
   voxstore_test(dicom_series_source_test dicom_series_source_test.cc voxstore_storage voxstore_sources_test_util
-    voxstore_python_writer)
+    voxstore_python_writer LABELS slow)
 endif()
