@@ -5,6 +5,7 @@
 #include "storage/base/checksum.h"
 #include "storage/base/endian.h"
 #include "storage/metacell/metacell_record.h"
+#include "storage/store/zstd_frame.h"
 
 namespace voxstore::index {
 namespace {
@@ -19,6 +20,8 @@ struct Header {
   int m = 8;
   ScalarType type = ScalarType::kUint8;
   uint64_t metacells = 0, bono_bytes = 0, held = 0;
+  Compression compression = Compression::kNone;
+  uint64_t payload_bytes = 0;  // BONO tree and tables, uncompressed
 };
 
 uint64_t BitmapWords(uint64_t metacells) { return (metacells + 63) / 64; }
@@ -30,9 +33,11 @@ void EncodeHeader(const Header& h, char* p) {
   StoreLE<uint32_t>(p + 8, kVersion);
   StoreLE<uint32_t>(p + 12, static_cast<uint32_t>(h.m));
   StoreLE<uint32_t>(p + 16, static_cast<uint32_t>(h.type));
+  StoreLE<uint32_t>(p + 20, static_cast<uint32_t>(h.compression));
   StoreLE<uint64_t>(p + 24, h.metacells);
   StoreLE<uint64_t>(p + 32, h.bono_bytes);
   StoreLE<uint64_t>(p + 40, h.held);
+  StoreLE<uint64_t>(p + 48, h.payload_bytes);
   StoreLE<uint64_t>(p + 56, Checksum64(p, 56));
 }
 
@@ -49,6 +54,12 @@ Result<Header> DecodeHeader(const char* p, const std::string& what) {
   h.metacells = LoadLE<uint64_t>(p + 24);
   h.bono_bytes = LoadLE<uint64_t>(p + 32);
   h.held = LoadLE<uint64_t>(p + 40);
+  h.payload_bytes = LoadLE<uint64_t>(p + 48);
+  const uint32_t compression = LoadLE<uint32_t>(p + 20);
+  if (compression > static_cast<uint32_t>(Compression::kZstd)) {
+    return Status::Corruption(what + ": unknown compression " + std::to_string(compression));
+  }
+  h.compression = static_cast<Compression>(compression);
   return h;
 }
 
@@ -106,7 +117,8 @@ ValueRange MetacellMap::SubBlockRange(uint32_t id, int index) const {
 Result<MetacellMapSummary> MetacellMap::Write(FileSystem* fs, const std::string& path, const MetacellGrid& grid,
                                               ScalarType type, std::span<const ValueRange> ranges,
                                               std::span<const uint32_t> record_order,
-                                              std::span<const char> sub_blocks) {
+                                              std::span<const char> sub_blocks, Compression compression,
+                                              int zstd_level) {
   const uint64_t count = static_cast<uint64_t>(grid.total());
   const std::string bono = BonoTree::Build(grid.counts(), ranges).Serialize(type);
   // The location of each held metacell, then the bitmap and table in id order.
@@ -128,17 +140,21 @@ Result<MetacellMapSummary> MetacellMap::Write(FileSystem* fs, const std::string&
     }
     if (!constant) ++stored;
   }
+  std::string payload = bono + table;
+  const uint64_t payload_bytes = payload.size();
+  if (compression == Compression::kZstd) {
+    VOXSTORE_ASSIGN_OR_RETURN(payload, CompressZstdFrame(payload, zstd_level));
+  }
   char header[kHeaderBytes];
-  EncodeHeader({grid.m(), type, count, bono.size(), record_order.size()}, header);
+  EncodeHeader({grid.m(), type, count, bono.size(), record_order.size(), compression, payload_bytes}, header);
   char footer[kFooterBytes];
-  StoreLE<uint64_t>(footer, Checksum64(table.data(), table.size()));
+  StoreLE<uint64_t>(footer, Checksum64(payload.data(), payload.size()));
   std::memcpy(footer + 8, kEndMagic, 8);
 
   const std::string tmp = path + ".tmp";
   VOXSTORE_ASSIGN_OR_RETURN(auto file, fs->NewWritableFile(tmp));
   VOXSTORE_RETURN_IF_ERROR(file->Append(header, kHeaderBytes));
-  VOXSTORE_RETURN_IF_ERROR(file->Append(bono.data(), bono.size()));
-  VOXSTORE_RETURN_IF_ERROR(file->Append(table.data(), table.size()));
+  VOXSTORE_RETURN_IF_ERROR(file->Append(payload.data(), payload.size()));
   VOXSTORE_RETURN_IF_ERROR(file->Append(footer, kFooterBytes));
   const MetacellMapSummary summary{bono.size(), table.size(), file->Size()};
   VOXSTORE_RETURN_IF_ERROR(file->Sync());
@@ -163,16 +179,24 @@ Result<std::unique_ptr<MetacellMap>> MetacellMap::Open(FileSystem* fs, const std
   const uint64_t words = BitmapWords(count);
   const size_t sub_bytes = SubBlockBytes(h.m, h.type);
   const uint64_t table_bytes = words * 8 + h.held * (4 + sub_bytes);
-  if (h.held > count || h.bono_bytes > bytes.size() ||
-      bytes.size() != kHeaderBytes + h.bono_bytes + table_bytes + kFooterBytes) {
+  const uint64_t stored_bytes = bytes.size() - kHeaderBytes - kFooterBytes;
+  if (h.held > count || h.bono_bytes > h.payload_bytes || h.payload_bytes != h.bono_bytes + table_bytes ||
+      (h.compression == Compression::kNone && stored_bytes != h.payload_bytes)) {
     return Status::Corruption(path + ": holds " + std::to_string(bytes.size()) +
                               " bytes, which its header does not describe");
   }
-  const char* table = bytes.data() + kHeaderBytes + h.bono_bytes;
-  const char* footer = table + table_bytes;
-  if (std::memcmp(footer + 8, kEndMagic, 8) != 0 || LoadLE<uint64_t>(footer) != Checksum64(table, table_bytes)) {
-    return Status::Corruption(path + ": location table checksum mismatch");
+  const char* footer = bytes.data() + kHeaderBytes + stored_bytes;
+  if (std::memcmp(footer + 8, kEndMagic, 8) != 0 ||
+      LoadLE<uint64_t>(footer) != Checksum64(bytes.data() + kHeaderBytes, stored_bytes)) {
+    return Status::Corruption(path + ": checksum mismatch");
   }
+  if (h.compression == Compression::kZstd) {
+    VOXSTORE_ASSIGN_OR_RETURN(
+        std::string payload,
+        DecompressZstdFrame({bytes.data() + kHeaderBytes, stored_bytes}, h.payload_bytes, path));
+    bytes.replace(kHeaderBytes, stored_bytes, payload);
+  }
+  const char* table = bytes.data() + kHeaderBytes + h.bono_bytes;
   std::unique_ptr<MetacellMap> map(new MetacellMap());
   VOXSTORE_ASSIGN_OR_RETURN(map->bono_, BonoTree::Parse({bytes.data() + kHeaderBytes, h.bono_bytes}, path));
   if (map->bono_.counts() != grid.counts()) return Status::Corruption(path + ": BONO tree over another grid");
@@ -209,7 +233,7 @@ Result<std::unique_ptr<MetacellMap>> MetacellMap::Open(FileSystem* fs, const std
   map->sub_blocks_.assign(table + words * 8 + h.held * 4, h.held * sub_bytes);
   map->type_ = h.type;
   map->sub_count_ = SubBlockCount(h.m);
-  map->summary_ = {h.bono_bytes, table_bytes, bytes.size()};
+  map->summary_ = {h.bono_bytes, table_bytes, kHeaderBytes + stored_bytes + kFooterBytes};
   return map;
 }
 

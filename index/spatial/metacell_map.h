@@ -12,16 +12,18 @@
 // the maps of all partitions together locate every metacell.
 //
 // File layout (little-endian; stored on disk: never change a field without bumping the version):
-//   header (64 B): magic "VXMCMAP1", version (u32), m (u32), sample type (u32), zero (u32),
-//                  metacell count (u64), BONO bytes (u64), held metacells (u64), zero (u64),
+//   header (64 B): magic "VXMCMAP1", version (u32), m (u32), sample type (u32), compression (u32),
+//                  metacell count (u64), BONO bytes (u64), held metacells (u64), payload bytes (u64),
 //                  Checksum64 of the 56 bytes before it (u64)
+//   payload: what follows down to the footer, stored as it is or (compression zstd, as the store's
+//            bricks are) as one zstd frame of `payload bytes` once decompressed:
 //   BONO tree: BonoTree::Serialize() (its own magic and checksum)
 //   bitmap: ceil(count / 64) u64 words, bit i of word w set when metacell 64·w + i is held
 //   locations: one u32 per held metacell, in id order: its record index in the brick file
 //   sub-block ranges: per held metacell, in id order, SubBlockCount(m) ranges (vmin, vmax as two
 //                  samples of the type): for each b of SubBlockSizes(m) in order, its (m/b)³
 //                  sub-blocks, sub-block (i, j, k) at index i + (m/b)·(j + (m/b)·k)
-//   footer (16 B): Checksum64 of bitmap, locations and sub-block ranges (u64), end magic "VXMCMEND"
+//   footer (16 B): Checksum64 of the payload as stored (u64), end magic "VXMCMEND"
 // The file is written to "<path>.tmp", synced and renamed into place.
 // Thread safety: immutable after Open(); every method may be called concurrently.
 #pragma once
@@ -39,6 +41,7 @@
 #include "storage/base/status.h"
 #include "storage/file_system.h"
 #include "storage/metacell/metacell_grid.h"
+#include "storage/store/brick_format.h"
 
 namespace voxstore::index {
 
@@ -69,7 +72,8 @@ class MetacellMap {
   // and of non-constant metacells.
   static Result<MetacellMapSummary> Write(FileSystem* fs, const std::string& path, const MetacellGrid& grid,
                                           ScalarType type, std::span<const ValueRange> ranges,
-                                          std::span<const uint32_t> record_order, std::span<const char> sub_blocks);
+                                          std::span<const uint32_t> record_order, std::span<const char> sub_blocks,
+                                          Compression compression = Compression::kNone, int zstd_level = 3);
   // Opens `path`, which must describe `grid` and `type`; every corruption is one line naming it.
   static Result<std::unique_ptr<MetacellMap>> Open(FileSystem* fs, const std::string& path, const MetacellGrid& grid,
                                                    ScalarType type);

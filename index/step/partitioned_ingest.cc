@@ -216,7 +216,7 @@ Result<PartitionedIngestResult> IngestPartitionedTimeStep(FileSystem* fs, const 
 
   for (int r = 0; r < p; ++r) {
     const size_t i = static_cast<size_t>(r);
-    auto entry = FinishStepFiles(fs, steps[i], trees[i], standard_bytes[i], bricks[i], grid, type, pass);
+    auto entry = FinishStepFiles(fs, steps[i], trees[i], standard_bytes[i], bricks[i], grid, type, pass, options);
     if (!entry.ok()) return entry.status().WithContext("partition " + std::to_string(r));
     entry->stats.extra[kIngestTokenKey] = static_cast<double>(result.token);
     TimeStepStats& s = top_entry.stats;

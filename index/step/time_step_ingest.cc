@@ -172,12 +172,14 @@ BrickFileOptions StepBrickFileOptions(const IngestOptions& options, size_t recor
 
 Result<TimeStepEntry> FinishStepFiles(FileSystem* fs, const StepWriter& step, const CompactIntervalTree& tree,
                                       uint64_t standard_index_bytes, const BrickFileSummary& bricks,
-                                      const MetacellGrid& grid, ScalarType type, const IngestRecords& pass) {
+                                      const MetacellGrid& grid, ScalarType type, const IngestRecords& pass,
+                                      const IngestOptions& options) {
   const std::string index_bytes = tree.Serialize();
   VOXSTORE_RETURN_IF_ERROR(WriteBlobFile(fs, JoinPath(step.path, kIndexFileName), kIndexBlobKind, index_bytes));
   VOXSTORE_ASSIGN_OR_RETURN(MetacellMapSummary map, MetacellMap::Write(fs, JoinPath(step.path, kMetacellMapFileName),
                                                                        grid, type, pass.ranges, tree.RecordOrder(),
-                                                                       pass.sub_blocks));
+                                                                       pass.sub_blocks, options.compression,
+                                                                       options.zstd_level));
 
   const CompactIntervalTreeStats tree_stats = tree.stats();
   TimeStepEntry entry;
@@ -257,7 +259,7 @@ Result<IngestResult> IngestTimeStep(FileSystem* fs, const std::string& store_dir
   }
   VOXSTORE_ASSIGN_OR_RETURN(BrickFileSummary bricks, writer->Finish());
   VOXSTORE_ASSIGN_OR_RETURN(TimeStepEntry entry,
-                            FinishStepFiles(fs, step, tree, standard.bytes, bricks, grid, type, pass));
+                            FinishStepFiles(fs, step, tree, standard.bytes, bricks, grid, type, pass, options));
   VOXSTORE_RETURN_IF_ERROR(catalog.PublishStep(entry, &step));
 
   result.entry = entry;

@@ -99,10 +99,11 @@ Status WriteExternally(FileSystem* fs, VolumeSource* source, const MetacellGrid&
                        int threads, Progress* progress, const PositionedRecordSink& sink, uint64_t* bucket_count);
 // The brick file layout of a step (chunk size, compression).
 BrickFileOptions StepBrickFileOptions(const IngestOptions& options, size_t record_bytes);
-// Writes the step's index blob and metacell map (from the first pass's ranges and sub-block ranges)
-// into step.path, and returns the entry to publish.
+// Writes the step's index blob and metacell map (from the first pass's ranges and sub-block ranges,
+// compressed as options says the bricks are) into step.path, and returns the entry to publish.
 Result<TimeStepEntry> FinishStepFiles(FileSystem* fs, const StepWriter& step, const CompactIntervalTree& tree,
                                       uint64_t standard_index_bytes, const BrickFileSummary& bricks,
-                                      const MetacellGrid& grid, ScalarType type, const IngestRecords& pass);
+                                      const MetacellGrid& grid, ScalarType type, const IngestRecords& pass,
+                                      const IngestOptions& options);
 
 }  // namespace voxstore::index

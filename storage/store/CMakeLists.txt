@@ -8,5 +8,6 @@ target_sources(voxstore_storage PRIVATE
   catalog_json.cc
   read_buffer_pool.cc
   writer_directory.cc
+  zstd_frame.cc
 )
 target_link_libraries(voxstore_storage PRIVATE nlohmann_json::nlohmann_json)
