@@ -131,14 +131,15 @@ std::string SeriesList(const std::map<std::string, std::vector<std::string>>& se
 Result<std::unique_ptr<VolumeSource>> OpenDicomSeriesSource(const std::string& directory,
                                                             const std::string& series) {
   gdcm::Directory listing;
-  listing.Load(directory, /*recursive=*/false);
+  // Load() counts the files; GetFilenames() may only be asked after a Load() that found some.
+  const bool any_files = listing.Load(directory, /*recursive=*/false) > 0;
   GdcmMessages messages;  // the scan's complaints about non-DICOM files are not ours to print
   gdcm::Scanner scanner;
   for (const gdcm::Tag& tag : {kSeriesUid, kPosition, kOrientation, kPixelSpacing, kRows, kColumns, kSamples,
                                kBitsAllocated, kBitsStored, kPixelRepresentation, kSlope, kIntercept}) {
     scanner.AddTag(tag);
   }
-  if (listing.GetFilenames().empty() || !scanner.Scan(listing.GetFilenames())) {
+  if (!any_files || listing.GetFilenames().empty() || !scanner.Scan(listing.GetFilenames())) {
     return Status::InvalidArgument(
         directory +
         ": is a directory with no DICOM files; a slice stack needs a slice pattern (e.g. CThead.%d)");
