@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <memory>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -49,12 +48,28 @@ TEST_F(CommandTest, EveryHelpExitsZeroOnStdout) {
   }
 }
 
+// Whether `help` shows a default "(=...)" with 6 or more digits after the decimal point. (A
+// hand-written scan: GCC 12's libstdc++ <regex> does not build warning-free under ASan.)
+bool HasLongFractionDefault(const std::string& help) {
+  for (size_t at = help.find("(="); at != std::string::npos; at = help.find("(=", at + 1)) {
+    const size_t end = help.find(')', at);
+    const std::string value = help.substr(at + 2, end == std::string::npos ? std::string::npos : end - at - 2);
+    const size_t dot = value.find('.');
+    if (dot != std::string::npos && value.size() - dot - 1 >= 6 &&
+        value.find_first_not_of("0123456789", dot + 1) == std::string::npos) {
+      return true;
+    }
+  }
+  return false;
+}
+
 TEST_F(CommandTest, HelpPrintsDefaultsAsTheyAreTyped) {
   // A double default printed at full precision (0.98999999999999999) is noise: no help has one.
-  const std::regex long_fraction(R"(\(=-?[0-9]*\.[0-9]{6,}\))");
+  EXPECT_TRUE(HasLongFractionDefault("--ert arg (=0.98999999999999999)"));
+  EXPECT_FALSE(HasLongFractionDefault("--ert arg (=0.99)"));
   for (const auto& args : EveryHelp()) {
     Run(args);
-    EXPECT_FALSE(std::regex_search(out_.str(), long_fraction)) << Joined(args) << ":\n" << out_.str();
+    EXPECT_FALSE(HasLongFractionDefault(out_.str())) << Joined(args) << ":\n" << out_.str();
   }
   ASSERT_EQ(Run({"render", "--help"}), 0);
   EXPECT_NE(out_.str().find("--ert arg (=0.99)"), std::string::npos) << out_.str();
