@@ -135,7 +135,7 @@ Result<MetacellMapSummary> MetacellMap::Write(FileSystem* fs, const std::string&
       char* word = table.data() + (id / 64) * 8;
       StoreLE<uint64_t>(word, LoadLE<uint64_t>(word) | (uint64_t{1} << (id % 64)));
       StoreLE<uint32_t>(locations + 4 * held, record_of[id]);
-      std::memcpy(subs + sub_bytes * held, sub_blocks.data() + sub_bytes * stored, sub_bytes);
+      if (sub_bytes > 0) std::memcpy(subs + sub_bytes * held, sub_blocks.data() + sub_bytes * stored, sub_bytes);
       ++held;
     }
     if (!constant) ++stored;
