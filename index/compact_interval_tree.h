@@ -35,8 +35,8 @@
 #include <string_view>
 #include <vector>
 
-#include "storage/base/scalar_type.h"
-#include "storage/base/status.h"
+#include "voxstore/scalar_type.h"
+#include "voxstore/status.h"
 #include "storage/metacell/metacell_grid.h"
 
 namespace voxstore::index {

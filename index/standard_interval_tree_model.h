@@ -20,7 +20,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "storage/base/scalar_type.h"
+#include "voxstore/scalar_type.h"
 #include "storage/metacell/metacell_grid.h"
 
 namespace voxstore::index {

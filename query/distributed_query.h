@@ -20,7 +20,7 @@
 #include "query/isosurface_query.h"
 #include "query/mesh_sink.h"
 #include "storage/base/communicator.h"
-#include "storage/file_system.h"
+#include "voxstore/file_system.h"
 
 namespace voxstore::query {
 

@@ -31,8 +31,8 @@
 #include "query/mesh_merger.h"
 #include "query/mesh_sink.h"
 #include "query/metacell_triangulator.h"
-#include "storage/base/progress.h"
-#include "storage/base/status.h"
+#include "voxstore/progress.h"
+#include "voxstore/status.h"
 #include "storage/metacell/metacell_grid.h"
 
 namespace voxstore::query {

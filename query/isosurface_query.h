@@ -19,7 +19,7 @@
 #include "index/step/time_step_reader.h"
 #include "query/isosurface.h"
 #include "query/mesh_sink.h"
-#include "storage/base/status.h"
+#include "voxstore/status.h"
 
 namespace voxstore::query {
 

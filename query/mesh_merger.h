@@ -20,7 +20,7 @@
 #include "query/edge_map.h"
 #include "query/mesh_sink.h"
 #include "query/metacell_triangulator.h"
-#include "storage/base/status.h"
+#include "voxstore/status.h"
 
 namespace voxstore::query {
 

@@ -14,7 +14,7 @@
 #include <utility>
 
 #include "query/mesh.h"
-#include "storage/base/status.h"
+#include "voxstore/status.h"
 
 namespace voxstore::query {
 

@@ -36,7 +36,7 @@
 
 #include "query/default_init_vector.h"
 #include "query/marching_cubes.h"
-#include "storage/base/status.h"
+#include "voxstore/status.h"
 #include "storage/metacell/metacell_grid.h"
 
 namespace voxstore::query {

@@ -11,8 +11,8 @@
 #include <string_view>
 
 #include "query/mesh.h"
-#include "storage/base/status.h"
-#include "storage/file_system.h"
+#include "voxstore/status.h"
+#include "voxstore/file_system.h"
 
 namespace voxstore::query {
 

@@ -23,8 +23,8 @@
 #include <string>
 
 #include "query/mesh_sink.h"
-#include "storage/base/status.h"
-#include "storage/file_system.h"
+#include "voxstore/status.h"
+#include "voxstore/file_system.h"
 
 namespace voxstore::query {
 

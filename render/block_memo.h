@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "render/block_cache.h"
-#include "storage/base/status.h"
+#include "voxstore/status.h"
 
 namespace voxstore::render {
 

@@ -14,14 +14,14 @@
 #include <string>
 
 #include "index/spatial/value_range.h"
-#include "storage/base/progress.h"
-#include "storage/base/scalar_type.h"
-#include "storage/base/status.h"
+#include "voxstore/progress.h"
+#include "voxstore/scalar_type.h"
+#include "voxstore/status.h"
 #include "storage/blocks/block_file_reader.h"
 #include "storage/blocks/block_format.h"
 #include "storage/blocks/block_grid.h"
-#include "storage/file_system.h"
-#include "storage/volume_source.h"
+#include "voxstore/file_system.h"
+#include "voxstore/volume_source.h"
 
 namespace voxstore::render {
 

@@ -11,8 +11,8 @@
 #include <string_view>
 
 #include "render/vec3.h"
-#include "storage/base/status.h"
-#include "storage/base/volume_info.h"
+#include "voxstore/status.h"
+#include "voxstore/volume_info.h"
 
 namespace voxstore::render {
 

@@ -28,7 +28,7 @@
 #include "render/frame_stats.h"
 #include "render/thread_team.h"
 #include "render/tile_schedule.h"
-#include "storage/base/status.h"
+#include "voxstore/status.h"
 
 namespace voxstore::render {
 

@@ -17,8 +17,8 @@
 #include "index/step/step_metacells.h"
 #include "render/block_cache.h"
 #include "render/block_source.h"
-#include "storage/base/status.h"
-#include "storage/file_system.h"
+#include "voxstore/status.h"
+#include "voxstore/file_system.h"
 
 namespace voxstore::render {
 

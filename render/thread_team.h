@@ -8,7 +8,7 @@
 #include <thread>
 #include <vector>
 
-#include "storage/base/status.h"
+#include "voxstore/status.h"
 
 namespace voxstore::render {
 

@@ -21,7 +21,7 @@
 #include <string_view>
 #include <vector>
 
-#include "storage/base/status.h"
+#include "voxstore/status.h"
 
 namespace voxstore::render {
 

@@ -7,7 +7,7 @@
 #include <mutex>
 #include <set>
 
-#include "storage/file_system.h"
+#include "voxstore/file_system.h"
 
 namespace voxstore {
 namespace {

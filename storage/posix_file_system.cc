@@ -11,7 +11,7 @@
 #include <cstring>
 
 #include "storage/base/aligned_buffer.h"
-#include "storage/file_system.h"
+#include "voxstore/file_system.h"
 
 namespace voxstore {
 namespace {

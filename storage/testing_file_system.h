@@ -24,7 +24,7 @@
 #include <string>
 #include <vector>
 
-#include "storage/file_system.h"
+#include "voxstore/file_system.h"
 
 namespace voxstore {
 

@@ -11,8 +11,8 @@
 
 #include <boost/program_options.hpp>
 
-#include "storage/base/status.h"
-#include "storage/file_system.h"
+#include "voxstore/status.h"
+#include "voxstore/file_system.h"
 
 namespace voxstore::tools {
 

@@ -25,8 +25,8 @@
 #include "render/image.h"
 #include "render/raster/rasterizer.h"
 #include "storage/base/communicator.h"
-#include "storage/base/status.h"
-#include "storage/file_system.h"
+#include "voxstore/status.h"
+#include "voxstore/file_system.h"
 
 namespace voxstore::tools {
 

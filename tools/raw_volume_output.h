@@ -6,10 +6,10 @@
 
 #include <string>
 
-#include "storage/base/progress.h"
-#include "storage/base/status.h"
-#include "storage/file_system.h"
-#include "storage/volume_source.h"
+#include "voxstore/progress.h"
+#include "voxstore/status.h"
+#include "voxstore/file_system.h"
+#include "voxstore/volume_source.h"
 
 namespace voxstore::tools {
 

@@ -10,10 +10,10 @@
 
 #include "index/step/step_metacells.h"
 #include "render/paged_volume.h"
-#include "storage/base/scalar_type.h"
-#include "storage/base/status.h"
-#include "storage/base/volume_info.h"
-#include "storage/file_system.h"
+#include "voxstore/scalar_type.h"
+#include "voxstore/status.h"
+#include "voxstore/volume_info.h"
+#include "voxstore/file_system.h"
 
 namespace voxstore::tools {
 

@@ -1,13 +1,13 @@
 // The command-line options that name an input volume (ingest, and any command that reads one),
-// turned into a SourceSpec (storage/volume_source.h).
+// turned into a SourceSpec (voxstore/volume_source.h).
 #pragma once
 
 #include <string>
 
 #include <boost/program_options.hpp>
 
-#include "storage/base/status.h"
-#include "storage/volume_source.h"
+#include "voxstore/status.h"
+#include "voxstore/volume_source.h"
 
 namespace voxstore::tools {
 

@@ -8,7 +8,7 @@
 #include <mutex>
 #include <string>
 
-#include "storage/base/progress.h"
+#include "voxstore/progress.h"
 
 namespace voxstore::tools {
 

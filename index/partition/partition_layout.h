@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "storage/base/status.h"
-#include "storage/file_system.h"
+#include "voxstore/status.h"
+#include "voxstore/file_system.h"
 #include "storage/store/catalog.h"
 
 namespace voxstore::index {

@@ -15,7 +15,7 @@
 #include <span>
 
 #include "index/spatial/value_range.h"
-#include "storage/base/scalar_type.h"
+#include "voxstore/scalar_type.h"
 
 namespace voxstore::index {
 

@@ -37,9 +37,9 @@
 
 #include "index/spatial/bono_tree.h"
 #include "index/spatial/value_range.h"
-#include "storage/base/scalar_type.h"
-#include "storage/base/status.h"
-#include "storage/file_system.h"
+#include "voxstore/scalar_type.h"
+#include "voxstore/status.h"
+#include "voxstore/file_system.h"
 #include "storage/metacell/metacell_grid.h"
 #include "storage/store/brick_format.h"
 

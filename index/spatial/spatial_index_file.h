@@ -31,12 +31,12 @@
 
 #include "index/spatial/block_octree.h"
 #include "index/spatial/bono_tree.h"
-#include "storage/base/progress.h"
-#include "storage/base/scalar_type.h"
-#include "storage/base/status.h"
+#include "voxstore/progress.h"
+#include "voxstore/scalar_type.h"
+#include "voxstore/status.h"
 #include "storage/blocks/block_file_reader.h"
 #include "storage/blocks/block_grid.h"
-#include "storage/file_system.h"
+#include "voxstore/file_system.h"
 
 namespace voxstore::index {
 

@@ -13,8 +13,8 @@
 #include <string>
 
 #include "index/step/step_metacells.h"
-#include "storage/base/status.h"
-#include "storage/volume_source.h"
+#include "voxstore/status.h"
+#include "voxstore/volume_source.h"
 
 namespace voxstore::index {
 

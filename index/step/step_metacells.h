@@ -20,9 +20,9 @@
 
 #include "index/spatial/metacell_map.h"
 #include "index/step/record_chunk_cache.h"
-#include "storage/base/status.h"
-#include "storage/base/volume_info.h"
-#include "storage/file_system.h"
+#include "voxstore/status.h"
+#include "voxstore/volume_info.h"
+#include "voxstore/file_system.h"
 #include "storage/metacell/metacell_grid.h"
 #include "storage/store/brick_file_reader.h"
 

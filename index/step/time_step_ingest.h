@@ -27,13 +27,13 @@
 
 #include "index/compact_interval_tree.h"
 #include "index/spatial/value_range.h"
-#include "storage/base/progress.h"
-#include "storage/base/status.h"
-#include "storage/file_system.h"
+#include "voxstore/progress.h"
+#include "voxstore/status.h"
+#include "voxstore/file_system.h"
 #include "storage/store/brick_file_writer.h"
 #include "storage/metacell/metacell_grid.h"
 #include "storage/store/catalog.h"
-#include "storage/volume_source.h"
+#include "voxstore/volume_source.h"
 
 namespace voxstore::index {
 

@@ -7,8 +7,8 @@
 #include <memory>
 
 #include "index/compact_interval_tree.h"
-#include "storage/base/status.h"
-#include "storage/file_system.h"
+#include "voxstore/status.h"
+#include "voxstore/file_system.h"
 #include "storage/metacell/metacell_grid.h"
 #include "storage/store/brick_file_reader.h"
 #include "storage/store/catalog.h"

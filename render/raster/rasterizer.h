@@ -21,7 +21,7 @@
 
 #include "render/camera.h"
 #include "render/image.h"
-#include "storage/base/status.h"
+#include "voxstore/status.h"
 
 namespace voxstore::render {
 

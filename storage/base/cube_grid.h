@@ -14,8 +14,8 @@
 #include <cstdint>
 #include <string_view>
 
-#include "storage/base/status.h"
-#include "storage/base/volume_info.h"
+#include "voxstore/status.h"
+#include "voxstore/volume_info.h"
 
 namespace voxstore {
 

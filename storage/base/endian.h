@@ -6,9 +6,9 @@
 #include <cstdint>
 #include <cstring>
 
-namespace voxstore {
+#include "voxstore/scalar_type.h"
 
-enum class Endian { kLittle, kBig };
+namespace voxstore {
 
 inline constexpr Endian kNativeEndian = std::endian::native == std::endian::little ? Endian::kLittle : Endian::kBig;
 

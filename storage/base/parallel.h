@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <functional>
 
-#include "storage/base/status.h"
+#include "voxstore/status.h"
 
 namespace voxstore {
 

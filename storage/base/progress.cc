@@ -1,4 +1,4 @@
-#include "storage/base/progress.h"
+#include "voxstore/progress.h"
 
 namespace voxstore {
 

@@ -1,4 +1,4 @@
-#include "storage/base/scalar_type.h"
+#include "voxstore/scalar_type.h"
 
 namespace voxstore {
 

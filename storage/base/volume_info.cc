@@ -1,4 +1,4 @@
-#include "storage/base/volume_info.h"
+#include "voxstore/volume_info.h"
 
 #include <charconv>
 #include <limits>

@@ -12,11 +12,11 @@
 #include <string>
 #include <vector>
 
-#include "storage/base/scalar_type.h"
-#include "storage/base/status.h"
+#include "voxstore/scalar_type.h"
+#include "voxstore/status.h"
 #include "storage/blocks/block_format.h"
 #include "storage/blocks/block_grid.h"
-#include "storage/file_system.h"
+#include "voxstore/file_system.h"
 
 namespace voxstore {
 

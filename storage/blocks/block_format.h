@@ -11,9 +11,9 @@
 #include <cstdint>
 #include <string>
 
-#include "storage/base/scalar_type.h"
-#include "storage/base/status.h"
-#include "storage/base/volume_info.h"
+#include "voxstore/scalar_type.h"
+#include "voxstore/status.h"
+#include "voxstore/volume_info.h"
 
 namespace voxstore {
 

@@ -12,8 +12,8 @@
 #pragma once
 
 #include "storage/base/cube_grid.h"
-#include "storage/base/status.h"
-#include "storage/base/volume_info.h"
+#include "voxstore/status.h"
+#include "voxstore/volume_info.h"
 
 namespace voxstore {
 

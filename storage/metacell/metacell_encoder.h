@@ -19,10 +19,10 @@
 #include <cstdint>
 #include <functional>
 
-#include "storage/base/progress.h"
-#include "storage/base/status.h"
+#include "voxstore/progress.h"
+#include "voxstore/status.h"
 #include "storage/metacell/metacell_grid.h"
-#include "storage/volume_source.h"
+#include "voxstore/volume_source.h"
 
 namespace voxstore {
 

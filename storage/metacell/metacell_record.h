@@ -13,7 +13,7 @@
 #include <cstring>
 
 #include "storage/base/endian.h"
-#include "storage/base/scalar_type.h"
+#include "voxstore/scalar_type.h"
 #include "storage/metacell/metacell_grid.h"
 
 namespace voxstore {

@@ -10,9 +10,9 @@
 #include <cstdint>
 #include <string>
 
-#include "storage/base/status.h"
-#include "storage/base/volume_info.h"
-#include "storage/volume_source.h"
+#include "voxstore/status.h"
+#include "voxstore/volume_info.h"
+#include "voxstore/volume_source.h"
 
 namespace voxstore::procedural {
 

@@ -31,10 +31,10 @@
 #include <string>
 #include <vector>
 
-#include "storage/base/scalar_type.h"
-#include "storage/base/status.h"
-#include "storage/base/volume_info.h"
-#include "storage/volume_source.h"
+#include "voxstore/scalar_type.h"
+#include "voxstore/status.h"
+#include "voxstore/volume_info.h"
+#include "voxstore/volume_source.h"
 
 namespace voxstore {
 

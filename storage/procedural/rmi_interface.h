@@ -18,7 +18,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "storage/base/volume_info.h"
+#include "voxstore/volume_info.h"
 
 namespace voxstore::procedural {
 

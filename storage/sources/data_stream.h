@@ -13,8 +13,8 @@
 #include <string>
 #include <string_view>
 
-#include "storage/base/status.h"
-#include "storage/file_system.h"
+#include "voxstore/status.h"
+#include "voxstore/file_system.h"
 
 namespace voxstore {
 

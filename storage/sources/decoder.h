@@ -9,8 +9,8 @@
 #include <cstdint>
 #include <memory>
 
-#include "storage/base/status.h"
-#include "storage/file_system.h"
+#include "voxstore/status.h"
+#include "voxstore/file_system.h"
 #include "storage/sources/data_stream.h"
 
 namespace voxstore {

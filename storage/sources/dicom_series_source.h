@@ -18,8 +18,8 @@
 #include <memory>
 #include <string>
 
-#include "storage/base/status.h"
-#include "storage/volume_source.h"
+#include "voxstore/status.h"
+#include "voxstore/volume_source.h"
 
 namespace voxstore {
 

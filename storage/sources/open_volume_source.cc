@@ -1,9 +1,9 @@
-// OpenVolumeSource (storage/volume_source.h): picks the format from the spec.
+// OpenVolumeSource (voxstore/volume_source.h): picks the format from the spec.
 #include "storage/sources/metaimage_source.h"
 #include "storage/sources/nrrd_source.h"
 #include "storage/sources/raw_source.h"
 #include "storage/sources/slice_stack_source.h"
-#include "storage/volume_source.h"
+#include "voxstore/volume_source.h"
 #ifdef VOXSTORE_HAVE_NIFTI
 #include "storage/sources/nifti_source.h"
 #endif

@@ -9,8 +9,8 @@
 #include <memory>
 #include <string>
 
-#include "storage/base/scalar_type.h"
-#include "storage/volume_source.h"
+#include "voxstore/scalar_type.h"
+#include "voxstore/volume_source.h"
 
 namespace voxstore {
 

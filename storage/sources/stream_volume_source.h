@@ -11,11 +11,11 @@
 #include <string>
 
 #include "storage/base/endian.h"
-#include "storage/base/status.h"
-#include "storage/base/volume_info.h"
-#include "storage/file_system.h"
+#include "voxstore/status.h"
+#include "voxstore/volume_info.h"
+#include "voxstore/file_system.h"
 #include "storage/sources/data_stream.h"
-#include "storage/volume_source.h"
+#include "voxstore/volume_source.h"
 
 namespace voxstore {
 

@@ -15,9 +15,9 @@
 #include <memory>
 #include <string>
 
-#include "storage/base/status.h"
-#include "storage/file_system.h"
-#include "storage/volume_source.h"
+#include "voxstore/status.h"
+#include "voxstore/file_system.h"
+#include "voxstore/volume_source.h"
 
 namespace voxstore {
 

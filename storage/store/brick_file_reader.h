@@ -40,8 +40,8 @@
 #include <string>
 #include <vector>
 
-#include "storage/base/status.h"
-#include "storage/file_system.h"
+#include "voxstore/status.h"
+#include "voxstore/file_system.h"
 #include "storage/store/brick_format.h"
 #include "storage/store/read_buffer_pool.h"
 

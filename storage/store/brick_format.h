@@ -16,7 +16,7 @@
 #include <optional>
 #include <string_view>
 
-#include "storage/base/status.h"
+#include "voxstore/status.h"
 
 namespace voxstore {
 

@@ -34,9 +34,9 @@
 #include <string_view>
 #include <vector>
 
-#include "storage/base/status.h"
-#include "storage/base/volume_info.h"
-#include "storage/file_system.h"
+#include "voxstore/status.h"
+#include "voxstore/volume_info.h"
+#include "voxstore/file_system.h"
 #include "storage/store/brick_format.h"
 #include "storage/store/writer_directory.h"
 

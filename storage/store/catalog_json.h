@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "storage/base/status.h"
+#include "voxstore/status.h"
 #include "storage/store/catalog.h"
 
 namespace voxstore {

@@ -21,8 +21,8 @@
 #include <optional>
 #include <string>
 
-#include "storage/base/status.h"
-#include "storage/file_system.h"
+#include "voxstore/status.h"
+#include "voxstore/file_system.h"
 
 namespace voxstore {
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <string_view>
 
-#include "storage/base/status.h"
+#include "voxstore/status.h"
 
 namespace voxstore {
 

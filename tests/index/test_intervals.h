@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-#include "storage/base/scalar_type.h"
+#include "voxstore/scalar_type.h"
 #include "storage/metacell/metacell_encoder.h"
 #include "storage/metacell/metacell_record.h"
 #include "tests/support/memory_volume_source.h"

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "storage/base/volume_info.h"
+#include "voxstore/volume_info.h"
 #include "storage/metacell/metacell_grid.h"
 
 namespace voxstore::query::testing {

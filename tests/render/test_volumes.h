@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "storage/volume_source.h"
+#include "voxstore/volume_source.h"
 
 namespace voxstore::testing {
 

@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "storage/file_system.h"
+#include "voxstore/file_system.h"
 #include "tests/support/test_support.h"
 
 namespace voxstore {

@@ -1,4 +1,4 @@
-#include "storage/file_system.h"
+#include "voxstore/file_system.h"
 
 #include "storage/base/aligned_buffer.h"
 

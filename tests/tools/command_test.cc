@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "storage/file_system.h"
+#include "voxstore/file_system.h"
 #include "tools/command.h"
 
 namespace voxstore::tools {

@@ -6,7 +6,7 @@
 
 #include <sstream>
 
-#include "storage/volume_source.h"
+#include "voxstore/volume_source.h"
 #include "tests/storage/sources/python_writer.h"
 #include "tests/storage/sources/source_test_util.h"
 #include "tests/support/test_support.h"

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "storage/base/endian.h"
-#include "storage/file_system.h"
+#include "voxstore/file_system.h"
 #include "storage/procedural/procedural_source.h"
 #include "tools/command.h"
 

@@ -17,7 +17,7 @@
 #include <memory>
 
 #include "storage/base/communicator.h"
-#include "storage/base/status.h"
+#include "voxstore/status.h"
 
 namespace voxstore::tools {
 

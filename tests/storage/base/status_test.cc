@@ -1,6 +1,6 @@
-// Status and Result<T> (storage/base/status.h): messages with context, and the asserts that catch
+// Status and Result<T> (voxstore/status.h): messages with context, and the asserts that catch
 // a misused Result in a build with assertions (CMAKE_BUILD_TYPE=Debug; .ci/run's Debug stage).
-#include "storage/base/status.h"
+#include "voxstore/status.h"
 
 #include <gtest/gtest.h>
 

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "storage/file_system.h"
-#include "storage/volume_source.h"
+#include "voxstore/file_system.h"
+#include "voxstore/volume_source.h"
 #include "tests/support/test_support.h"
 
 namespace voxstore {

@@ -11,10 +11,10 @@
 #include <vector>
 
 #include "storage/base/endian.h"
-#include "storage/base/scalar_type.h"
-#include "storage/base/volume_info.h"
-#include "storage/file_system.h"
-#include "storage/volume_source.h"
+#include "voxstore/scalar_type.h"
+#include "voxstore/volume_info.h"
+#include "voxstore/file_system.h"
+#include "voxstore/volume_source.h"
 
 namespace voxstore::testing {
 

@@ -20,6 +20,9 @@ enum class ScalarType : uint8_t {  // stored on disk; never renumber
   kFloat32 = 4,
 };
 
+// Byte order of the samples in a file (raw files, slice stacks); voxstore writes little-endian.
+enum class Endian { kLittle, kBig };
+
 // Size in bytes of one sample.
 size_t ScalarSize(ScalarType type);
 // "uint8", "uint16", "int16", "float32".

@@ -9,8 +9,8 @@
 #include <cstdint>
 #include <string>
 
-#include "storage/base/scalar_type.h"
-#include "storage/base/status.h"
+#include "voxstore/scalar_type.h"
+#include "voxstore/status.h"
 
 namespace voxstore {
 

@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-#include "storage/base/status.h"
+#include "voxstore/status.h"
 
 namespace voxstore {
 

@@ -13,10 +13,9 @@
 #include <optional>
 #include <string>
 
-#include "storage/base/endian.h"
-#include "storage/base/status.h"
-#include "storage/base/volume_info.h"
-#include "storage/file_system.h"
+#include "voxstore/status.h"
+#include "voxstore/volume_info.h"
+#include "voxstore/file_system.h"
 
 namespace voxstore {
 
