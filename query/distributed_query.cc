@@ -7,7 +7,7 @@
 #include <type_traits>
 
 #include "index/partition/span_space_striping.h"
-#include "index/step/partitioned_reader.h"
+#include "index/store/store_step.h"
 #include "storage/base/endian.h"
 
 namespace voxstore::query {
@@ -263,23 +263,23 @@ Status ServePulls(Communicator& comm, PieceReader* reader, size_t chunk_bytes) {
 
 }  // namespace
 
-Result<index::TimeStep> OpenRankTimeStep(Communicator& comm, FileSystem* fs, const std::string& store,
-                                         int64_t timestep, const FileOptions& brick_file_options) {
-  std::optional<Result<index::TimeStep>> step;
-  Status mine;
-  auto opened = index::OpenPartitionedStore(fs, store);
-  if (!opened.ok()) {
-    mine = opened.status();
-  } else if (opened->partitions() != comm.size()) {
-    mine = Status::InvalidArgument("store " + store + " has " + std::to_string(opened->partitions()) +
-                                   " partition(s); run " + std::to_string(opened->partitions()) + " rank(s), not " +
-                                   std::to_string(comm.size()));
+Result<RankStep> OpenRankStep(Communicator& comm, const Store& store, int64_t timestep, const OpenStepOptions& options) {
+  RankStep mine;
+  Status status;
+  auto step = store.OpenStep(timestep, options);
+  if (!step.ok()) {
+    status = step.status();
+  } else if (const index::StoreStep& opened = index::AsStoreStep(**step); opened.partitions() != comm.size()) {
+    status = Status::InvalidArgument("store " + store.path() + " has " + std::to_string(opened.partitions()) +
+                                     " partition(s); run " + std::to_string(opened.partitions()) + " rank(s), not " +
+                                     std::to_string(comm.size()));
   } else {
-    step.emplace(index::OpenPartitionTimeStep(fs, *opened, comm.rank(), timestep, brick_file_options));
-    mine = step->status();
+    auto partition = opened.Partition(comm.rank());
+    status = partition.status();
+    if (partition.ok()) mine = RankStep{std::move(*step), *partition};
   }
-  VOXSTORE_RETURN_IF_ERROR(AgreeOnStatus(comm, kTagOpen, mine));
-  return std::move(*step);
+  VOXSTORE_RETURN_IF_ERROR(AgreeOnStatus(comm, kTagOpen, status));
+  return mine;
 }
 
 Status RunDistributedQuery(Communicator& comm, const index::TimeStep& step, double iso, const QueryOptions& options,

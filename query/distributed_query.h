@@ -13,14 +13,16 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "index/step/time_step_reader.h"
 #include "query/isosurface_query.h"
-#include "query/mesh_sink.h"
+#include "voxstore/query.h"
 #include "storage/base/communicator.h"
 #include "voxstore/file_system.h"
+#include "voxstore/store.h"
 
 namespace voxstore::query {
 
@@ -39,11 +41,17 @@ struct DistributedQueryResult {
   BalanceStats balance;            // rank 0 only
 };
 
-// Every rank opens partition comm.rank() of `store` at `timestep`. All ranks return the same error
-// when any rank fails, e.g. "rank 0: store S has 4 partitions; run 4 ranks, not 2". A plain store
+// One rank's share of a time step: the opened step and its partition comm.rank().
+struct RankStep {
+  std::shared_ptr<const Step> step;
+  const index::TimeStep* partition = nullptr;  // owned by `step`
+};
+
+// Every rank opens `timestep` of `store` and its partition comm.rank(). All ranks return the same
+// error when any rank fails, e.g. "store S has 4 partitions; run 4 ranks, not 2". A plain store
 // counts as one partition.
-Result<index::TimeStep> OpenRankTimeStep(Communicator& comm, FileSystem* fs, const std::string& store,
-                                         int64_t timestep, const FileOptions& brick_file_options = {});
+Result<RankStep> OpenRankStep(Communicator& comm, const Store& store, int64_t timestep,
+                              const OpenStepOptions& options = {});
 
 // Runs the (step, iso) query of this rank into `sink` (which RunIsosurfaceQuery finishes on
 // success), agrees on the outcome and gathers the statistics to rank 0. A non-OK return is the

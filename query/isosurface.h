@@ -29,7 +29,7 @@
 #include <vector>
 
 #include "query/mesh_merger.h"
-#include "query/mesh_sink.h"
+#include "voxstore/query.h"
 #include "query/metacell_triangulator.h"
 #include "voxstore/progress.h"
 #include "voxstore/status.h"

@@ -1,7 +1,6 @@
 #include "query/isosurface_query.h"
 
 #include <chrono>
-#include <cmath>
 #include <condition_variable>
 #include <deque>
 #include <mutex>
@@ -142,19 +141,6 @@ Status Triangulate(const index::TimeStep& step, double iso, const QueryOptions& 
 }
 
 }  // namespace
-
-Status ValidateIsovalue(double iso, ScalarType type) {
-  if (std::isnan(iso) || !std::isfinite(iso))
-    return Status::InvalidArgument("isovalue " + std::to_string(iso) + ": expected a finite number");
-  const double lo = ScalarTypeLowest(type), hi = ScalarTypeMax(type);
-  if (iso < lo || iso > hi) {
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "isovalue %g: outside the range of %s (%g..%g)", iso,
-                  std::string(ScalarTypeName(type)).c_str(), lo, hi);
-    return Status::InvalidArgument(buf);
-  }
-  return Status::Ok();
-}
 
 Status RunIsosurfaceQuery(const index::TimeStep& step, double iso, const QueryOptions& options,
                           MeshSink* sink, QueryStats* stats) {

@@ -18,36 +18,10 @@
 
 #include "index/step/time_step_reader.h"
 #include "query/isosurface.h"
-#include "query/mesh_sink.h"
+#include "voxstore/query.h"
 #include "voxstore/status.h"
 
 namespace voxstore::query {
-
-struct QueryOptions {
-  bool normals = false;
-  int threads = 0;                      // triangulation threads; 0 = all hardware threads
-  size_t batch_bytes = size_t{4} << 20; // records handed from the reader to the triangulation at once
-                                        // (the first batches of a query are smaller, see the .cc)
-  int queue_batches = 4;                // batches in flight between reader and triangulation
-  bool triangulate = true;              // false: retrieve the active records only (I/O benchmarks)
-};
-
-struct QueryStats {
-  uint64_t active_metacells = 0;
-  uint64_t ranges = 0;            // brick ranges the index returned
-  uint64_t bytes_read = 0;        // bytes requested from the brick file
-  uint64_t active_bytes = 0;      // active_metacells × record bytes (what an ideal read would fetch)
-  uint64_t requests = 0;          // read requests issued
-  uint64_t triangles = 0, vertices = 0;
-  int64_t active_cells = 0;
-  double retrieval_seconds = 0;      // reader thread: index walk + reads + checksums + decompression
-  double triangulation_seconds = 0;  // extractor time outside the sink
-  double output_seconds = 0;         // time inside the sink (writing the mesh)
-  double total_seconds = 0;          // wall time of the whole query
-};
-
-// Checks that λ is a finite value inside the range of `type` (one-line error naming it otherwise).
-Status ValidateIsovalue(double iso, ScalarType type);
 
 // Runs the query and finishes the sink on success (with triangulate == false the sink gets
 // nothing and is not finished; stats count the retrieval only). On failure (a corrupt chunk, a sink error) the

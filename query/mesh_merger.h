@@ -18,7 +18,7 @@
 
 #include "query/default_init_vector.h"
 #include "query/edge_map.h"
-#include "query/mesh_sink.h"
+#include "voxstore/query.h"
 #include "query/metacell_triangulator.h"
 #include "voxstore/status.h"
 

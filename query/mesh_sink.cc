@@ -1,8 +1,8 @@
-#include "query/mesh_sink.h"
+#include "voxstore/query.h"
 
 #include <string>
 
-namespace voxstore::query {
+namespace voxstore {
 namespace {
 
 Status CheckVertexArrays(std::span<const float> positions, std::span<const float> normals) {
@@ -72,4 +72,4 @@ Status MemoryMeshSink::Finish() {
   return Status::Ok();
 }
 
-}  // namespace voxstore::query
+}  // namespace voxstore

@@ -10,7 +10,7 @@
 #include <string>
 #include <string_view>
 
-#include "query/mesh.h"
+#include "voxstore/query.h"
 #include "voxstore/status.h"
 #include "voxstore/file_system.h"
 

@@ -22,7 +22,7 @@
 #include <span>
 #include <string>
 
-#include "query/mesh_sink.h"
+#include "voxstore/query.h"
 #include "voxstore/status.h"
 #include "voxstore/file_system.h"
 

@@ -2,6 +2,7 @@
 
 #include <vector>
 
+#include "index/store/store_step.h"
 #include "render/brick_block_source.h"
 #include "storage/blocks/block_format.h"
 
@@ -34,9 +35,10 @@ Result<std::unique_ptr<PagedVolume>> OpenPagedVolume(FileSystem* fs, const std::
   return std::make_unique<PagedVolume>(std::move(source), cache_budget_bytes, std::move(stored));
 }
 
-Result<std::unique_ptr<PagedVolume>> OpenStepPagedVolume(FileSystem* fs,
-                                                         std::shared_ptr<const index::StepMetacells> step, int b,
-                                                         size_t cache_budget_bytes) {
+Result<std::unique_ptr<PagedVolume>> OpenStepPagedVolume(const Step& opened, int b, size_t cache_budget_bytes) {
+  const index::StoreStep& store_step = index::AsStoreStep(opened);
+  FileSystem* fs = store_step.fs();
+  VOXSTORE_ASSIGN_OR_RETURN(std::shared_ptr<const index::StepMetacells> step, store_step.Metacells());
   if (step->parts.empty()) {
     const std::string block_file = JoinPath(step->block_dir, BlockFileName(b));
     if (!fs->FileExists(block_file)) {

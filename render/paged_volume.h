@@ -14,11 +14,11 @@
 
 #include "index/spatial/bono_tree.h"
 #include "index/spatial/spatial_index_file.h"
-#include "index/step/step_metacells.h"
 #include "render/block_cache.h"
 #include "render/block_source.h"
 #include "voxstore/status.h"
 #include "voxstore/file_system.h"
+#include "voxstore/store.h"
 
 namespace voxstore::render {
 
@@ -50,8 +50,6 @@ Result<std::unique_ptr<PagedVolume>> OpenPagedVolume(FileSystem* fs, const std::
 // Opens a time step's blocks of size b: paged from its bricks (render/brick_block_source.h), or,
 // for a step written by an earlier version, from its block files ("...: no block file ..." when
 // that step lacks the size).
-Result<std::unique_ptr<PagedVolume>> OpenStepPagedVolume(FileSystem* fs,
-                                                         std::shared_ptr<const index::StepMetacells> step, int b,
-                                                         size_t cache_budget_bytes);
+Result<std::unique_ptr<PagedVolume>> OpenStepPagedVolume(const Step& step, int b, size_t cache_budget_bytes);
 
 }  // namespace voxstore::render

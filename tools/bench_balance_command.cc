@@ -13,7 +13,7 @@
 #include <ostream>
 
 #include "index/partition/span_space_striping.h"
-#include "index/step/partitioned_reader.h"
+#include "index/store/store_step.h"
 #include "storage/metacell/metacell_record.h"
 #include "tools/bench_command.h"
 #include "tools/cli_values.h"
@@ -28,14 +28,15 @@ constexpr int kPartitionCounts[] = {2, 4, 8, 16};
 constexpr int kDefaultIsovalues = 11;  // as many as the dissertation's tables
 
 // The intervals of every stored metacell of `timestep`, over all partitions.
-Result<std::vector<MetacellInterval>> StepIntervals(FileSystem* fs, const index::PartitionedStore& store,
-                                                    int64_t timestep) {
+Result<std::vector<MetacellInterval>> StepIntervals(const Store& store, int64_t timestep) {
   std::vector<MetacellInterval> out;
-  for (int r = 0; r < store.partitions(); ++r) {
-    VOXSTORE_ASSIGN_OR_RETURN(index::TimeStep step, index::OpenPartitionTimeStep(fs, store, r, timestep));
-    const size_t rb = step.bricks->record_bytes();
-    VOXSTORE_RETURN_IF_ERROR(step.bricks->ReadRecords(0, step.bricks->record_count(), [&](const char* records, size_t n) {
-      for (size_t i = 0; i < n; ++i) out.push_back(RecordInterval(records + i * rb, step.type));
+  VOXSTORE_ASSIGN_OR_RETURN(std::shared_ptr<const Step> opened, store.OpenStep(timestep));
+  const index::StoreStep& step = index::AsStoreStep(*opened);
+  for (int r = 0; r < step.partitions(); ++r) {
+    VOXSTORE_ASSIGN_OR_RETURN(const index::TimeStep* part, step.Partition(r));
+    const size_t rb = part->bricks->record_bytes();
+    VOXSTORE_RETURN_IF_ERROR(part->bricks->ReadRecords(0, part->bricks->record_count(), [&](const char* records, size_t n) {
+      for (size_t i = 0; i < n; ++i) out.push_back(RecordInterval(records + i * rb, part->type));
       return Status::Ok();
     }));
   }
@@ -81,18 +82,22 @@ int RunBenchBalance(const std::vector<std::string>& args, CommandContext& ctx) {
     if (!parsed.ok()) return ReportError("bench balance", parsed.status(), ctx);
     sweep = *parsed;
   }
-  auto opened = index::OpenPartitionedStore(ctx.fs, store);
+  auto opened = Store::Open(store, ctx.fs);
   if (!opened.ok()) return ReportError("bench balance", opened.status(), ctx);
-  std::vector<int64_t> steps = opened->catalog.timesteps();
+  auto description = (*opened)->Describe();
+  if (!description.ok()) return ReportError("bench balance", description.status(), ctx);
+  auto listed = (*opened)->Timesteps();
+  if (!listed.ok()) return ReportError("bench balance", listed.status(), ctx);
+  std::vector<int64_t> steps = *listed;
   if (!timesteps.empty()) {
     auto parsed = ParseIntRange("timestep", timesteps);
     if (!parsed.ok()) return ReportError("bench balance", parsed.status(), ctx);
     steps = *parsed;
   }
-  const ScalarType type = opened->catalog.description().volume.type;
+  const ScalarType type = description->volume.type;
 
   for (int64_t t : steps) {
-    auto intervals = StepIntervals(ctx.fs, *opened, t);
+    auto intervals = StepIntervals(**opened, t);
     if (!intervals.ok()) return ReportError("bench balance", intervals.status(), ctx);
     const std::vector<double> values = sweep.empty() ? DefaultIsovalues(*intervals, type) : sweep;
     const uint64_t n = intervals->size();

@@ -119,7 +119,7 @@ int RunBenchIo(const std::vector<std::string>& args, CommandContext& ctx) {
   // and with the reader's default, so that load hits all three alike.
   const int default_depth = std::max(1, query_depth);
   std::vector<double> retrieval_sync;
-  query::QueryOptions qo;
+  QueryOptions qo;
   qo.triangulate = false;
   uint64_t bytes_read = 0;
   for (int r = 0; r < repeats; ++r) {
@@ -136,8 +136,8 @@ int RunBenchIo(const std::vector<std::string>& args, CommandContext& ctx) {
       double seconds = 0;
       bytes_read = 0;
       for (double iso : sweep) {
-        query::QueryStats stats;
-        query::CountingMeshSink sink;
+        QueryStats stats;
+        CountingMeshSink sink;
         Status q = query::RunIsosurfaceQuery(*step, iso, qo, &sink, &stats);
         if (!q.ok()) return fail(q);
         seconds += stats.retrieval_seconds;

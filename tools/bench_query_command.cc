@@ -61,9 +61,9 @@ int RunBenchQuery(const std::vector<std::string>& args, CommandContext& ctx) {
   for (double iso : *sweep) {
     std::vector<double> scan_s, query_s;
     uint64_t scan_triangles = 0, scan_vertices = 0;
-    query::QueryStats q;
+    QueryStats q;
     for (int r = 0; r < repeats; ++r) {
-      query::CountingMeshSink scan_sink;
+      CountingMeshSink scan_sink;
       query::IsosurfaceStats scan;
       query::IsosurfaceOptions io;
       io.threads = threads;
@@ -74,8 +74,8 @@ int RunBenchQuery(const std::vector<std::string>& args, CommandContext& ctx) {
       scan_s.push_back(scan.seconds);
       scan_triangles = scan.triangles;
       scan_vertices = scan.vertices;
-      query::CountingMeshSink query_sink;
-      query::QueryOptions qo;
+      CountingMeshSink query_sink;
+      QueryOptions qo;
       qo.threads = threads;
       s = query::RunIsosurfaceQuery(*step, iso, qo, &query_sink, &q);
       if (!s.ok()) return ReportError("bench query", s, ctx);

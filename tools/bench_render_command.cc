@@ -16,6 +16,7 @@
 
 #include "render/camera.h"
 #include "render/iso_renderer.h"
+#include "render/paged_volume.h"
 #include "tools/bench_command.h"
 #include "tools/cli_values.h"
 #include "tools/format.h"
@@ -45,8 +46,8 @@ struct Key {
 
 class RenderBench {
  public:
-  RenderBench(FileSystem* fs, StoreStep step, double iso, size_t budget, int repeats, Progress* progress)
-      : fs_(fs), step_(std::move(step)), iso_(iso), budget_(budget), repeats_(repeats), progress_(progress) {}
+  RenderBench(std::shared_ptr<const Step> step, double iso, size_t budget, int repeats, Progress* progress)
+      : step_(std::move(step)), iso_(iso), budget_(budget), repeats_(repeats), progress_(progress) {}
 
   // Renders the six views of `kind` at size² with k and threads; the k = 0 run of a (size, kind)
   // is the reference whose hit pixels every other run must reproduce.
@@ -56,8 +57,8 @@ class RenderBench {
     int view = 0;
     for (double phi : kPhis) {
       for (double theta : kThetas) {
-        const render::Camera camera = render::MakeViewCamera(kind, phi, theta, step_.info.dims, size, size);
-        VOXSTORE_ASSIGN_OR_RETURN(render::PagedVolume * volume, Volume(render::ChooseBlockSize(camera, step_.info.dims)));
+        const render::Camera camera = render::MakeViewCamera(kind, phi, theta, step_->info().dims, size, size);
+        VOXSTORE_ASSIGN_OR_RETURN(render::PagedVolume * volume, Volume(render::ChooseBlockSize(camera, step_->info().dims)));
         std::vector<double> frame_seconds;
         render::IsoRenderResult last;
         for (int r = 0; r <= repeats_; ++r) {
@@ -79,7 +80,7 @@ class RenderBench {
   Result<render::PagedVolume*> Volume(int b) {
     auto& volume = volumes_[b];
     if (!volume) {
-      VOXSTORE_ASSIGN_OR_RETURN(volume, OpenStepVolume(fs_, step_, b, budget_));
+      VOXSTORE_ASSIGN_OR_RETURN(volume, render::OpenStepPagedVolume(*step_, b, budget_));
     }
     return volume.get();
   }
@@ -103,8 +104,7 @@ class RenderBench {
                               std::to_string(differ) + " pixels hit differently from the first run");
   }
 
-  FileSystem* fs_;
-  const StoreStep step_;
+  const std::shared_ptr<const Step> step_;
   const double iso_;
   const size_t budget_;
   const int repeats_;
@@ -193,7 +193,7 @@ int RunBenchRender(const std::vector<std::string>& args, CommandContext& ctx) {
   if (!budget.ok()) return fail(budget.status());
   auto step = OpenStoreStep(ctx.fs, store, timestep);
   if (!step.ok()) return fail(step.status());
-  if (Status s = CheckIsoValue(iso, step->info.type); !s.ok()) return fail(s);
+  if (Status s = CheckIsoValue(iso, (*step)->info().type); !s.ok()) return fail(s);
 
   // Octree and hybrid at every thread count, then the sweep's other ks at the last one.
   const int last_threads = threads->back();
@@ -207,7 +207,7 @@ int RunBenchRender(const std::vector<std::string>& args, CommandContext& ctx) {
     }
   TerminalProgress progress(ctx.out, ctx.interactive, "frames", "frames");
   progress.Start(plan.size() * kViews * static_cast<uint64_t>(1 + repeats));
-  RenderBench bench(ctx.fs, *step, iso, *budget, repeats, &progress);
+  RenderBench bench(*step, iso, *budget, repeats, &progress);
   std::map<Key, Measurement> results;
   for (const Key& key : plan) {
     auto m = bench.Measure(kinds[key.kind], key.size, key.k, key.threads);
@@ -216,7 +216,7 @@ int RunBenchRender(const std::vector<std::string>& args, CommandContext& ctx) {
   }
   progress.Finish();
 
-  const std::string volume = DimsToString(step->info.dims);
+  const std::string volume = DimsToString((*step)->info().dims);
   auto label = [&](const Key& key) {
     return std::to_string(key.size) + " " + kind_names[key.kind] + " threads=" + std::to_string(key.threads);
   };

@@ -16,7 +16,7 @@
 
 #include "query/ply_reader.h"
 #include "render/camera.h"
-#include "storage/store/catalog.h"
+#include "voxstore/store.h"
 #include "tools/cluster/mpi_world.h"
 #include "tools/command.h"
 
@@ -72,7 +72,7 @@ int Shell(const std::string& line, CommandContext& ctx) {
 
 // Triangles of the PLY mesh `path`.
 Result<size_t> Triangles(FileSystem* fs, const std::string& path) {
-  VOXSTORE_ASSIGN_OR_RETURN(const query::Mesh mesh, query::ReadPly(fs, path));
+  VOXSTORE_ASSIGN_OR_RETURN(const Mesh mesh, query::ReadPly(fs, path));
   return mesh.triangle_count();
 }
 
@@ -92,11 +92,13 @@ int ClusterStep(const std::string& dir, const std::string& raw_header, int64_t t
                            "--partitions", std::to_string(kRanks)}, ctx); rc != 0) {
     return rc;
   }
-  auto catalog = Catalog::Open(ctx.fs, store);
-  if (!catalog.ok()) return ReportError("demo", catalog.status(), ctx);
+  auto opened = Store::Open(store, ctx.fs);
+  if (!opened.ok()) return ReportError("demo", opened.status(), ctx);
+  auto description = (*opened)->Describe();
+  if (!description.ok()) return ReportError("demo", description.status(), ctx);
   const std::string camera_path = JoinPath(dir, "camera.json");
   const render::Camera camera =
-      render::MakeViewCamera(render::ViewKind::kFar, 60, 30, catalog->description().volume.dims, 512, 512);
+      render::MakeViewCamera(render::ViewKind::kFar, 60, 30, description->volume.dims, 512, 512);
   if (Status s = WriteFileAtomically(ctx.fs, camera_path, render::CameraToJson(camera) + "\n"); !s.ok()) {
     return ReportError("demo", s, ctx);
   }

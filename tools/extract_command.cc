@@ -1,13 +1,12 @@
-// voxstore extract: read any box of a time step back from a store (index/step/step_box_source.h) as a
+// voxstore extract: read any box of a time step back from a store (Step::ReadBox, voxstore/store.h) as a
 // raw file, with a detached NRRD header when the output is .nhdr.
 #include <ostream>
 
-#include "index/step/step_box_source.h"
-#include "index/step/step_metacells.h"
 #include "tools/command.h"
 #include "tools/format.h"
 #include "tools/raw_volume_output.h"
 #include "tools/terminal_progress.h"
+#include "voxstore/store.h"
 
 namespace voxstore::tools {
 
@@ -51,16 +50,13 @@ int RunExtract(const std::vector<std::string>& args, CommandContext& ctx) {
   if (raw_path.empty()) {
     return ReportError("extract", Status::InvalidArgument("--out '" + out + "': expected a path ending in .nhdr or .raw"), ctx);
   }
-  auto box = index::ParseVoxelBox(box_text);
+  auto box = ParseVoxelBox(box_text);
   if (!box.ok()) return ReportError("extract", box.status(), ctx);
-  auto step = index::OpenStepMetacells(ctx.fs, store, timestep);
+  auto opened = Store::Open(store, ctx.fs);
+  if (!opened.ok()) return ReportError("extract", opened.status(), ctx);
+  auto step = (*opened)->OpenStep(timestep);
   if (!step.ok()) return ReportError("extract", step.status(), ctx);
-  if ((*step)->parts.empty()) {
-    return ReportError("extract", Status::Unsupported("time step " + std::to_string(timestep) + " of store " + store +
-                                                      ": written by an earlier voxstore (no metacell map); ingest it "
-                                                      "again to read boxes back"), ctx);
-  }
-  auto source = index::NewStepBoxSource(std::move(*step), *box);
+  auto source = (*step)->ReadBox(*box);
   if (!source.ok()) return ReportError("extract", source.status(), ctx);
   {
     TerminalProgress progress(ctx.out, ctx.interactive, "extract");

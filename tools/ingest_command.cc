@@ -1,16 +1,15 @@
-// voxstore ingest: turn a volume into a time step of a store (index/step/time_step_ingest.h), or
-// with --partitions p of a partitioned store (index/step/partitioned_ingest.h).
+// voxstore ingest: turn a volume into a time step of a store, or with --partitions p of a
+// partitioned store (Store::Ingest, voxstore/store.h).
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <sstream>
 
-#include "index/step/partitioned_ingest.h"
-#include "index/step/time_step_ingest.h"
 #include "tools/cli_values.h"
 #include "tools/command.h"
 #include "tools/format.h"
 #include "tools/source_options.h"
 #include "tools/terminal_progress.h"
+#include "voxstore/store.h"
 
 namespace voxstore::tools {
 
@@ -34,8 +33,7 @@ int RunIngest(const std::vector<std::string>& args, CommandContext& ctx) {
   AddSourceOptions(&options, &source_args);
   std::string store, compress, budget, partition_dirs;
   int64_t timestep = 0;
-  int partitions = 1;
-  index::IngestOptions ingest;
+  IngestOptions ingest;
   bool json = false;
   options.add_options()
       ("store", po::value(&store)->required(), "store directory (created when missing)")
@@ -45,7 +43,7 @@ int RunIngest(const std::vector<std::string>& args, CommandContext& ctx) {
       ("level", po::value(&ingest.zstd_level)->default_value(3), "zstd level")
       ("memory-budget", po::value(&budget)->default_value("2G"), "memory the ingest may use (e.g. 512M, 2G)")
       ("threads", po::value(&ingest.threads)->default_value(0), "threads (0 = all cores)")
-      ("partitions", po::value(&partitions)->default_value(1), "span-space partitions p (MPI ranks); 1 = a plain store")
+      ("partitions", po::value(&ingest.partitions)->default_value(1), "span-space partitions p (MPI ranks); 1 = a plain store")
       ("partition-dirs", po::value(&partition_dirs), "p comma-separated partition directories (relative to the store or absolute; default STORE/part-NNN)")
       ("json", po::bool_switch(&json), "print the result as one JSON object");
   po::variables_map vm;
@@ -64,26 +62,11 @@ int RunIngest(const std::vector<std::string>& args, CommandContext& ctx) {
 
   auto source = OpenVolumeSource(ctx.fs, *spec);
   if (!source.ok()) return ReportError("ingest", source.status(), ctx);
-  if (partitions < 1 || (partitions == 1 && !partition_dirs.empty())) {
-    return ReportError("ingest", Status::InvalidArgument("--partitions " + std::to_string(partitions) +
-                                                         ": expected 1 (a plain store) or, with --partition-dirs, at least 2"), ctx);
-  }
+  if (!partition_dirs.empty()) ingest.partition_dirs = SplitList(partition_dirs);
+  auto opened = Store::Create(store, ctx.fs);
+  if (!opened.ok()) return ReportError("ingest", opened.status(), ctx);
   TerminalProgress progress(ctx.out, ctx.interactive, "ingest t=" + std::to_string(timestep));
-  Result<index::IngestResult> result = Status::Cancelled("not run");
-  std::vector<uint64_t> partition_metacells;
-  if (partitions == 1) {
-    result = index::IngestTimeStep(ctx.fs, store, timestep, source->get(), ingest, &progress);
-  } else {
-    const index::PartitionOptions po{partitions, partition_dirs.empty() ? std::vector<std::string>{} : SplitList(partition_dirs)};
-    auto partitioned = index::IngestPartitionedTimeStep(ctx.fs, store, timestep, source->get(), ingest, po, &progress);
-    if (partitioned.ok()) {
-      for (const auto& e : partitioned->partition_entries) partition_metacells.push_back(e.stats.metacells);
-      result = index::IngestResult{partitioned->entry, partitioned->input_bytes, partitioned->seconds,
-                                   partitioned->external, partitioned->buckets};
-    } else {
-      result = partitioned.status();
-    }
-  }
+  auto result = (*opened)->Ingest(timestep, source->get(), ingest, &progress);
   progress.Finish();
   if (!result.ok()) return ReportError("ingest", result.status(), ctx);
 
@@ -101,15 +84,15 @@ int RunIngest(const std::vector<std::string>& args, CommandContext& ctx) {
                         {"buckets", result->buckets},
                         {"seconds", result->seconds},
                         {"input_mb_per_s", mbps},
-                        {"partitions", partitions}};
-    if (partitions > 1) j["partition_metacells"] = partition_metacells;
+                        {"partitions", ingest.partitions}};
+    if (ingest.partitions > 1) j["partition_metacells"] = result->partition_metacells;
     ctx.out << j.dump() << "\n";
   } else {
     ctx.out << "ingested " << (*source)->Describe() << " as time step " << timestep << " of " << store << ": "
             << s.metacells << " metacells, index " << FormatBytes(s.index_bytes) << ", data "
             << FormatBytes(s.data_bytes) << " in " << FormatSeconds(result->seconds) << " ("
             << FormatFixed(mbps, 0) << " MB/s of input" << (result->external ? ", external sort" : "") << ")";
-    if (partitions > 1) ctx.out << " in " << partitions << " partitions";
+    if (ingest.partitions > 1) ctx.out << " in " << ingest.partitions << " partitions";
     ctx.out << "\n";
   }
   return 0;

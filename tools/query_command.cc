@@ -39,12 +39,13 @@ constexpr std::chrono::seconds kRankTimeout{60};
 
 struct QueryPlan {
   std::string store, out;
+  const Store* opened = nullptr;  // the store named by `store`
   std::vector<int64_t> steps;
   std::vector<double> isos;
   bool count_only = false, stats = false, json = false, drop_cache = false, gather = false;
   bool distributed = false;  // pieces per rank, rank statistics (a partitioned store or mpirun)
   FileOptions file_options;
-  query::QueryOptions query_options;
+  QueryOptions query_options;
   const QueryImage* image = nullptr;  // --image: rasterized on the way to the sink
   bool several() const { return steps.size() * isos.size() > 1; }
 };
@@ -84,17 +85,17 @@ std::string BaseName(const std::string& path) {
 }
 
 // The sink rank `rank`'s mesh of (t, λ) goes to: a counter, the mesh file, stdout, or its piece.
-Result<std::unique_ptr<query::MeshSink>> MakeRankSink(const QueryPlan& plan, CommandContext& ctx, int rank,
+Result<std::unique_ptr<MeshSink>> MakeRankSink(const QueryPlan& plan, CommandContext& ctx, int rank,
                                                       const std::string& mesh) {
-  if (plan.count_only) return std::unique_ptr<query::MeshSink>(std::make_unique<query::CountingMeshSink>());
+  if (plan.count_only) return std::unique_ptr<MeshSink>(std::make_unique<CountingMeshSink>());
   if (plan.out == "-") {
     VOXSTORE_ASSIGN_OR_RETURN(auto writer, query::PlyWriter::ToStream(ctx.fs, plan.store, &ctx.out,
                                                                       plan.query_options.normals));
-    return std::unique_ptr<query::MeshSink>(std::move(writer));
+    return std::unique_ptr<MeshSink>(std::move(writer));
   }
   VOXSTORE_ASSIGN_OR_RETURN(auto writer, query::PlyWriter::ToFile(ctx.fs, RankPiecePath(plan, mesh, rank),
                                                                   plan.query_options.normals));
-  return std::unique_ptr<query::MeshSink>(std::move(writer));
+  return std::unique_ptr<MeshSink>(std::move(writer));
 }
 
 // Rank 0 writes `mesh.pieces.json` once every piece is complete; every rank learns the outcome.
@@ -166,7 +167,7 @@ void Report(const QueryPlan& plan, std::ostream& os, int ranks, const QueryFigur
   } else if (plan.stats) {
     PrintQueryFigures(os, f, plan.distributed);
   } else {
-    const query::QueryStats& s = plan.distributed ? f.result.total : f.result.local;
+    const QueryStats& s = plan.distributed ? f.result.total : f.result.local;
     const std::string mesh = MeshPath(plan.out, plan.several(), f.timestep, f.iso);
     os << "t=" << f.timestep << " iso=" << f.iso << ": " << s.triangles << " triangles, " << s.vertices << " vertices";
     if (!plan.count_only) {
@@ -182,11 +183,10 @@ void Report(const QueryPlan& plan, std::ostream& os, int ranks, const QueryFigur
 Status RunRank(const QueryPlan& plan, Communicator& comm, CommandContext& ctx) {
   std::ostream& report = plan.out == "-" ? ctx.err : ctx.out;  // keep stdout clean for the mesh
   for (int64_t t : plan.steps) {
-    VOXSTORE_ASSIGN_OR_RETURN(index::TimeStep step,
-                              query::OpenRankTimeStep(comm, ctx.fs, plan.store, t, plan.file_options));
+    VOXSTORE_ASSIGN_OR_RETURN(query::RankStep step, query::OpenRankStep(comm, *plan.opened, t, {plan.file_options}));
     for (double iso : plan.isos) {
       QueryFigures figures{.timestep = t, .iso = iso};
-      VOXSTORE_RETURN_IF_ERROR(RunOneQuery(plan, comm, ctx, step, &figures));
+      VOXSTORE_RETURN_IF_ERROR(RunOneQuery(plan, comm, ctx, *step.partition, &figures));
       if (comm.rank() == 0) Report(plan, report, comm.size(), figures);
     }
   }
@@ -291,16 +291,19 @@ int RunQuery(const std::vector<std::string>& args, CommandContext& ctx) {
     return ReportError("query", Status::InvalidArgument("--image: one image per run; give one time step and one isovalue"), ctx);
   }
 
-  auto catalog = Catalog::Open(ctx.fs, plan.store);
-  if (!catalog.ok()) return ReportError("query", catalog.status(), ctx);
-  const ScalarType type = catalog->description().volume.type;
+  auto store = Store::Open(plan.store, ctx.fs);
+  if (!store.ok()) return ReportError("query", store.status(), ctx);
+  plan.opened = store->get();
+  auto description = (*store)->Describe();
+  if (!description.ok()) return ReportError("query", description.status(), ctx);
+  const ScalarType type = description->volume.type;
   for (double iso : plan.isos) {
-    if (Status s = query::ValidateIsovalue(iso, type); !s.ok()) return ReportError("query", s, ctx);
+    if (Status s = ValidateIsovalue(iso, type); !s.ok()) return ReportError("query", s, ctx);
   }
   if (plan.out == "-" && plan.several()) {
     return ReportError("query", Status::InvalidArgument("--out -: only one mesh can go to stdout"), ctx);
   }
-  const int partitions = catalog->description().partitions;
+  const int partitions = description->partitions;
   // Under mpirun the world's ranks answer, one per partition; otherwise threads do.
   const std::unique_ptr<Communicator> world = WorldCommunicator();
   plan.distributed = world != nullptr || partitions > 1;

@@ -13,7 +13,7 @@ void AddQueryImageOptions(po::options_description* options, QueryImageArgs* args
       ("camera", po::value(&args->camera), "camera JSON file for --image (DESIGN.md)");
 }
 
-RasterizingMeshSink::RasterizingMeshSink(const render::Camera& camera, query::MeshSink* next)
+RasterizingMeshSink::RasterizingMeshSink(const render::Camera& camera, MeshSink* next)
     : rasterizer_(camera), next_(next) {}
 
 Status RasterizingMeshSink::AddVertices(std::span<const float> positions, std::span<const float> normals) {
@@ -42,7 +42,7 @@ Result<std::unique_ptr<QueryImage>> QueryImage::Open(FileSystem* fs, const Query
   return std::unique_ptr<QueryImage>(new QueryImage(args.image, camera));
 }
 
-std::unique_ptr<RasterizingMeshSink> QueryImage::MakeSink(query::MeshSink* next) const {
+std::unique_ptr<RasterizingMeshSink> QueryImage::MakeSink(MeshSink* next) const {
   return std::make_unique<RasterizingMeshSink>(camera_, next);
 }
 

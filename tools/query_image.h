@@ -19,7 +19,7 @@
 
 #include <boost/program_options.hpp>
 
-#include "query/mesh_sink.h"
+#include "voxstore/query.h"
 #include "render/camera.h"
 #include "render/composite/binary_swap.h"
 #include "render/image.h"
@@ -47,9 +47,9 @@ void AddQueryImageOptions(boost::program_options::options_description* options, 
 // A MeshSink that rasterizes the triangles as they arrive and passes every piece on to `next`
 // (when not null). It keeps the vertex positions (12 bytes a vertex), since a triangle may name
 // any vertex appended before it.
-class RasterizingMeshSink final : public query::MeshSink {
+class RasterizingMeshSink final : public MeshSink {
  public:
-  RasterizingMeshSink(const render::Camera& camera, query::MeshSink* next);
+  RasterizingMeshSink(const render::Camera& camera, MeshSink* next);
 
   Status AddVertices(std::span<const float> positions, std::span<const float> normals) override;
   Status AddTriangles(std::span<const uint32_t> indices) override;
@@ -62,7 +62,7 @@ class RasterizingMeshSink final : public query::MeshSink {
 
  private:
   render::Rasterizer rasterizer_;
-  query::MeshSink* next_;
+  MeshSink* next_;
   std::vector<float> positions_;
   double rasterization_seconds_ = 0;
 };
@@ -87,7 +87,7 @@ class QueryImage {
   const std::string& path() const { return path_; }
 
   // The sink for one query: rasterizes, then forwards to `next` (may be null).
-  std::unique_ptr<RasterizingMeshSink> MakeSink(query::MeshSink* next) const;
+  std::unique_ptr<RasterizingMeshSink> MakeSink(MeshSink* next) const;
 
   // Call on every rank after the query succeeded. With `comm` (size > 1) the ranks' frames are
   // composited and rank 0 writes the image; without, this process writes it. Every rank returns

@@ -18,7 +18,7 @@ ImageSeconds Slowest(const std::vector<ImageSeconds>& ranks) {
   return slowest;
 }
 
-nlohmann::json SecondsJson(const query::QueryStats& s, const ImageSeconds* image) {
+nlohmann::json SecondsJson(const QueryStats& s, const ImageSeconds* image) {
   nlohmann::json j = {{"retrieval", s.retrieval_seconds},
                       {"triangulation", s.triangulation_seconds},
                       {"output", s.output_seconds},
@@ -30,7 +30,7 @@ nlohmann::json SecondsJson(const query::QueryStats& s, const ImageSeconds* image
   return j;
 }
 
-nlohmann::json StatsJson(int64_t t, double iso, const query::QueryStats& s, const ImageSeconds* image) {
+nlohmann::json StatsJson(int64_t t, double iso, const QueryStats& s, const ImageSeconds* image) {
   return {{"timestep", t},
           {"iso", iso},
           {"active_metacells", s.active_metacells},
@@ -53,7 +53,7 @@ nlohmann::json DistributedJson(const QueryFigures& f) {
   nlohmann::json j = StatsJson(f.timestep, f.iso, r.total, f.image.empty() ? nullptr : &slowest);
   j["ranks"] = nlohmann::json::array();
   for (size_t k = 0; k < r.ranks.size(); ++k) {
-    const query::QueryStats& s = r.ranks[k];
+    const QueryStats& s = r.ranks[k];
     j["ranks"].push_back({{"rank", k},
                           {"active_metacells", s.active_metacells},
                           {"triangles", s.triangles},
@@ -76,7 +76,7 @@ std::string ImageText(const ImageSeconds* image) {
          FormatSeconds(image->compositing);
 }
 
-void PrintStats(std::ostream& os, int64_t t, double iso, const query::QueryStats& s, const ImageSeconds* image) {
+void PrintStats(std::ostream& os, int64_t t, double iso, const QueryStats& s, const ImageSeconds* image) {
   os << "t=" << t << " iso=" << iso << ": " << s.active_metacells << " active metacells, " << s.triangles
      << " triangles, " << s.vertices << " vertices; read " << FormatBytes(s.bytes_read) << " in " << s.requests
      << " requests (" << FormatFixed(s.active_bytes ? static_cast<double>(s.bytes_read) / s.active_bytes : 1.0, 3)
@@ -104,7 +104,7 @@ void PrintQueryFigures(std::ostream& os, const QueryFigures& f, bool distributed
   const ImageSeconds slowest = Slowest(f.image);
   PrintStats(os, f.timestep, f.iso, r.total, f.image.empty() ? nullptr : &slowest);
   for (size_t k = 0; k < r.ranks.size(); ++k) {
-    const query::QueryStats& s = r.ranks[k];
+    const QueryStats& s = r.ranks[k];
     os << "  rank " << k << ": " << s.active_metacells << " active metacells, " << s.triangles << " triangles, "
        << "retrieval " << FormatSeconds(s.retrieval_seconds) << ", triangulation "
        << FormatSeconds(s.triangulation_seconds) << ", total " << FormatSeconds(s.total_seconds)

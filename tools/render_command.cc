@@ -43,7 +43,7 @@ struct VolumeOrigin {
   std::string dir;
   std::unique_ptr<FileSystem> scratch;  // holds the block files built from --input
   std::unique_ptr<VolumeSource> input;
-  StoreStep step;  // with --store
+  std::shared_ptr<const Step> step;  // with --store
 };
 
 Result<VolumeOrigin> OpenOrigin(const RenderArgs& a, CommandContext& ctx) {
@@ -52,7 +52,7 @@ Result<VolumeOrigin> OpenOrigin(const RenderArgs& a, CommandContext& ctx) {
     if (!a.source.input.empty()) return Status::InvalidArgument("--store and --input: give one of them");
     if (a.timestep < 0) return Status::InvalidArgument("--timestep: required with --store");
     VOXSTORE_ASSIGN_OR_RETURN(origin.step, OpenStoreStep(ctx.fs, a.store, a.timestep));
-    origin.info = origin.step.info;
+    origin.info = origin.step->info();
     origin.fs = ctx.fs;
     return origin;
   }
@@ -343,7 +343,7 @@ int RunRender(const std::vector<std::string>& args, CommandContext& ctx) {
     if (!built.ok()) return fail(built);
   }
   auto opened = origin->input ? render::OpenPagedVolume(origin->fs, origin->dir, b, *budget)
-                              : OpenStepVolume(origin->fs, origin->step, b, *budget);
+                              : render::OpenStepPagedVolume(*origin->step, b, *budget);
   if (!opened.ok()) return fail(opened.status());
   render::PagedVolume& volume = **opened;
   if (dvr) return RenderDvr(a, *camera, b, *budget, &volume, ctx);

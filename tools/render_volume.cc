@@ -4,20 +4,9 @@
 
 namespace voxstore::tools {
 
-Result<StoreStep> OpenStoreStep(FileSystem* fs, const std::string& store, int64_t timestep) {
-  VOXSTORE_ASSIGN_OR_RETURN(std::unique_ptr<index::StepMetacells> metacells,
-                            index::OpenStepMetacells(fs, store, timestep));
-  StoreStep step;
-  step.store = store;
-  step.timestep = timestep;
-  step.info = metacells->info;
-  step.metacells = std::move(metacells);
-  return step;
-}
-
-Result<std::unique_ptr<render::PagedVolume>> OpenStepVolume(FileSystem* fs, const StoreStep& step, int b,
-                                                            size_t cache_budget_bytes) {
-  return render::OpenStepPagedVolume(fs, step.metacells, b, cache_budget_bytes);
+Result<std::shared_ptr<const Step>> OpenStoreStep(FileSystem* fs, const std::string& store, int64_t timestep) {
+  VOXSTORE_ASSIGN_OR_RETURN(std::unique_ptr<Store> opened, Store::Open(store, fs));
+  return opened->OpenStep(timestep);
 }
 
 Status CheckIsoValue(double iso, ScalarType type) {

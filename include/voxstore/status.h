@@ -57,6 +57,9 @@ class [[nodiscard]] Result {
   T* operator->() { return &value(); }
   const T* operator->() const { return &value(); }
   T& operator*() & { return value(); }
+  const T& operator*() const& { return value(); }
+  // By value, so that `for (auto& x : *MakeList())` does not iterate a destroyed temporary.
+  T operator*() && { return std::move(*this).value(); }
 
  private:
   std::optional<T> value_;

@@ -7,4 +7,5 @@ target_sources(voxstore_index PRIVATE
   step_metacells.cc
   time_step_ingest.cc
   time_step_reader.cc
+  voxel_box.cc
 )

@@ -38,7 +38,7 @@ Status CheckPartitionStep(const PartitionedStore& store, int r, const Catalog& p
   const auto top = store.catalog.Find(timestep);
   if (!top) {
     return Status::NotFound("store " + store.catalog.dir() + ": no time step " + std::to_string(timestep) + " (has " +
-                            DescribeTimesteps(store.catalog) + ")");
+                            DescribeTimesteps(store.catalog.timesteps()) + ")");
   }
   if (store.partitions() == 1) return Status::Ok();
   const auto part = partition.Find(timestep);

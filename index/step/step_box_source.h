@@ -14,17 +14,10 @@
 
 #include "index/step/step_metacells.h"
 #include "voxstore/status.h"
+#include "voxstore/store.h"
 #include "voxstore/volume_source.h"
 
 namespace voxstore::index {
-
-// A half-open box of voxels: [lo, hi) per axis.
-struct VoxelBox {
-  std::array<int64_t, 3> lo{}, hi{};
-};
-
-// "x0,y0,z0:x1,y1,z1" → VoxelBox; one-line errors ("--box '...': expected x0,y0,z0:x1,y1,z1").
-Result<VoxelBox> ParseVoxelBox(const std::string& text);
 
 // The box `box` of `step` (each axis 0 <= lo < hi <= the volume's dims; one-line error otherwise).
 // REQUIRES: !step->parts.empty() (the step has a metacell map).

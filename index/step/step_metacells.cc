@@ -113,6 +113,12 @@ uint64_t StepMetacells::bytes_read() const {
 Result<std::unique_ptr<StepMetacells>> OpenStepMetacells(FileSystem* fs, const std::string& store, int64_t timestep,
                                                          const FileOptions& brick_file_options) {
   VOXSTORE_ASSIGN_OR_RETURN(PartitionedStore partitioned, OpenPartitionedStore(fs, store));
+  return OpenStepMetacells(fs, partitioned, timestep, brick_file_options);
+}
+
+Result<std::unique_ptr<StepMetacells>> OpenStepMetacells(FileSystem* fs, const PartitionedStore& partitioned,
+                                                         int64_t timestep, const FileOptions& brick_file_options) {
+  const std::string& store = partitioned.catalog.dir();
   auto step = std::make_unique<StepMetacells>();
   step->chunks = std::make_unique<RecordChunkCache>(kStepChunkCacheBytes);
   step->store = store;

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "index/spatial/metacell_map.h"
+#include "index/step/partitioned_reader.h"
 #include "index/step/record_chunk_cache.h"
 #include "voxstore/status.h"
 #include "voxstore/volume_info.h"
@@ -73,5 +74,8 @@ struct StepMetacells {
 // a step of an earlier version that has neither a metacell map nor block files.
 Result<std::unique_ptr<StepMetacells>> OpenStepMetacells(FileSystem* fs, const std::string& store, int64_t timestep,
                                                          const FileOptions& brick_file_options = {});
+// The same for the store as `partitioned` lists it (its catalog as read then: a Step's snapshot).
+Result<std::unique_ptr<StepMetacells>> OpenStepMetacells(FileSystem* fs, const PartitionedStore& partitioned,
+                                                         int64_t timestep, const FileOptions& brick_file_options = {});
 
 }  // namespace voxstore::index

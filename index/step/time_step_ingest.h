@@ -33,6 +33,7 @@
 #include "storage/store/brick_file_writer.h"
 #include "storage/metacell/metacell_grid.h"
 #include "storage/store/catalog.h"
+#include "voxstore/store.h"
 #include "voxstore/volume_source.h"
 
 namespace voxstore::index {
@@ -41,22 +42,6 @@ namespace voxstore::index {
 inline constexpr char kBricksFileName[] = "bricks";
 inline constexpr char kIndexFileName[] = "index";
 inline constexpr char kIndexBlobKind[] = "cit";
-
-struct IngestOptions {
-  int metacell_size = 8;                       // m: 4, 8 or 16 (fixed per store)
-  Compression compression = Compression::kNone;  // per chunk (fixed per store)
-  int zstd_level = 3;
-  uint64_t memory_budget = uint64_t{2} << 30;  // bytes of memory the ingest may use
-  int threads = 0;                             // 0 = all hardware threads
-};
-
-struct IngestResult {
-  TimeStepEntry entry;       // what was published
-  uint64_t input_bytes = 0;  // bytes of samples in the input volume
-  double seconds = 0;        // wall time of the whole ingest
-  bool external = false;     // the external (bucketed) path was taken
-  uint64_t buckets = 0;      // bucket files of the external path
-};
 
 // Memory an ingest of a volume of this shape needs whatever its records (encoder slices, intervals,
 // the id → position table, write buffers). A budget must exceed it by kMinIngestRecordBytes.

@@ -5,24 +5,12 @@
 
 namespace voxstore::index {
 
-std::string DescribeTimesteps(const Catalog& catalog) {
-  const auto steps = catalog.timesteps();
-  if (steps.empty()) return "none";
-  if (steps.size() == 1) return std::to_string(steps.front());
-  if (steps.back() - steps.front() + 1 == static_cast<int64_t>(steps.size())) {
-    return std::to_string(steps.front()) + ".." + std::to_string(steps.back());
-  }
-  std::string out;
-  for (size_t i = 0; i < steps.size() && i < 8; ++i) out += (i ? ", " : "") + std::to_string(steps[i]);
-  return steps.size() > 8 ? out + ", ..." : out;
-}
-
 Result<TimeStep> OpenTimeStep(FileSystem* fs, const Catalog& catalog, int64_t timestep,
                               const FileOptions& brick_file_options) {
   auto entry = catalog.Find(timestep);
   if (!entry) {
     return Status::NotFound("store " + catalog.dir() + ": no time step " + std::to_string(timestep) + " (has " +
-                            DescribeTimesteps(catalog) + ")");
+                            DescribeTimesteps(catalog.timesteps()) + ")");
   }
   const StoreDescription& d = catalog.description();
   if (d.partitions > 1) {

@@ -29,7 +29,5 @@ struct TimeStep {
 Result<TimeStep> OpenTimeStep(FileSystem* fs, const Catalog& catalog, int64_t timestep,
                               const FileOptions& brick_file_options = {});
 
-// "0..3", "0, 2, 5", "4", "none": the published steps, for error messages.
-std::string DescribeTimesteps(const Catalog& catalog);
 
 }  // namespace voxstore::index

@@ -17,18 +17,9 @@
 #include <string_view>
 
 #include "voxstore/status.h"
+#include "voxstore/store.h"
 
 namespace voxstore {
-
-enum class Compression : uint8_t {  // stored on disk; never renumber
-  kNone = 0,
-  kZstd = 1,
-};
-
-// "none", "zstd".
-std::string_view CompressionName(Compression compression);
-// Parses the names above; nullopt for anything else.
-std::optional<Compression> ParseCompression(std::string_view name);
 
 inline constexpr char kBrickMagic[8] = {'V', 'O', 'X', 'B', 'R', 'I', 'C', 'K'};
 inline constexpr uint32_t kBrickFormatVersion = 1;

@@ -37,6 +37,7 @@
 #include "voxstore/status.h"
 #include "voxstore/volume_info.h"
 #include "voxstore/file_system.h"
+#include "voxstore/store.h"
 #include "storage/store/brick_format.h"
 #include "storage/store/writer_directory.h"
 
@@ -46,39 +47,6 @@ inline constexpr uint32_t kStoreFormatVersion = 1;
 inline constexpr char kCatalogFileName[] = "catalog.json";
 inline constexpr char kStoreLockFileName[] = "catalog.lock";  // the store's writer lock
 inline constexpr int64_t kMaxTimestep = 999999;  // six digits in a step directory name
-
-// The dataset a store holds; fixed when the store is created.
-struct StoreDescription {
-  VolumeInfo volume;  // dims, sample type, spacing
-  int metacell_size = 8;
-  int partitions = 1;
-  Compression compression = Compression::kNone;
-  bool operator==(const StoreDescription& o) const {
-    return volume.dims == o.volume.dims && volume.type == o.volume.type && volume.spacing == o.volume.spacing &&
-           metacell_size == o.metacell_size && partitions == o.partitions && compression == o.compression;
-  }
-};
-
-// Figures of one time step (the `info` table; dissertation Table 4.1).
-struct TimeStepStats {
-  uint64_t metacells = 0;             // stored (non-constant) metacells
-  uint64_t distinct_intervals = 0;    // distinct (vmin, vmax) pairs, Table 4.1's N
-  uint64_t distinct_endpoints = 0;    // distinct values among all vmin and vmax
-  uint64_t index_bytes = 0;           // compact interval tree
-  uint64_t standard_index_bytes = 0;  // standard interval tree, for comparison
-  uint64_t data_bytes = 0;            // bytes of the step's data files on disk
-  uint64_t raw_bytes = 0;             // the same records uncompressed
-  uint64_t record_bytes = 0;          // bytes of one metacell record
-  std::map<std::string, double> extra;  // free-form figures filled by the ingest
-  bool operator==(const TimeStepStats&) const = default;
-};
-
-struct TimeStepEntry {
-  int64_t timestep = 0;
-  std::string directory;  // name of the step directory inside the store, e.g. "t000003-000002"
-  TimeStepStats stats;
-  bool operator==(const TimeStepEntry&) const = default;
-};
 
 // A fresh directory for the files of one time step, owned by this writer (see BeginStep). Move-only.
 // Destroyed before PublishStep succeeded, it removes the directory and everything in it.

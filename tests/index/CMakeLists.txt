@@ -5,3 +5,4 @@ voxstore_test(standard_interval_tree_model_test standard_interval_tree_model_tes
 add_subdirectory(spatial)
 add_subdirectory(step)
 add_subdirectory(partition)
+add_subdirectory(store)

@@ -73,6 +73,12 @@ class DistributedQueryTest : public ::testing::Test {
     return dir;
   }
 
+  // This rank's share of step 0 of `store`.
+  Result<RankStep> OpenRank(Communicator& comm, const std::string& store) {
+    VOXSTORE_ASSIGN_OR_RETURN(std::unique_ptr<voxstore::Store> opened, voxstore::Store::Open(store, fs_.get()));
+    return OpenRankStep(comm, *opened, 0);
+  }
+
   Mesh SingleProcess(double iso, QueryStats* stats) {
     auto catalog = Catalog::Open(fs_.get(), "/plain");
     EXPECT_TRUE(catalog.ok());
@@ -85,7 +91,7 @@ class DistributedQueryTest : public ::testing::Test {
 
   std::unique_ptr<FileSystem> fs_ = NewMemoryFileSystem();
   std::unique_ptr<VolumeSource> source_;
-  index::IngestOptions options_;
+  IngestOptions options_;
 };
 
 TEST_F(DistributedQueryTest, UnionOfPiecesEqualsSingleProcessMesh) {
@@ -99,10 +105,10 @@ TEST_F(DistributedQueryTest, UnionOfPiecesEqualsSingleProcessMesh) {
       std::vector<Mesh> pieces(p);
       DistributedQueryResult root;
       const auto statuses = RunRanks(p, [&](Communicator& comm) -> Status {
-        VOXSTORE_ASSIGN_OR_RETURN(index::TimeStep step, OpenRankTimeStep(comm, fs_.get(), store, 0));
+        VOXSTORE_ASSIGN_OR_RETURN(RankStep step, OpenRank(comm, store));
         MemoryMeshSink sink;
         DistributedQueryResult result;
-        VOXSTORE_RETURN_IF_ERROR(RunDistributedQuery(comm, step, iso, {}, &sink, &result));
+        VOXSTORE_RETURN_IF_ERROR(RunDistributedQuery(comm, *step.partition, iso, {}, &sink, &result));
         pieces[comm.rank()] = sink.TakeMesh();
         if (comm.rank() == 0) root = result;
         return Status::Ok();
@@ -130,11 +136,11 @@ TEST_F(DistributedQueryTest, GatheredPlyEqualsSingleProcessMesh) {
     const Mesh expected = SingleProcess(128, &single);
     ASSERT_TRUE(fs_->CreateDirs("/out").ok());
     const auto statuses = RunRanks(p, [&](Communicator& comm) -> Status {
-      VOXSTORE_ASSIGN_OR_RETURN(index::TimeStep step, OpenRankTimeStep(comm, fs_.get(), store, 0));
+      VOXSTORE_ASSIGN_OR_RETURN(RankStep step, OpenRank(comm, store));
       const std::string piece = "/out/piece." + std::to_string(comm.rank()) + ".ply";
       VOXSTORE_ASSIGN_OR_RETURN(auto writer, PlyWriter::ToFile(fs_.get(), piece, false));
       DistributedQueryResult result;
-      VOXSTORE_RETURN_IF_ERROR(RunDistributedQuery(comm, step, 128, {}, writer.get(), &result));
+      VOXSTORE_RETURN_IF_ERROR(RunDistributedQuery(comm, *step.partition, 128, {}, writer.get(), &result));
       std::unique_ptr<PlyWriter> gathered;
       if (comm.rank() == 0) {
         VOXSTORE_ASSIGN_OR_RETURN(gathered, PlyWriter::ToFile(fs_.get(), "/out/mesh.ply", false));
@@ -153,7 +159,7 @@ TEST_F(DistributedQueryTest, GatheredPlyEqualsSingleProcessMesh) {
 TEST_F(DistributedQueryTest, RankCountOtherThanPartitionsFailsOnEveryRank) {
   const std::string store = Store(3);
   const auto statuses = RunRanks(2, [&](Communicator& comm) {
-    return OpenRankTimeStep(comm, fs_.get(), store, 0).status();
+    return OpenRank(comm, store).status();
   });
   for (const Status& s : statuses) {
     EXPECT_EQ(s.message(), "rank 0: store /p3 has 3 partition(s); run 3 rank(s), not 2");
@@ -164,7 +170,7 @@ TEST_F(DistributedQueryTest, MissingPartitionFailsOnEveryRank) {
   const std::string store = Store(3);
   ASSERT_TRUE(fs_->RemoveFile("/p3/part-001/catalog.json").ok());
   const auto statuses = RunRanks(3, [&](Communicator& comm) {
-    return OpenRankTimeStep(comm, fs_.get(), store, 0).status();
+    return OpenRank(comm, store).status();
   });
   for (const Status& s : statuses) {
     EXPECT_EQ(s.message(), "rank 1: store /p3: partition 1 (/p3/part-001): /p3/part-001: not a voxstore store (no catalog.json)");
@@ -183,11 +189,11 @@ TEST_F(DistributedQueryTest, CorruptPartitionFailsOnEveryRankAndPublishesNoPiece
   ASSERT_TRUE(WriteFileAtomically(fs_.get(), bricks, damaged).ok());
   ASSERT_TRUE(fs_->CreateDirs("/out").ok());
   const auto statuses = RunRanks(2, [&](Communicator& comm) -> Status {
-    VOXSTORE_ASSIGN_OR_RETURN(index::TimeStep step, OpenRankTimeStep(comm, fs_.get(), store, 0));
+    VOXSTORE_ASSIGN_OR_RETURN(RankStep step, OpenRank(comm, store));
     const std::string piece = "/out/c." + std::to_string(comm.rank()) + ".ply";
     VOXSTORE_ASSIGN_OR_RETURN(auto writer, PlyWriter::ToFile(fs_.get(), piece, false));
     DistributedQueryResult result;
-    Status s = RunDistributedQuery(comm, step, 128, {}, writer.get(), &result);
+    Status s = RunDistributedQuery(comm, *step.partition, 128, {}, writer.get(), &result);
     if (!s.ok()) (void)fs_->RemoveFile(piece);  // what the tool does with a published piece
     return s;
   });

@@ -30,7 +30,7 @@ voxstore::testing::MemoryVolumeSource SourceOf(const Volume<T>& v) {
 }
 
 template <typename T>
-index::TimeStep IngestAndOpen(FileSystem* fs, const Volume<T>& volume, const index::IngestOptions& options) {
+index::TimeStep IngestAndOpen(FileSystem* fs, const Volume<T>& volume, const IngestOptions& options) {
   auto source = SourceOf(volume);
   auto ingested = index::IngestTimeStep(fs, "/store", 0, &source, options, nullptr);
   EXPECT_TRUE(ingested.ok()) << ingested.status().message();
@@ -56,7 +56,7 @@ template <typename T>
 void ExpectStoreMatchesBruteForce(Dims dims, double lo, double step_value, int levels, int m, Compression compression) {
   auto fs = NewMemoryFileSystem();
   const Volume<T> volume = testing::RandomVolume<T>(dims, 11, lo, step_value, levels);
-  index::IngestOptions options;
+  IngestOptions options;
   options.metacell_size = m;
   options.compression = compression;
   const index::TimeStep step = IngestAndOpen(fs.get(), volume, options);

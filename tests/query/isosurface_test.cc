@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "query/mesh_sink.h"
+#include "voxstore/query.h"
 #include "tests/query/mesh_checks.h"
 #include "tests/query/reference_marching_cubes.h"
 #include "tests/query/test_volumes.h"

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "query/mesh.h"
+#include "voxstore/query.h"
 
 namespace voxstore::query::testing {
 

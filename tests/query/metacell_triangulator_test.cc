@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "query/isosurface.h"
-#include "query/mesh_sink.h"
+#include "voxstore/query.h"
 #include "tests/query/mesh_checks.h"
 #include "tests/query/reference_marching_cubes.h"
 #include "tests/query/test_volumes.h"

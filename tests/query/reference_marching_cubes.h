@@ -4,7 +4,7 @@
 // metacells, no batching, no hashing, no parallelism.
 #pragma once
 
-#include "query/mesh.h"
+#include "voxstore/query.h"
 #include "tests/query/test_volumes.h"
 
 namespace voxstore::query::testing {

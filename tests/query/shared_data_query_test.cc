@@ -25,7 +25,7 @@ void ExpectStoreMatchesBruteForce(const std::string& path, const std::vector<dou
 
   auto fs = NewMemoryFileSystem();
   auto memory = voxstore::testing::MemoryVolumeSource::FromSamples(info, volume.values);
-  index::IngestOptions options;
+  IngestOptions options;
   auto ingested = index::IngestTimeStep(fs.get(), "/store", 0, &memory, options, nullptr);
   ASSERT_TRUE(ingested.ok()) << ingested.status().message();
   auto catalog = Catalog::Open(fs.get(), "/store");

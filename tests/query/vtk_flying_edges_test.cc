@@ -11,7 +11,7 @@
 
 #include "query/isosurface.h"
 #include "query/marching_cubes.h"
-#include "query/mesh_sink.h"
+#include "voxstore/query.h"
 #include "storage/base/endian.h"
 #include "tests/query/reference_marching_cubes.h"
 #include "tests/query/test_volumes.h"

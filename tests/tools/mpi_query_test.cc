@@ -23,8 +23,8 @@ namespace {
 using testing::RunCommand;
 using testing::VoxstoreBinary;
 
-query::Mesh Weld(const query::Mesh& mesh) {
-  query::Mesh out;
+Mesh Weld(const Mesh& mesh) {
+  Mesh out;
   std::map<std::tuple<float, float, float>, uint32_t> index;
   std::vector<uint32_t> remap(mesh.vertex_count());
   for (size_t v = 0; v < mesh.vertex_count(); ++v) {
@@ -38,21 +38,21 @@ query::Mesh Weld(const query::Mesh& mesh) {
   return out;
 }
 
-query::Mesh ReadMesh(const std::string& path) {
+Mesh ReadMesh(const std::string& path) {
   auto mesh = query::ReadPly(DefaultFileSystem(), path);
   EXPECT_TRUE(mesh.ok()) << mesh.status().message();
-  return mesh.ok() ? *mesh : query::Mesh{};
+  return mesh.ok() ? *mesh : Mesh{};
 }
 
 // The union of the pieces a pieces index lists.
-query::Mesh ReadPieces(const std::string& dir, const std::string& index_path, int ranks) {
+Mesh ReadPieces(const std::string& dir, const std::string& index_path, int ranks) {
   std::ifstream in(index_path);
   EXPECT_TRUE(in.good()) << index_path;
   const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
   EXPECT_EQ(j.value("ranks", 0), ranks);
-  query::Mesh all;
+  Mesh all;
   for (const auto& piece : j["pieces"]) {
-    const query::Mesh m = ReadMesh(dir + "/" + piece["path"].get<std::string>());
+    const Mesh m = ReadMesh(dir + "/" + piece["path"].get<std::string>());
     EXPECT_EQ(m.triangle_count(), piece["triangles"].get<size_t>());
     const uint32_t base = static_cast<uint32_t>(all.vertex_count());
     all.positions.insert(all.positions.end(), m.positions.begin(), m.positions.end());
@@ -94,7 +94,7 @@ class MpiQueryTest : public ::testing::Test {
   std::string Store(int p) { return p == 1 ? dir_.File("plain") : dir_.File(std::string("s") + std::to_string(p)); }
 
   testing::ScratchDir dir_;
-  query::Mesh single_;
+  Mesh single_;
 };
 
 TEST_F(MpiQueryTest, PiecesAndGatheredMeshEqualTheSingleProcessMesh) {

@@ -20,7 +20,7 @@ constexpr char kCameraJson[] =
 
 // Streams the triangles `indices` of `mesh` into `sink` in pieces: the vertices in chunks, each
 // chunk followed by the triangles whose corners have all arrived.
-Status Stream(const TestMesh& mesh, const std::vector<uint32_t>& indices, query::MeshSink* sink) {
+Status Stream(const TestMesh& mesh, const std::vector<uint32_t>& indices, MeshSink* sink) {
   constexpr size_t kVerticesPerPiece = 97;
   const size_t vertices = mesh.positions.size() / 3;
   std::vector<bool> sent(indices.size() / 3, false);
@@ -51,7 +51,7 @@ std::unique_ptr<QueryImage> OpenImage(FileSystem* fs, const std::string& path) {
 TEST(RasterizingMeshSinkTest, DrawsAStreamedMeshLikeTheWholeMeshAndPassesItOn) {
   const TestMesh mesh = render::testing::CompositeScene();
   const render::Camera camera = render::testing::CompositeSceneCamera(75, 61);
-  query::MemoryMeshSink next;
+  MemoryMeshSink next;
   RasterizingMeshSink sink(camera, &next);
   ASSERT_TRUE(Stream(mesh, mesh.indices, &sink).ok());
   render::Rasterizer whole(camera);

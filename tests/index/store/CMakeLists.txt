@@ -1,0 +1,2 @@
+# Tests of index/store: the Store of the public API.
+voxstore_test(store_test store_test.cc voxstore_index)
