@@ -106,7 +106,7 @@ class CompactIntervalTree {
   // active metacell; ranges in increasing first_record, disjoint.
   void Query(double lambda, std::vector<BrickRange>* out) const;
 
-  // Compact little-endian bytes (format version 2 in index/README.md); endpoints at the width of
+  // Compact little-endian bytes (format version 2, docs/store_format.md); endpoints at the width of
   // type(). Deserialize also reads version 1 (no chunk summary; records_per_chunk() is 0).
   std::string Serialize() const;
   // Parses Serialize()'s bytes. Every field is bounds- and consistency-checked; malformed bytes give

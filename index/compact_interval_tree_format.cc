@@ -1,5 +1,5 @@
-// Serialize / Deserialize of CompactIntervalTree. Byte layout: index/README.md ("Compact interval
-// tree bytes"); every integer and endpoint little-endian, endpoints at the store's sample width.
+// Serialize / Deserialize of CompactIntervalTree. Byte layout: docs/store_format.md ("Compact interval
+// tree"); every integer and endpoint little-endian, endpoints at the store's sample width.
 #include <cmath>
 #include <cstring>
 #include <string>
