@@ -9,6 +9,8 @@ include(GoogleTest)
 #   slow         takes more than ~10 s of one core in a Release build
 # (.ci/run leaves both out of its Debug stage).
 set(VOXSTORE_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Real volumes used by tests")
+# Runs the Python tests (independent readers of our files); Debian's, where python3-numpy lives.
+set(VOXSTORE_PYTHON "/usr/bin/python3" CACHE STRING "Python 3 with numpy for the Python tests")
 function(voxstore_test name source)
   cmake_parse_arguments(PARSE_ARGV 2 arg "" "" "LABELS")
   file(RELATIVE_PATH folder "${PROJECT_SOURCE_DIR}/tests" "${CMAKE_CURRENT_SOURCE_DIR}")
@@ -38,3 +40,4 @@ add_subdirectory(index)
 add_subdirectory(query)
 add_subdirectory(render)
 add_subdirectory(tools)
+add_subdirectory(docs_reader)

@@ -1,0 +1,118 @@
+"""Checks that docs/store_format.md is enough to read a store: store_reader.py (written from the
+document alone) must find the same active metacells, with the same samples, as a brute-force scan
+of the raw volume, and as many as `voxstore query --json` reports.
+
+usage: docs_reader_test.py VOXSTORE_BINARY WORK_DIR   (exit 77: skipped, saying why)
+"""
+import glob
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+try:
+    import numpy as np
+except ImportError:
+    print("skipped: python3-numpy is not installed")
+    sys.exit(77)
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import store_reader  # noqa: E402
+
+DIMS = (69, 53, 41)  # not multiples of 4 or 8: partial metacells on the +x/+y/+z faces
+TIMESTEP = 3         # the step read back; step 0 is ingested too, so the catalog has two
+
+
+def run(binary, *args):
+    return subprocess.run([binary, *args], check=True, capture_output=True, text=True).stdout
+
+
+def synth(binary, work, kind, type_name, seed):
+    out = os.path.join(work, "%s_%s_%d.raw" % (kind, type_name, seed))
+    run(binary, "synth", "--kind", kind, "--dims", ",".join(map(str, DIMS)), "--type", type_name,
+        "--seed", str(seed), "--out", out)
+    header, = glob.glob(out[:-4] + "*.nhdr")
+    raw, = glob.glob(out[:-4] + "*.raw")
+    volume = np.fromfile(raw, dtype=store_reader.TYPES[type_name][0]).reshape(DIMS[::-1])
+    return header, volume
+
+
+def brute_force(volume, m, iso):
+    """{id: samples} of the metacells with vmin < iso <= vmax, straight from the volume: metacell
+    (a, b, c) covers vertices [m·a, min(m·a + m, n − 1)] per axis; its (m + 1)^3 samples repeat the
+    nearest vertex inside the volume beyond it."""
+    nz, ny, nx = volume.shape
+    g = [-(-(n - 1) // m) for n in (nx, ny, nz)]
+    out = {}
+    for c in range(g[2]):
+        for b in range(g[1]):
+            for a in range(g[0]):
+                cover = volume[m * c:min(m * c + m, nz - 1) + 1, m * b:min(m * b + m, ny - 1) + 1,
+                               m * a:min(m * a + m, nx - 1) + 1]
+                if float(cover.min()) < iso <= float(cover.max()):
+                    z, y, x = (np.minimum(o + np.arange(m + 1), n - 1) for o, n in ((m * c, nz), (m * b, ny), (m * a, nx)))
+                    out[a + g[0] * (b + g[1] * c)] = volume[np.ix_(z, y, x)]
+    return out
+
+
+def isovalues(volume):
+    """Sample values (where vmin < λ <= vmax decides ties), the extremes and values between samples."""
+    values = np.unique(volume)
+    picks = [values[0], values[-1]] + [values[int(q * (len(values) - 1))] for q in (0.1, 0.3, 0.5, 0.7, 0.9)]
+    between = [(float(values[i]) + float(values[i + 1])) / 2 for i in (len(values) // 4, len(values) // 2)]
+    return sorted({float(v) for v in picks} | set(between))
+
+
+def check(binary, work, kind, type_name, m, compress):
+    name = "%s_%s_m%d_%s" % (kind, type_name, m, compress)
+    store = os.path.join(work, name + ".store")
+    shutil.rmtree(store, ignore_errors=True)
+    for t, seed in ((0, 1), (TIMESTEP, 2)):
+        header, volume = synth(binary, work, kind, type_name, seed)
+        run(binary, "ingest", "--input", header, "--store", store, "--timestep", str(t), "--metacell-size", str(m),
+            "--compress", compress)
+    step = store_reader.Step(store_reader.Catalog(store), TIMESTEP)
+    isos = isovalues(volume)
+    lines = run(binary, "query", "--store", store, "--timestep", str(TIMESTEP), "--iso", ",".join(map(repr, isos)),
+                "--json").splitlines()
+    # One line per isovalue, in the order given (the printed λ may be rounded).
+    engine = [json.loads(line) for line in lines]
+    if [round(e["iso"], 3) for e in engine] != [round(iso, 3) for iso in isos]:
+        return ["%s: voxstore query answered isovalues %s for %s" % (name, [e["iso"] for e in engine], isos)]
+    failures, counts = [], []
+    for iso, answer in zip(isos, engine):
+        ours, expected = step.active(iso), brute_force(volume, m, iso)
+        counts.append(len(expected))
+        if sorted(ours) != sorted(expected):
+            failures.append("%s iso %r: reader finds metacells %s, the volume %s" %
+                            (name, iso, sorted(set(ours) ^ set(expected))[:8], len(expected)))
+        elif any(not np.array_equal(ours[i], expected[i]) for i in expected):
+            failures.append("%s iso %r: decoded samples differ from the volume" % (name, iso))
+        if answer["active_metacells"] != len(expected):
+            failures.append("%s iso %r: voxstore query counts %d active metacells, the volume %d" %
+                            (name, iso, answer["active_metacells"], len(expected)))
+    print("%s: %d records in %d chunks; active metacells for %s: %s" %
+          (name, step.bricks.record_count, len(step.bricks.chunks), isos, counts))
+    return failures
+
+
+def main():
+    binary, work = sys.argv[1], sys.argv[2]
+    os.makedirs(work, exist_ok=True)
+    if store_reader.xxhash is None:
+        print("note: python3-xxhash is not installed; checksums are not verified")
+    # Smooth fields (few active metacells), one with plateaus (constant metacells, not stored), noise.
+    configs = [("sphere", "uint8", 8, "none"), ("rmi", "uint8", 8, "zstd"), ("marschner-lobb", "float32", 4, "none"),
+               ("rmi", "uint16", 4, "zstd"), ("noise", "int16", 4, "none")]
+    if store_reader.zstandard is None:
+        print("note: python3-zstandard is not installed; zstd stores are not read")
+        configs = [c for c in configs if c[3] == "none"]
+    failures = [f for config in configs for f in check(binary, work, *config)]
+    for f in failures:
+        print("FAIL " + f)
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
