@@ -9,5 +9,6 @@ voxstore_library(voxstore_query
   metacell_triangulator.cc
   ply_reader.cc
   ply_writer.cc
+  spooled_mesh_writer.cc
 )
 target_link_libraries(voxstore_query PUBLIC voxstore_index voxstore_storage)
