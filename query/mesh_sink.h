@@ -3,9 +3,9 @@
 // A producer appends vertices and triangles in any interleaving, with one rule: a triangle only
 // names vertices appended before it. Vertex i is the i-th vertex appended overall. Finish() is
 // called once, after the last piece, and only when the whole mesh was produced; a sink destroyed
-// without Finish() must leave no result behind (PlyWriter removes its temporary files).
-// Implementations: CountingMeshSink (for --count-only), MemoryMeshSink (collects a Mesh), PlyWriter
-// (query/ply_writer.h).
+// without Finish() must leave no result behind (the file writers remove their temporary files).
+// Implementations: CountingMeshSink (for --count-only), MemoryMeshSink (collects a Mesh), the mesh
+// file writers (PLY, STL, OBJ, glb: query/mesh_writer.h).
 // Thread safety: a sink is called by one thread at a time (producers serialise their calls).
 #pragma once
 

@@ -9,6 +9,7 @@ voxstore_test(metacell_triangulator_test metacell_triangulator_test.cc voxstore_
 voxstore_test(isosurface_test isosurface_test.cc voxstore_query_test_support)
 voxstore_test(ply_writer_test ply_writer_test.cc voxstore_query_test_support)
 voxstore_test(ply_reader_test ply_reader_test.cc voxstore_query)
+voxstore_test(mesh_writer_test mesh_writer_test.cc voxstore_query)
 
 # Counts against VTK's vtkFlyingEdges3D; skips itself when VOXSTORE_VTK_PYTHON cannot import vtk.
 set(VOXSTORE_VTK_PYTHON "/usr/bin/python3" CACHE STRING "A Python that can import vtk (python3-vtk9)")
