@@ -1,4 +1,5 @@
-// voxstore query: isosurfaces of (time step, λ) pairs from a store, as PLY meshes or counts,
+// voxstore query: isosurfaces of (time step, λ) pairs from a store, as meshes (PLY, STL, OBJ or
+// glb by the output's extension; query/mesh_writer.h) or counts,
 // with the statistics of DESIGN.md (--stats, --json). Sweeps over λ and t run in one process
 // (dissertation Tables 4.4 and 4.5).
 //
@@ -17,6 +18,7 @@
 
 #include "query/distributed_query.h"
 #include "query/isosurface_query.h"
+#include "query/mesh_writer.h"
 #include "query/ply_writer.h"
 #include "storage/base/parallel.h"
 #include "storage/store/brick_file_reader.h"
@@ -56,13 +58,15 @@ Result<FileOptions> ParseIoMode(const std::string& mode) {
   return Status::InvalidArgument("--io '" + mode + "': expected direct, mmap or buffered");
 }
 
-// "mesh.ply" → "mesh_t3_iso128.ply" when a run writes several meshes.
+// "mesh.ply" → "mesh_t3_iso128.ply" (any extension: it picks the mesh format) when a run writes
+// several meshes.
 std::string MeshPath(const std::string& out, bool several, int64_t t, double iso) {
   if (!several || out == "-") return out;
   char suffix[64];
   std::snprintf(suffix, sizeof suffix, "_t%lld_iso%g", static_cast<long long>(t), iso);
-  const size_t dot = out.rfind(".ply");
-  return dot == std::string::npos ? out + suffix : out.substr(0, dot) + suffix + out.substr(dot);
+  const size_t dot = out.rfind('.'), slash = out.rfind('/');
+  const bool extension = dot != std::string::npos && (slash == std::string::npos || dot > slash);
+  return extension ? out.substr(0, dot) + suffix + out.substr(dot) : out + suffix;
 }
 
 // "mesh.ply" → "mesh.3.ply": rank 3's piece.
@@ -92,8 +96,8 @@ Result<std::unique_ptr<query::MeshSink>> MakeRankSink(const QueryPlan& plan, Com
                                                                       plan.query_options.normals));
     return std::unique_ptr<query::MeshSink>(std::move(writer));
   }
-  VOXSTORE_ASSIGN_OR_RETURN(auto writer, query::PlyWriter::ToFile(ctx.fs, RankPiecePath(plan, mesh, rank),
-                                                                  plan.query_options.normals));
+  VOXSTORE_ASSIGN_OR_RETURN(auto writer, query::OpenMeshWriter(ctx.fs, RankPiecePath(plan, mesh, rank),
+                                                               plan.query_options.normals));
   return std::unique_ptr<query::MeshSink>(std::move(writer));
 }
 
@@ -236,7 +240,8 @@ int RunQuery(const std::vector<std::string>& args, CommandContext& ctx) {
       ("store", po::value(&plan.store)->required(), "store directory")
       ("timestep", po::value(&timesteps)->default_value("0"), "time step T or range A:B")
       ("iso", po::value(&isos)->required(), "isovalue λ, list a,b,c or sweep A:B:STEP")
-      ("out", po::value(&plan.out), "PLY mesh to write ('-' for stdout); several queries add _t<T>_iso<λ>; "
+      ("out", po::value(&plan.out), "mesh to write, format by extension: .stl (binary), .obj, .glb (binary glTF), "
+                                    "else PLY ('-': PLY to stdout); several queries add _t<T>_iso<λ>; "
                                     "a partitioned store writes one piece per rank, OUT with .<rank> before .ply, "
                                     "and OUT.pieces.json")
       ("gather", po::bool_switch(&plan.gather), "partitioned store: gather the ranks' pieces into the one mesh OUT")
@@ -307,6 +312,10 @@ int RunQuery(const std::vector<std::string>& args, CommandContext& ctx) {
   if (plan.distributed && plan.out == "-") {
     return ReportError("query", Status::InvalidArgument("--out -: several ranks write one piece each; "
                                                         "name a file (with --gather for one mesh)"), ctx);
+  }
+  if (plan.distributed && !plan.count_only && query::MeshFormatOf(plan.out) != "ply") {
+    return ReportError("query", Status::InvalidArgument("--out " + plan.out + ": the ranks' pieces are PLY; "
+                                                        "name a .ply file"), ctx);
   }
   if (plan.gather && (!plan.distributed || plan.count_only)) {
     return ReportError("query", Status::InvalidArgument("--gather: needs several ranks (a partitioned store or mpirun) and --out"), ctx);
