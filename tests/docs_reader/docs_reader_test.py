@@ -1,6 +1,7 @@
 """Checks that docs/store_format.md is enough to read a store: store_reader.py (written from the
 document alone) must find the same active metacells, with the same samples, as a brute-force scan
-of the raw volume, and as many as `voxstore query --json` reports.
+of the raw volume, and as many as `voxstore query --json` reports; and the step's metacell map must
+describe the volume's metacells (ranges, held records, sub-block ranges, BONO nodes).
 
 usage: docs_reader_test.py VOXSTORE_BINARY WORK_DIR   (exit 77: skipped, saying why)
 """
@@ -38,22 +39,53 @@ def synth(binary, work, kind, type_name, seed):
     return header, volume
 
 
-def brute_force(volume, m, iso):
-    """{id: samples} of the metacells with vmin < iso <= vmax, straight from the volume: metacell
-    (a, b, c) covers vertices [m·a, min(m·a + m, n − 1)] per axis; its (m + 1)^3 samples repeat the
+def metacells(volume, m):
+    """(id, covered vertices, (m + 1)^3 samples) of every metacell, straight from the volume:
+    metacell (a, b, c) covers vertices [m·a, min(m·a + m, n − 1)] per axis; its samples repeat the
     nearest vertex inside the volume beyond it."""
     nz, ny, nx = volume.shape
     g = [-(-(n - 1) // m) for n in (nx, ny, nz)]
-    out = {}
     for c in range(g[2]):
         for b in range(g[1]):
             for a in range(g[0]):
                 cover = volume[m * c:min(m * c + m, nz - 1) + 1, m * b:min(m * b + m, ny - 1) + 1,
                                m * a:min(m * a + m, nx - 1) + 1]
-                if float(cover.min()) < iso <= float(cover.max()):
-                    z, y, x = (np.minimum(o + np.arange(m + 1), n - 1) for o, n in ((m * c, nz), (m * b, ny), (m * a, nx)))
-                    out[a + g[0] * (b + g[1] * c)] = volume[np.ix_(z, y, x)]
-    return out
+                z, y, x = (np.minimum(o + np.arange(m + 1), n - 1) for o, n in ((m * c, nz), (m * b, ny), (m * a, nx)))
+                yield a + g[0] * (b + g[1] * c), cover, volume[np.ix_(z, y, x)]
+
+
+def brute_force(volume, m, iso):
+    """{id: samples} of the metacells with vmin < iso <= vmax."""
+    return {i: samples for i, cover, samples in metacells(volume, m)
+            if float(cover.min()) < iso <= float(cover.max())}
+
+
+def check_map(step, metacell_map, volume, m, name):
+    """The metacell map against the volume: every leaf's range, which metacells are held and where,
+    their sub-block ranges, and every inner BONO node as the union of its children."""
+    failures = []
+    for i, cover, samples in metacells(volume, m):
+        lo, hi = float(cover.min()), float(cover.max())
+        if metacell_map.leaf[i] != (lo, hi):
+            failures.append("%s: metacell %d has BONO range %s, the volume %s" % (name, i, metacell_map.leaf[i], (lo, hi)))
+        if (i in metacell_map.location) != (lo < hi):
+            failures.append("%s: metacell %d (%s) %s held" % (name, i, (lo, hi), "is" if lo == hi else "is not"))
+            continue
+        if lo == hi:
+            continue
+        record_id, _, _, record = step.decode(step.bricks.record(metacell_map.location[i]))
+        if record_id != i or not np.array_equal(record, samples):
+            failures.append("%s: metacell %d located at a record of metacell %d or other samples" % (name, i, record_id))
+        expected = [(samples[b * k:b * k + b + 1, b * j:b * j + b + 1, b * a:b * a + b + 1].min(),
+                     samples[b * k:b * k + b + 1, b * j:b * j + b + 1, b * a:b * a + b + 1].max())
+                    for b in metacell_map.sizes for k in range(m // b) for j in range(m // b) for a in range(m // b)]
+        if not np.array_equal(np.array(expected).reshape(-1, 2), metacell_map.sub_blocks[i]):
+            failures.append("%s: metacell %d sub-block ranges differ from the volume" % (name, i))
+    for node, children in metacell_map.children.items():
+        union = (min(metacell_map.node_ranges[c][0] for c in children), max(metacell_map.node_ranges[c][1] for c in children))
+        if metacell_map.node_ranges[node] != union:
+            failures.append("%s: BONO node %d is not the union of its children" % (name, node))
+    return failures
 
 
 def isovalues(volume):
@@ -72,7 +104,8 @@ def check(binary, work, kind, type_name, m, compress):
         header, volume = synth(binary, work, kind, type_name, seed)
         run(binary, "ingest", "--input", header, "--store", store, "--timestep", str(t), "--metacell-size", str(m),
             "--compress", compress)
-    step = store_reader.Step(store_reader.Catalog(store), TIMESTEP)
+    catalog = store_reader.Catalog(store)
+    step = store_reader.Step(catalog, TIMESTEP)
     isos = isovalues(volume)
     lines = run(binary, "query", "--store", store, "--timestep", str(TIMESTEP), "--iso", ",".join(map(repr, isos)),
                 "--json").splitlines()
@@ -80,7 +113,8 @@ def check(binary, work, kind, type_name, m, compress):
     engine = [json.loads(line) for line in lines]
     if [round(e["iso"], 3) for e in engine] != [round(iso, 3) for iso in isos]:
         return ["%s: voxstore query answered isovalues %s for %s" % (name, [e["iso"] for e in engine], isos)]
-    failures, counts = [], []
+    failures = check_map(step, store_reader.MetacellMap(catalog, TIMESTEP), volume, m, name)
+    counts = []
     for iso, answer in zip(isos, engine):
         ours, expected = step.active(iso), brute_force(volume, m, iso)
         counts.append(len(expected))
@@ -102,9 +136,10 @@ def main():
     os.makedirs(work, exist_ok=True)
     if store_reader.xxhash is None:
         print("note: python3-xxhash is not installed; checksums are not verified")
-    # Smooth fields (few active metacells), one with plateaus (constant metacells, not stored), noise.
+    # Smooth fields (few active metacells), one with plateaus (constant metacells, not stored), noise;
+    # m = 16 has sub-block ranges of two sizes in its metacell map.
     configs = [("sphere", "uint8", 8, "none"), ("rmi", "uint8", 8, "zstd"), ("marschner-lobb", "float32", 4, "none"),
-               ("rmi", "uint16", 4, "zstd"), ("noise", "int16", 4, "none")]
+               ("rmi", "uint16", 4, "zstd"), ("noise", "int16", 4, "none"), ("sphere", "uint8", 16, "zstd")]
     if store_reader.zstandard is None:
         print("note: python3-zstandard is not installed; zstd stores are not read")
         configs = [c for c in configs if c[3] == "none"]

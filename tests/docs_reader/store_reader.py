@@ -2,7 +2,8 @@
 
 Reads catalog.json, a step's index blob (the compact interval tree) and its brick file, answers
 "which metacells are active for isovalue λ" by walking the tree as the document describes, and
-decodes the active metacells' records. Checksums are verified when python3-xxhash is installed;
+decodes the active metacells' records; reads the step's metacell map (BONO tree, bitmap,
+locations, sub-block ranges). Checksums are verified when python3-xxhash is installed;
 zstd chunks need python3-zstandard.
 """
 import json
@@ -227,3 +228,71 @@ class Step:
                     raise FormatError("record %d (metacell %d) listed by the index but not active" % (r, mid))
                 out[mid] = samples
         return out
+
+
+class MetacellMap:
+    """A step's `metacells` file: per metacell its BONO leaf range, whether the brick file holds it
+    and where, and its sub-block ranges; plus the BONO tree's inner nodes."""
+
+    def __init__(self, catalog, t):
+        path = os.path.join(catalog.step_dir(t), "metacells")
+        with open(path, "rb") as f:
+            data = f.read()
+        (magic, version, m, type_code, compression, self.count, bono_bytes, held, payload_bytes,
+         header_checksum) = struct.unpack_from("<8sIIIIQQQQQ", data)
+        if magic != b"VXMCMAP1" or version != 1 or data[-8:] != b"VXMCMEND":
+            raise FormatError(path + ": bad magic or version")
+        _check(data[:56], header_checksum, path + " header")
+        grid = catalog.grid
+        if (m, TYPE_OF_CODE[type_code], self.count) != (catalog.m, catalog.dtype, grid[0] * grid[1] * grid[2]):
+            raise FormatError(path + ": another grid or type than the catalog's")
+        stored = data[64:-16]
+        _check(stored, struct.unpack_from("<Q", data, len(data) - 16)[0], path)
+        payload = zstandard.ZstdDecompressor().decompress(stored, max_output_size=payload_bytes) if compression else stored
+        dtype, t = catalog.dtype, catalog.dtype.itemsize
+        self.sizes = [b for b in (4, 8) if b < m]
+        s = sum((m // b) ** 3 for b in self.sizes) * 2 * t
+        words = -(-self.count // 64)
+        if len(payload) != payload_bytes or payload_bytes != bono_bytes + 8 * words + (4 + s) * held:
+            raise FormatError(path + ": payload size")
+        self.m = m
+        self._parse_bono(payload[:bono_bytes], grid, dtype, path)
+        bits = np.frombuffer(payload, "<u8", words, bono_bytes)
+        self.held = [i for i in range(self.count) if (int(bits[i // 64]) >> (i % 64)) & 1]
+        if len(self.held) != held:
+            raise FormatError(path + ": bitmap and header disagree")
+        at = bono_bytes + 8 * words
+        self.location = dict(zip(self.held, np.frombuffer(payload, "<u4", held, at).tolist()))
+        ranges = np.frombuffer(payload, dtype, held * s // t, at + 4 * held).reshape(held, -1, 2)
+        self.sub_blocks = dict(zip(self.held, ranges))
+
+    def _parse_bono(self, bono, grid, dtype, path):
+        magic, gx, gy, gz, nodes, level, type_code = struct.unpack_from("<8sqqqQII", bono)
+        if magic != b"VXBONO02" or (gx, gy, gz) != grid or TYPE_OF_CODE[type_code] != dtype:
+            raise FormatError(path + ": BONO tree header")
+        _check(bono[:-8], struct.unpack_from("<Q", bono, len(bono) - 8)[0], path + " BONO tree")
+        ranges = np.frombuffer(bono, dtype, 2 * nodes, 48).reshape(nodes, 2)
+        # Node order from the counts alone: a node's children form one group, then each child's
+        # subtree follows in octant order.
+        order = [((0, 0, 0), level)]
+        self.children = {}
+
+        def visit(index):
+            origin, l = order[index]
+            if l == 0:
+                return
+            half = 1 << (l - 1)
+            first = len(order)
+            for c in range(8):
+                o = tuple(origin[k] + ((c >> k) & 1) * half for k in range(3))
+                if all(o[k] < grid[k] for k in range(3)):
+                    order.append((o, l - 1))
+            self.children[index] = list(range(first, len(order)))
+            for child in self.children[index]:
+                visit(child)
+
+        visit(0)
+        if len(order) != nodes:
+            raise FormatError(path + ": BONO tree of %d nodes, its counts give %d" % (nodes, len(order)))
+        self.node_ranges = [tuple(float(v) for v in r) for r in ranges]
+        self.leaf = {o[0] + gx * (o[1] + gy * o[2]): self.node_ranges[i] for i, (o, l) in enumerate(order) if l == 0}
