@@ -18,8 +18,8 @@ voxstore_test(source_options_test source_options_test.cc voxstore_tools voxstore
   voxstore_python_writer)
 target_compile_definitions(source_options_test PRIVATE VOXSTORE_HAVE_HDF5=$<BOOL:${VOXSTORE_HAVE_HDF5}>)
 # `query --out` as PLY, STL, OBJ and glb, read back by VTK's readers and numpy parsers (Python);
-# exit code 77 (no numpy) is a skip.
+# ~7 s (slow); exit code 77 (no numpy) is a skip.
 add_test(NAME mesh_formats_test
          COMMAND ${VOXSTORE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/mesh_formats_test.py $<TARGET_FILE:voxstore>
                  ${CMAKE_CURRENT_BINARY_DIR}/mesh_formats_test.work)
-set_tests_properties(mesh_formats_test PROPERTIES LABELS tools SKIP_RETURN_CODE 77)
+set_tests_properties(mesh_formats_test PROPERTIES LABELS "tools;slow" SKIP_RETURN_CODE 77)
