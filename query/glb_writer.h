@@ -4,8 +4,10 @@
 //   JSON chunk: uint32 length, "JSON", the glTF JSON padded with spaces to a multiple of 4
 //   BIN chunk:  uint32 length, "BIN\0", the vertex records (float POSITION [+ NORMAL],
 //               interleaved, byteStride 12 or 24), then the triangles' uint32 indices
-// The POSITION accessor carries the bounds (min/max) glTF requires. A mesh without triangles is a
-// file with one empty scene and no BIN chunk. All little-endian.
+// The POSITION accessor carries the bounds (min/max) glTF requires. NORMAL holds the query's unit
+// normals as they are: where the gradient vanishes that is (0, 0, 0), which glTF validators flag
+// (no such vertex in the tests' surfaces). A mesh without triangles is a file with one empty scene
+// and no BIN chunk. All little-endian.
 //
 // The JSON, which holds the counts and bounds, comes first, so the mesh is spooled and assembled by
 // SpooledMeshWriter (query/spooled_mesh_writer.h: temporary files, atomic publish, memory,
