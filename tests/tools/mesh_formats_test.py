@@ -136,6 +136,7 @@ def read_glb(path):
     normals = None
     if "NORMAL" in primitive["attributes"]:
         _, _, normals = accessor(primitive["attributes"]["NORMAL"], 5126, "VEC3", 3)
+        assert np.allclose(np.linalg.norm(normals, axis=1), 1, atol=1e-5), "glTF normals must be unit vectors"
     return Mesh(points, indices.reshape(-1, 3).astype(np.int64), normals)
 
 
