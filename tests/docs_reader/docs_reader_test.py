@@ -114,6 +114,13 @@ def check(binary, work, kind, type_name, m, compress):
     if [round(e["iso"], 3) for e in engine] != [round(iso, 3) for iso in isos]:
         return ["%s: voxstore query answered isovalues %s for %s" % (name, [e["iso"] for e in engine], isos)]
     failures = check_map(step, store_reader.MetacellMap(catalog, TIMESTEP), volume, m, name)
+    # The catalog's statistics are what the document says they equal.
+    entry, bricks = catalog.steps[TIMESTEP], step.bricks
+    expected = {"metacells": bricks.record_count, "distinct_intervals": step.tree.n_intervals,
+                "distinct_endpoints": step.tree.n_endpoints, "index_bytes": step.index_payload_bytes,
+                "data_bytes": len(bricks.data), "raw_bytes": bricks.record_count * bricks.record_bytes,
+                "record_bytes": catalog.record_bytes()}
+    failures += ["%s: catalog %s is %d, expected %d" % (name, k, entry[k], v) for k, v in expected.items() if entry[k] != v]
     counts = []
     for iso, answer in zip(isos, engine):
         ours, expected = step.active(iso), brute_force(volume, m, iso)

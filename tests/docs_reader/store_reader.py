@@ -205,7 +205,9 @@ class Step:
     def __init__(self, catalog, t):
         self.catalog = catalog
         d = catalog.step_dir(t)
-        self.tree = IntervalTree(read_blob(os.path.join(d, "index"), b"cit"), catalog.dtype)
+        payload = read_blob(os.path.join(d, "index"), b"cit")
+        self.index_payload_bytes = len(payload)
+        self.tree = IntervalTree(payload, catalog.dtype)
         self.bricks = BrickFile(os.path.join(d, "bricks"), catalog.record_bytes())
         if self.bricks.record_count != self.tree.record_count:
             raise FormatError(d + ": index and bricks hold different record counts")
