@@ -40,7 +40,8 @@ struct Mesh {
 // Where a query streams its mesh, piece by piece. A producer appends vertices and triangles in any
 // interleaving, with one rule: a triangle only names vertices appended before it (vertex i is the
 // i-th vertex appended overall). Finish() is called once, after the last piece, and only when the
-// whole mesh was produced; a sink destroyed without Finish() must leave no result behind.
+// whole mesh was produced; a sink destroyed without Finish() must leave no result behind (the
+// library's mesh file writers — PLY, STL, OBJ, glb — remove their temporary files).
 // A sink is called by one thread at a time.
 class MeshSink {
  public:
