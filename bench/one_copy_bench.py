@@ -56,9 +56,9 @@ def drop_caches():
 def prepare_input(binary, data, tmp, name, rel):
     """An uncompressed input (raw or nhdr) in tmp, or None when the data file is missing."""
     if rel.startswith("synth:"):
-        _, kind, dims = rel.split(":")
+        _, kind, dims, timestep = rel.split(":")
         raw = os.path.join(tmp, name + ".raw")
-        subprocess.run([binary, "synth", "--kind", kind, "--dims", dims, "--timestep", "250", "--out", raw],
+        subprocess.run([binary, "synth", "--kind", kind, "--dims", dims, "--timestep", timestep, "--out", raw],
                        check=True, capture_output=True)
         return os.path.join(tmp, name + ".nhdr")
     source = os.path.join(data, rel)
@@ -98,7 +98,7 @@ def main():
     ap.add_argument("old_build")
     ap.add_argument("new_build")
     ap.add_argument("--data", required=True)
-    ap.add_argument("--volumes", default=",".join(v[0] for v in dvr_bench.VOLUMES))
+    ap.add_argument("--volumes", default=",".join(v[0] for v in dvr_bench.VOLUMES if v[0] in ISO))  # iso + DVR
     ap.add_argument("--sizes", default="512")
     ap.add_argument("--repeats", type=int, default=3)
     args = ap.parse_args()
@@ -109,7 +109,7 @@ def main():
     differ = 0
     tmp = tempfile.mkdtemp(prefix="one-copy-")
     try:
-        for name, rel, _, points in (v for v in dvr_bench.VOLUMES if v[0] in wanted):
+        for name, rel, _, points, _ in (v for v in dvr_bench.VOLUMES if v[0] in wanted):
             source = prepare_input(new, args.data, tmp, name, rel)
             if source is None:
                 print(f"(skipped {name}: not in {args.data})")
