@@ -6,6 +6,7 @@
 #include <limits>
 #include <optional>
 
+#include "render/cpu_dispatch.h"
 #include "render/dvr_sampling.h"
 
 namespace voxstore::render {
@@ -42,6 +43,7 @@ Status DvrTracer::TraceGroupBlock(uint32_t id, DvrBlockMemo* memo, DvrRayGroup* 
 }
 
 template <typename Classify>
+VOXSTORE_CPU_CLONES
 void DvrTracer::CompositeGroupSamples(const DvrBlockMemo::Slot& slot, const Vec3& o, const std::array<int, 3>& cells,
                                       const std::array<int64_t, 4>& first, const std::array<int64_t, 4>& end,
                                       int lanes, DvrRayGroup* group, Classify classify) const {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "render/cpu_dispatch.h"
 #include "render/dvr_sampling.h"
 
 namespace voxstore::render {
@@ -89,6 +90,7 @@ void DvrTracer::CompositeSpan(const Ray& ray, const DvrBlockMemo::Slot& slot, co
 }
 
 template <typename Classify>
+VOXSTORE_CPU_CLONES
 void DvrTracer::CompositeSamples(const Ray& ray, const DvrBlockMemo::Slot& slot, const Vec3& o,
                                  const std::array<int, 3>& cells, int64_t i, int64_t end, DvrRayState* state,
                                  DvrRayWork* work, Classify classify) const {
