@@ -65,18 +65,30 @@ int64_t BlockDiscrimination::Count(const std::vector<int32_t>& t, int i0, int i1
   return d(i1 + 1, j1 + 1) - d(i0, j1 + 1) - d(i1 + 1, j0) + d(i0, j0);
 }
 
-BlockClass BlockDiscrimination::Classify(const index::ValueRange& value, const index::ValueRange& gradient) const {
-  if (!(value.vmin <= value.vmax)) return BlockClass::kTransparent;
-  const int i0 = v_.Bin(value.vmin), i1 = v_.Bin(value.vmax);
-  int j0 = 0, j1 = 0;
+bool BlockDiscrimination::Cells(const index::ValueRange& value, const index::ValueRange& gradient, int* i0, int* i1,
+                                int* j0, int* j1) const {
+  if (!NonEmpty(value, gradient)) return false;
+  *i0 = v_.Bin(value.vmin), *i1 = v_.Bin(value.vmax);
+  *j0 = *j1 = 0;
   if (ng_ > 1) {
-    if (!(gradient.vmin <= gradient.vmax)) return BlockClass::kTransparent;
-    j0 = g_.Bin(gradient.vmin);
-    j1 = g_.Bin(gradient.vmax);
+    *j0 = g_.Bin(gradient.vmin);
+    *j1 = g_.Bin(gradient.vmax);
   }
+  return true;
+}
+
+BlockClass BlockDiscrimination::Classify(const index::ValueRange& value, const index::ValueRange& gradient) const {
+  int i0, i1, j0, j1;
+  if (!Cells(value, gradient, &i0, &i1, &j0, &j1)) return BlockClass::kTransparent;
   if (Count(visible_, i0, i1, j0, j1) == 0) return BlockClass::kTransparent;
   const int64_t cells = int64_t{i1 - i0 + 1} * (j1 - j0 + 1);
   return Count(solid_, i0, i1, j0, j1) == cells ? BlockClass::kDiffuse : BlockClass::kSemiTransparent;
+}
+
+bool BlockDiscrimination::AllVisible(const index::ValueRange& value, const index::ValueRange& gradient) const {
+  int i0, i1, j0, j1;
+  return Cells(value, gradient, &i0, &i1, &j0, &j1) &&
+         Count(visible_, i0, i1, j0, j1) == int64_t{i1 - i0 + 1} * (j1 - j0 + 1);
 }
 
 }  // namespace voxstore::render

@@ -32,6 +32,14 @@ class BlockDiscrimination {
                       double epsilon, int value_bins = 256, int gradient_bins = 64);
 
   BlockClass Classify(const index::ValueRange& value, const index::ValueRange& gradient) const;
+  // Whether every cell that the ranges cover is visible, so that no NonEmpty sub-range of them
+  // (a node's child) is transparent; false for empty ranges.
+  bool AllVisible(const index::ValueRange& value, const index::ValueRange& gradient) const;
+  // Whether the ranges are not empty (empty ones, of nodes beyond the volume, are transparent); the
+  // gradient range counts only where gradients are binned.
+  bool NonEmpty(const index::ValueRange& value, const index::ValueRange& gradient) const {
+    return value.vmin <= value.vmax && (ng_ == 1 || gradient.vmin <= gradient.vmax);
+  }
 
   int value_bins() const { return nv_; }
   int gradient_bins() const { return ng_; }
@@ -45,6 +53,9 @@ class BlockDiscrimination {
   };
   // Count of a table over cells [i0, i1] × [j0, j1] (eq. 6.1); tables have a zero row/column 0.
   int64_t Count(const std::vector<int32_t>& table, int i0, int i1, int j0, int j1) const;
+  // The cells [*i0, *i1] × [*j0, *j1] the ranges cover; false for empty ranges.
+  bool Cells(const index::ValueRange& value, const index::ValueRange& gradient, int* i0, int* i1, int* j0,
+             int* j1) const;
 
   Axis v_, g_;
   int nv_, ng_;

@@ -1,6 +1,7 @@
 #include "render/dvr_tracer.h"
 
 #include <algorithm>
+#include <utility>
 
 #include "render/cpu_dispatch.h"
 #include "render/dvr_sampling.h"
@@ -38,13 +39,24 @@ Status DvrTracer::FillExtra(const CachedBlock& block, DvrBlockExtra* extra) cons
     VOXSTORE_ASSIGN_OR_RETURN(extra->gradient, gradient_->cache().Get(block.id));
   }
   const index::BlockOctree& octree = block.octree;
+  const index::BlockOctree* gradients = extra->gradient ? &extra->gradient->octree : nullptr;
+  auto ranges = [&](int level, int x, int y, int z) {
+    return std::pair{octree.node(level, x, y, z), gradients ? gradients->node(level, x, y, z) : kZeroRange};
+  };
+  const BlockDiscrimination& d = *frame_.discrimination;
+  // A leaf's ranges lie within its block's: where every cell of the block's is visible (most
+  // blocks under a function that is nowhere zero), a leaf is visible exactly when it is not
+  // empty, and the table look-up per leaf is saved.
+  const auto [value, gradient] = ranges(0, 0, 0, 0);
+  const bool all_visible = d.AllVisible(value, gradient);
   const int leaf = octree.leaf_level(), n = 1 << leaf;
   for (int z = 0; z < n; ++z)
     for (int y = 0; y < n; ++y)
       for (int x = 0; x < n; ++x) {
-        const BlockClass cls = frame_.discrimination->Classify(
-            octree.node(leaf, x, y, z), extra->gradient ? extra->gradient->octree.node(leaf, x, y, z) : kZeroRange);
-        if (cls != BlockClass::kTransparent) extra->visible_leaves |= uint64_t{1} << (x + n * (y + n * z));
+        const auto [v, g] = ranges(leaf, x, y, z);
+        if (all_visible ? d.NonEmpty(v, g) : d.Classify(v, g) != BlockClass::kTransparent) {
+          extra->visible_leaves |= uint64_t{1} << (x + n * (y + n * z));
+        }
       }
   return Status::Ok();
 }

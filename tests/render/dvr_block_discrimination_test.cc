@@ -74,6 +74,35 @@ TEST(DvrBlockDiscriminationTest, OneDIgnoresGradients) {
   EXPECT_NE(d.Classify({0, 101}, {}), BlockClass::kTransparent);
 }
 
+TEST(DvrBlockDiscriminationTest, AllVisibleRangesHaveNoTransparentSubrange) {
+  const TransferFunction tf = Widgets();
+  const BlockDiscrimination d(tf, {0, 255}, {0, 100}, 0);
+  EXPECT_TRUE(d.AllVisible({45, 55}, {15, 25}));
+  EXPECT_FALSE(d.AllVisible({45, 55}, {0, 25}));  // gradients below the box are transparent
+  EXPECT_FALSE(d.AllVisible({}, {}));
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> value(0, 255), grad(0, 100), len(0, 30), unit(0, 1);
+  int all_visible = 0;
+  for (int n = 0; n < 20000; ++n) {
+    const float v0 = value(rng), g0 = grad(rng);
+    const index::ValueRange v{v0, std::min(255.0f, v0 + len(rng))}, g{g0, std::min(100.0f, g0 + len(rng))};
+    if (!d.AllVisible(v, g)) continue;
+    ++all_visible;
+    for (int s = 0; s < 20; ++s) {
+      const float a = v.vmin + (v.vmax - v.vmin) * unit(rng), b = g.vmin + (g.vmax - g.vmin) * unit(rng);
+      const index::ValueRange sv{a, a + (v.vmax - a) * unit(rng)}, sg{b, b + (g.vmax - b) * unit(rng)};
+      EXPECT_NE(d.Classify(sv, sg), BlockClass::kTransparent) << sv.vmin << ".." << sv.vmax << " x " << sg.vmin;
+    }
+  }
+  EXPECT_GT(all_visible, 0);
+  // A 1D function that is nowhere zero: every range is all visible, gradients ignored.
+  const TransferFunction band = TransferFunction::OneD({{0, {1, 1, 1, 0.1f}}, {255, {1, 1, 1, 0.2f}}});
+  const BlockDiscrimination d1(band, {0, 255}, {}, 0);
+  EXPECT_TRUE(d1.AllVisible({0, 255}, {}));
+  EXPECT_TRUE(d1.NonEmpty({3, 3}, {}));
+  EXPECT_FALSE(d1.NonEmpty({}, {}));
+}
+
 TEST(DvrBlockDiscriminationTest, ConstantDomain) {
   const TransferFunction tf = TransferFunction::OneD({{0, {1, 1, 1, 1}}});
   const BlockDiscrimination d(tf, {7, 7}, {}, 0);
