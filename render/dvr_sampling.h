@@ -119,9 +119,10 @@ struct RayAccumulator {
 };
 
 // The first sample index i >= 0 with i·Δt >= t (t >= 0), exactly as the products compare
-// (inv_step = 1 / Δt gives the first guess).
+// (inv_step = 1 / Δt gives the first guess; truncated rather than rounded up by std::ceil, a
+// libm call on baseline x86-64, since the loops correct the guess either way).
 inline int64_t FirstSampleAtOrAfter(double t, double step, double inv_step) {
-  int64_t i = static_cast<int64_t>(std::ceil(t * inv_step));
+  int64_t i = static_cast<int64_t>(t * inv_step);
   while (static_cast<double>(i) * step < t) ++i;
   while (i > 0 && static_cast<double>(i - 1) * step >= t) --i;
   return i;
