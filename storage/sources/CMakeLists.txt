@@ -82,8 +82,9 @@ if(VOXSTORE_WITH_GDCM)
   list(LENGTH VOXSTORE_GDCM_LIBRARIES gdcm_found)
   if(VOXSTORE_GDCM_INCLUDE_DIR AND gdcm_found EQUAL 5)
     target_sources(voxstore_storage PRIVATE dicom_series_source.cc)
+    # -isystem: GDCM's headers trip clang's -Wdeprecated-copy, which -Werror must not apply to.
     set_property(SOURCE dicom_series_source.cc TARGET_DIRECTORY voxstore_storage APPEND PROPERTY
-      INCLUDE_DIRECTORIES "${VOXSTORE_GDCM_INCLUDE_DIR}")
+      COMPILE_OPTIONS "-isystem${VOXSTORE_GDCM_INCLUDE_DIR}")
     target_link_libraries(voxstore_storage PRIVATE ${VOXSTORE_GDCM_LIBRARIES})
     set_property(SOURCE open_volume_source.cc TARGET_DIRECTORY voxstore_storage APPEND PROPERTY
       COMPILE_DEFINITIONS VOXSTORE_HAVE_GDCM=1)
