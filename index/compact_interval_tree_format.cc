@@ -198,7 +198,7 @@ Result<CompactIntervalTree> CompactIntervalTree::Deserialize(std::string_view by
   }
   if (std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0) return corrupt("not a compact interval tree (bad magic)");
   const std::string_view body = bytes.substr(0, bytes.size() - kFooterBytes);
-  if (LoadLE<uint64_t>(bytes.data() + body.size()) != Checksum64(body.data(), body.size())) {
+  if (!ChecksumMatches(LoadLE<uint64_t>(bytes.data() + body.size()), body.data(), body.size())) {
     return corrupt("compact interval tree checksum mismatch");
   }
   Reader in(body.substr(sizeof(kMagic)));

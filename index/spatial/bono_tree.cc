@@ -88,7 +88,7 @@ Result<BonoTree> BonoTree::Parse(std::string_view bytes, const std::string& what
     return Status::Corruption(what + ": not a BONO tree (bad magic or too short)");
   }
   const char* p = bytes.data();
-  if (LoadLE<uint64_t>(p + bytes.size() - 8) != Checksum64(p, bytes.size() - 8)) {
+  if (!ChecksumMatches(LoadLE<uint64_t>(p + bytes.size() - 8), p, bytes.size() - 8)) {
     return Status::Corruption(what + ": BONO tree checksum mismatch");
   }
   const Dims counts{LoadLE<int64_t>(p + 8), LoadLE<int64_t>(p + 16), LoadLE<int64_t>(p + 24)};

@@ -43,7 +43,7 @@ void EncodeHeader(const Header& h, char* p) {
 
 Result<Header> DecodeHeader(const char* p, const std::string& what) {
   if (std::memcmp(p, kMagic, 8) != 0) return Status::Corruption(what + ": not a metacell map (bad magic)");
-  if (LoadLE<uint64_t>(p + 56) != Checksum64(p, 56)) return Status::Corruption(what + ": header checksum mismatch");
+  if (!ChecksumMatches(LoadLE<uint64_t>(p + 56), p, 56)) return Status::Corruption(what + ": header checksum mismatch");
   if (LoadLE<uint32_t>(p + 8) != kVersion) {
     return Status::Unsupported(what + ": metacell map version " + std::to_string(LoadLE<uint32_t>(p + 8)) +
                                ", expected " + std::to_string(kVersion));
@@ -187,7 +187,7 @@ Result<std::unique_ptr<MetacellMap>> MetacellMap::Open(FileSystem* fs, const std
   }
   const char* footer = bytes.data() + kHeaderBytes + stored_bytes;
   if (std::memcmp(footer + 8, kEndMagic, 8) != 0 ||
-      LoadLE<uint64_t>(footer) != Checksum64(bytes.data() + kHeaderBytes, stored_bytes)) {
+      !ChecksumMatches(LoadLE<uint64_t>(footer), bytes.data() + kHeaderBytes, stored_bytes)) {
     return Status::Corruption(path + ": checksum mismatch");
   }
   if (h.compression == Compression::kZstd) {

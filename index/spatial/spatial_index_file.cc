@@ -43,7 +43,7 @@ void EncodeHeader(const Header& h, char* p) {
 
 Result<Header> DecodeHeader(const char* p, const std::string& what) {
   if (std::memcmp(p, kMagic, 8) != 0) return Status::Corruption(what + ": not a spatial index file (bad magic)");
-  if (LoadLE<uint64_t>(p + 56) != Checksum64(p, 56)) return Status::Corruption(what + ": header checksum mismatch");
+  if (!ChecksumMatches(LoadLE<uint64_t>(p + 56), p, 56)) return Status::Corruption(what + ": header checksum mismatch");
   if (LoadLE<uint32_t>(p + 8) != kVersion) {
     return Status::Unsupported(what + ": spatial index version " + std::to_string(LoadLE<uint32_t>(p + 8)) +
                                ", expected " + std::to_string(kVersion));
@@ -173,7 +173,7 @@ Result<std::unique_ptr<SpatialIndexFile>> SpatialIndexFile::Open(FileSystem* fs,
   std::string table(chunks * 8 + kFooterBytes, '\0');
   VOXSTORE_RETURN_IF_ERROR(ReadExactly(file, f->records_offset_ + h.records * record, table.data(), table.size()));
   const char* footer = table.data() + chunks * 8;
-  if (std::memcmp(footer + 8, kEndMagic, 8) != 0 || LoadLE<uint64_t>(footer) != Checksum64(table.data(), chunks * 8)) {
+  if (std::memcmp(footer + 8, kEndMagic, 8) != 0 || !ChecksumMatches(LoadLE<uint64_t>(footer), table.data(), chunks * 8)) {
     return Status::Corruption(path + ": chunk table checksum mismatch");
   }
   f->chunk_checksums_.resize(chunks);
@@ -211,7 +211,7 @@ Result<std::optional<BlockOctree>> SpatialIndexFile::ReadOctree(uint32_t id) con
   char chunk[kChunkTargetBytes + BlockOctree::kMaxNodes * 2 * sizeof(float)];
   const size_t n = (last - first) * record;
   VOXSTORE_RETURN_IF_ERROR(ReadExactly(*file_, records_offset_ + first * record, chunk, n));
-  if (Checksum64(chunk, n) != chunk_checksums_[c]) {
+  if (!ChecksumMatches(chunk_checksums_[c], chunk, n)) {
     return Status::Corruption(path() + ": octree chunk " + std::to_string(c) + " (the octree of block " +
                               std::to_string(id) + ") checksum mismatch");
   }

@@ -43,7 +43,7 @@ Result<std::unique_ptr<BlockFileReader>> BlockFileReader::Open(FileSystem* fs, c
   }
   std::string table_data(table_bytes, '\0');
   VOXSTORE_RETURN_IF_ERROR(ReadExactly(*file, footer.table_offset, table_data.data(), table_bytes, "block table"));
-  if (Checksum64(table_data.data(), table_bytes) != footer.table_checksum) {
+  if (!ChecksumMatches(footer.table_checksum, table_data.data(), table_bytes)) {
     return Status::Corruption(path + ": block table checksum mismatch");
   }
 
@@ -82,7 +82,7 @@ Status BlockFileReader::ReadBlock(uint32_t id, void* out) const {
     return Status::Ok();
   }
   VOXSTORE_RETURN_IF_ERROR(ReadExactly(*file_, e.payload_offset, out, PayloadBytes(), DescribeBlock(id)));
-  if (Checksum64(out, PayloadBytes()) != e.checksum) {
+  if (!ChecksumMatches(e.checksum, out, PayloadBytes())) {
     return Status::Corruption(path() + ": " + DescribeBlock(id) + " checksum mismatch");
   }
   ToNativeEndian(out, n, ScalarSize(type_), Endian::kLittle);

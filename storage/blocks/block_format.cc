@@ -46,7 +46,7 @@ Result<BlockFileHeader> DecodeBlockFileHeader(const char* src, const std::string
   if (std::memcmp(src, kBlockFileMagic, 8) != 0) {
     return Status::Corruption(what + ": not a block file (bad magic)");
   }
-  if (LoadLE<uint64_t>(src + kHeaderChecksumOffset) != Checksum64(src, kHeaderChecksumOffset)) {
+  if (!ChecksumMatches(LoadLE<uint64_t>(src + kHeaderChecksumOffset), src, kHeaderChecksumOffset)) {
     return Status::Corruption(what + ": header checksum mismatch");
   }
   const uint32_t version = LoadLE<uint32_t>(src + 8);
