@@ -98,7 +98,12 @@ Result<BonoTree> BonoTree::Parse(std::string_view bytes, const std::string& what
   const auto type = static_cast<ScalarType>(type_code);
   const bool type_ok = type_code >= static_cast<uint32_t>(ScalarType::kUint8) &&
                        type_code <= static_cast<uint32_t>(ScalarType::kFloat32);
-  if (!type_ok || counts.x <= 0 || counts.y <= 0 || counts.z <= 0 || counts.Voxels() > (int64_t{1} << 32) ||
+  // Each count is bounded before the product, and count by the file size before it is scaled, so
+  // that neither overflows (a fuzzed header did both).
+  constexpr int64_t kMaxBlocks = int64_t{1} << 32;
+  const bool counts_ok = counts.x > 0 && counts.y > 0 && counts.z > 0 && counts.x <= kMaxBlocks &&
+                         counts.y <= kMaxBlocks / counts.x && counts.z <= kMaxBlocks / (counts.x * counts.y);
+  if (!type_ok || !counts_ok || count > bytes.size() ||
       count < static_cast<uint64_t>(counts.Voxels()) ||  // a leaf per block: bounds Build's memory by the file's
       bytes.size() != kHeaderBytes + count * 2 * ScalarSize(type) + 8) {
     return Status::Corruption(what + ": BONO tree header does not match its " + std::to_string(bytes.size()) +

@@ -1,5 +1,8 @@
 #include "index/spatial/bono_tree.h"
 
+#include "storage/base/checksum.h"
+#include "storage/base/endian.h"
+
 #include <gtest/gtest.h>
 
 #include <random>
@@ -95,6 +98,29 @@ TEST(BonoTreeTest, SerializesToItsStatedSizeAndParsesBack) {
   bytes[60] ^= 1;
   EXPECT_EQ(BonoTree::Parse(bytes, "t0/bono").status().message(), "t0/bono: BONO tree checksum mismatch");
   EXPECT_FALSE(BonoTree::Parse(bytes.substr(0, 20), "t0/bono").ok());
+}
+
+// Found by the metacell map fuzzer: block counts whose product overflows int64 (and a node count
+// that would overflow once scaled) are a one-line corruption, not undefined behaviour.
+TEST(BonoTreeTest, RejectsBlockCountsThatOverflow) {
+  const Dims g{2, 2, 2};
+  const std::string good = BonoTree::Build(g, RandomRanges(g, 3)).Serialize(ScalarType::kUint16);
+  const auto with = [&](int64_t x, int64_t y, int64_t z, uint64_t count) {
+    std::string bytes = good;
+    StoreLE<int64_t>(bytes.data() + 8, x);
+    StoreLE<int64_t>(bytes.data() + 16, y);
+    StoreLE<int64_t>(bytes.data() + 24, z);
+    StoreLE<uint64_t>(bytes.data() + 32, count);
+    StoreLE<uint64_t>(bytes.data() + bytes.size() - 8, Checksum64(bytes.data(), bytes.size() - 8));
+    return BonoTree::Parse(bytes, "t0/bono").status();
+  };
+  const uint64_t nodes = (good.size() - 56) / 4;
+  EXPECT_TRUE(with(2, 2, 2, nodes).ok());
+  for (const Status& s : {with(int64_t{1} << 62, 2, 1, nodes), with(int64_t{1} << 31, int64_t{1} << 31, 2, nodes),
+                          with(2, 2, 2, nodes + (uint64_t{1} << 62))}) {
+    EXPECT_EQ(s.code(), Status::Code::kCorruption) << s.message();
+    EXPECT_NE(s.message().find("t0/bono: BONO tree header does not match"), std::string::npos) << s.message();
+  }
 }
 
 }  // namespace
