@@ -15,13 +15,19 @@ seed() {  # seed TARGET NAME < bytes
   cat >"corpus/$1/$2"
 }
 raw="$out/sphere_9x9x9_uint8.raw"
-nrrd='NRRD0004\ntype: uint8\ndimension: 3\nsizes: 9 9 9\nspacings: 1 1 1\nendian: little\nencoding: %s\n\n'
-{ printf "$nrrd" raw; cat "$raw"; } | seed nrrd_header raw.nrrd
-{ printf "$nrrd" gzip; gzip -9n <"$raw"; } | seed nrrd_header gzip.nrrd
-mha='ObjectType = Image\nNDims = 3\nDimSize = 9 9 9\nElementType = MET_UCHAR\nElementSpacing = 1 1 1\n%sElementDataFile = LOCAL\n'
-{ printf "$mha" ''; cat "$raw"; } | seed metaimage_header raw.mha
-{ printf "$mha" 'CompressedData = True\n'; python3 -c 'import sys, zlib; sys.stdout.buffer.write(zlib.compress(sys.stdin.buffer.read(), 9))' <"$raw"; } |
-  seed metaimage_header zlib.mha
+nrrd() {  # nrrd ENCODING: the header of an attached-data NRRD of the sphere
+  printf 'NRRD0004\ntype: uint8\ndimension: 3\nsizes: 9 9 9\nspacings: 1 1 1\nendian: little\nencoding: %s\n\n' "$1"
+}
+mha() {  # mha [compressed]: the header of an .mha of the sphere
+  printf 'ObjectType = Image\nNDims = 3\nDimSize = 9 9 9\nElementType = MET_UCHAR\nElementSpacing = 1 1 1\n'
+  if [ $# -gt 0 ]; then printf 'CompressedData = True\n'; fi
+  printf 'ElementDataFile = LOCAL\n'
+}
+zlib() { python3 -c 'import sys, zlib; sys.stdout.buffer.write(zlib.compress(sys.stdin.buffer.read(), 9))'; }
+{ nrrd raw; cat "$raw"; } | seed nrrd_header raw.nrrd
+{ nrrd gzip; gzip -9n <"$raw"; } | seed nrrd_header gzip.nrrd
+{ mha; cat "$raw"; } | seed metaimage_header raw.mha
+{ mha compressed; zlib <"$raw"; } | seed metaimage_header zlib.mha
 gzip -9n <"$raw" | seed gzip_stream sphere.gz
 zstd -q -19 --no-check <"$raw" | seed zstd_stream sphere.zst
 zstd -q -1 --check <"$raw" | seed zstd_stream sphere_checked.zst
