@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian packages voxstore builds and tests with, only those missing.
 # Idempotent: a second run installs nothing and says so. Uses sudo when not root.
+#   install_deps.sh          what the README's test command needs
+#   install_deps.sh --fuzz   also clang and its libFuzzer runtime (the fuzz build, tests/fuzz/)
 set -euo pipefail
 
 packages=(
@@ -14,6 +16,11 @@ packages=(
   python3-nibabel python3-h5py python3-tifffile python3-pydicom
   xvfb valgrind
 )
+case "${1:-}" in
+  "") ;;
+  --fuzz) packages+=(clang libclang-rt-14-dev) ;;
+  *) echo "install_deps: unknown option $1 (expected --fuzz)" >&2; exit 2 ;;
+esac
 
 missing=()
 for p in "${packages[@]}"; do
