@@ -159,6 +159,8 @@ Result<CatalogContents> CatalogFromJson(const std::string& text, const std::stri
     j = Json::parse(text);
   } catch (const Json::parse_error& e) {
     return Status::Corruption(path + ": malformed JSON at byte " + std::to_string(e.byte));
+  } catch (const Json::out_of_range&) {  // a number beyond double's range (found by the catalog fuzzer)
+    return Status::Corruption(path + ": malformed JSON (a number out of range)");
   }
   if (!j.is_object()) return Status::Corruption(path + ": malformed catalog (expected a JSON object)");
   FieldReader r(path);

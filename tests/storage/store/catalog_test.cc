@@ -191,6 +191,7 @@ TEST_F(CatalogTest, BadCatalogJsonNamesTheFileAndTheField) {
        path + ": format_version 2 is not supported (expected 1)"},
       {with("\"format\": \"voxstore\"", "\"format\": \"other\""),
        path + ": field 'format' must be \"voxstore\" (got 'other')"},
+      {with("\"format_version\": 1", "\"format_version\": 1e999"), path + ": malformed JSON (a number out of range)"},
   };
   for (const auto& [json, want] : cases) {
     ASSERT_TRUE(WriteFileAtomically(fs_.get(), path, json).ok());
