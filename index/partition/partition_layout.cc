@@ -44,9 +44,12 @@ Result<PartitionLayout> ReadPartitionLayout(FileSystem* fs, const std::string& s
     j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     return Status::Corruption(path + ": malformed JSON at byte " + std::to_string(e.byte));
+  } catch (const nlohmann::json::out_of_range&) {  // a number beyond double's range
+    return Status::Corruption(path + ": malformed JSON (a number out of range)");
   }
   auto bad = [&](const std::string& what) { return Status::Corruption(path + ": " + what); };
-  if (!j.is_object() || j.value("format", "") != kLayoutFormat) return bad("field 'format' must be \"voxstore-partitions\"");
+  // Compared as JSON: value("format", "") would throw on a format that is not a string.
+  if (!j.is_object() || j["format"] != kLayoutFormat) return bad("field 'format' must be \"voxstore-partitions\"");
   if (!j.contains("format_version") || j["format_version"] != kLayoutVersion) {
     return bad("field 'format_version' must be " + std::to_string(kLayoutVersion));
   }

@@ -28,7 +28,9 @@ TEST(PartitionLayoutTest, MissingOrMalformedFileIsOneLineError) {
   EXPECT_EQ(missing.status().message(), "/s: partitioned store without partitions.json");
   for (const char* text : {"{", "[]", R"({"format":"voxstore-partitions","format_version":1,"partitions":[]})",
                            R"({"format":"voxstore-partitions","format_version":1,"partitions":[3]})",
-                           R"({"format":"voxstore-partitions","format_version":2,"partitions":["a"]})"}) {
+                           R"({"format":"voxstore-partitions","format_version":2,"partitions":["a"]})",
+                           R"({"format":1,"format_version":1,"partitions":["a"]})",
+                           R"({"format":"voxstore-partitions","format_version":1e999,"partitions":["a"]})"}) {
     ASSERT_TRUE(WriteFileAtomically(fs.get(), "/s/partitions.json", text).ok());
     auto bad = ReadPartitionLayout(fs.get(), "/s");
     ASSERT_FALSE(bad.ok()) << text;
