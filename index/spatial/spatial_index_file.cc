@@ -159,8 +159,11 @@ Result<std::unique_ptr<SpatialIndexFile>> SpatialIndexFile::Open(FileSystem* fs,
                               std::to_string(grid.b()) + "^3 of " + std::string(ScalarTypeName(type)));
   }
   const uint64_t record = RecordBytes(h.b, h.type);
-  const uint64_t chunks = Chunks(h);
-  if (h.per_chunk != PerChunk(h.b, h.type) || h.records > h.blocks ||
+  // per_chunk is checked before Chunks() divides by it, bono_bytes before the sum (a fuzzed header
+  // held 0 records per chunk).
+  const bool per_chunk_ok = h.per_chunk == PerChunk(h.b, h.type);
+  const uint64_t chunks = per_chunk_ok ? Chunks(h) : 0;
+  if (!per_chunk_ok || h.records > h.blocks || h.bono_bytes > size ||
       size != kHeaderBytes + h.bono_bytes + h.records * record + chunks * 8 + kFooterBytes) {
     return Status::Corruption(path + ": holds " + std::to_string(size) + " bytes, which its header does not describe");
   }

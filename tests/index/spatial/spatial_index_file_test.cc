@@ -4,6 +4,8 @@
 
 #include <vector>
 
+#include "storage/base/checksum.h"
+#include "storage/base/endian.h"
 #include "storage/blocks/block_file_writer.h"
 #include "tests/render/test_volumes.h"
 
@@ -118,6 +120,18 @@ TEST_F(SpatialIndexFileTest, CorruptOrTruncatedFilesAreOneLineErrorsNamingTheFil
       }
     });
     ExpectOneLineNamingTheFile(Open().status());
+  }
+  // Header fields that the size check must not divide by or add up unchecked (found by the spatial
+  // index fuzzer: 0 records per chunk), under a valid header checksum.
+  for (const auto& [offset, value] : {std::pair<size_t, uint64_t>{40, 0}, {32, ~uint64_t{0} - 100}}) {
+    Mutate([&](std::string& bytes) {
+      bytes = good;
+      StoreLE<uint64_t>(bytes.data() + offset, value);
+      StoreLE<uint64_t>(bytes.data() + 56, Checksum64(bytes.data(), 56));
+    });
+    const Status s = Open().status();
+    ExpectOneLineNamingTheFile(s);
+    EXPECT_NE(s.message().find("which its header does not describe"), std::string::npos) << s.message();
   }
   // A flipped octree record opens (the chunk table is intact) and fails the read of its chunk only.
   Mutate([&](std::string& bytes) {
