@@ -7,16 +7,25 @@
 #include "storage/blocks/block_format.h"
 #include "tests/fuzz/fuzz_support.h"
 
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  using namespace voxstore;
+namespace voxstore::fuzz {
+namespace {
+
+void FuzzOne(std::string_view input) {
   const std::string path = BlockFileName(8);
-  std::unique_ptr<FileSystem> fs = fuzz::FileSystemWith(path, fuzz::AsText(data, size));
+  std::unique_ptr<FileSystem> fs = FileSystemWith(path, input);
   auto reader = BlockFileReader::Open(fs.get(), path);
-  if (!reader.ok()) return 0;
+  if (!reader.ok()) return;
   const BlockFileReader& r = **reader;
-  if (r.PayloadBytes() == 0 || r.PayloadBytes() > static_cast<size_t>(fuzz::kMaxDecodedBytes)) return 0;
+  if (r.PayloadBytes() == 0 || r.PayloadBytes() > static_cast<size_t>(kMaxDecodedBytes)) return;
   std::vector<char> block(r.PayloadBytes());
-  const uint64_t blocks = std::min<uint64_t>(r.grid().total(), fuzz::kMaxDecodedBytes / r.PayloadBytes());
+  const uint64_t blocks = std::min<uint64_t>(r.grid().total(), kMaxDecodedBytes / r.PayloadBytes());
   for (uint32_t id = 0; id < blocks; ++id) (void)r.ReadBlock(id, block.data());
+}
+
+}  // namespace
+}  // namespace voxstore::fuzz
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  voxstore::fuzz::FuzzOne(voxstore::fuzz::AsText(data, size));
   return 0;
 }

@@ -3,13 +3,22 @@
 #include "render/camera.h"
 #include "tests/fuzz/fuzz_support.h"
 
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  using namespace voxstore;
-  std::unique_ptr<FileSystem> fs = fuzz::FileSystemWith("camera.json", fuzz::AsText(data, size));
+namespace voxstore::fuzz {
+namespace {
+
+void FuzzOne(std::string_view input) {
+  std::unique_ptr<FileSystem> fs = FileSystemWith("camera.json", input);
   auto text = ReadFileToString(fs.get(), "camera.json");
-  if (!text.ok()) return 0;
+  if (!text.ok()) return;
   auto camera = render::ParseCameraJson(*text, "camera.json");
-  if (!camera.ok() || !render::ValidateCamera(*camera, "camera.json").ok()) return 0;
+  if (!camera.ok() || !render::ValidateCamera(*camera, "camera.json").ok()) return;
   if (!render::ParseCameraJson(render::CameraToJson(*camera), "round trip").ok()) __builtin_trap();
+}
+
+}  // namespace
+}  // namespace voxstore::fuzz
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  voxstore::fuzz::FuzzOne(voxstore::fuzz::AsText(data, size));
   return 0;
 }

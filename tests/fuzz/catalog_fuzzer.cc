@@ -6,22 +6,31 @@
 #include "index/step/partitioned_reader.h"
 #include "tests/fuzz/fuzz_support.h"
 
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  using namespace voxstore;
-  const auto files = fuzz::SplitAtNul(fuzz::AsText(data, size), 3);
-  std::unique_ptr<FileSystem> fs = fuzz::FileSystemWith(JoinPath("store", kCatalogFileName), files[0]);
-  if (files.size() > 1) fuzz::WriteFile(fs.get(), JoinPath("store", index::kPartitionLayoutFileName), files[1]);
+namespace voxstore::fuzz {
+namespace {
+
+void FuzzOne(std::string_view input) {
+  const auto files = SplitAtNul(input, 3);
+  std::unique_ptr<FileSystem> fs = FileSystemWith(JoinPath("store", kCatalogFileName), files[0]);
+  if (files.size() > 1) WriteFile(fs.get(), JoinPath("store", index::kPartitionLayoutFileName), files[1]);
   auto store = index::OpenPartitionedStore(fs.get(), "store");
-  if (!store.ok()) return 0;
+  if (!store.ok()) return;
   (void)index::DescribeTimesteps(store->catalog);
   // A handful of partitions is enough to reach every path; the count itself is the catalog's.
   for (int r = 0; r < std::min(store->partitions(), 4); ++r) {
     if (files.size() > 2 && store->partitions() > 1) {
-      fuzz::WriteFile(fs.get(), JoinPath(store->layout.PartitionPath(r), kCatalogFileName), files[2]);
+      WriteFile(fs.get(), JoinPath(store->layout.PartitionPath(r), kCatalogFileName), files[2]);
     }
     auto part = index::OpenPartitionCatalog(fs.get(), *store, r);
     if (!part.ok()) continue;
     for (int64_t t : store->catalog.timesteps()) (void)index::CheckPartitionStep(*store, r, *part, t);
   }
+}
+
+}  // namespace
+}  // namespace voxstore::fuzz
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  voxstore::fuzz::FuzzOne(voxstore::fuzz::AsText(data, size));
   return 0;
 }

@@ -10,16 +10,25 @@
 #include "storage/store/blob_file.h"
 #include "tests/fuzz/fuzz_support.h"
 
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  using namespace voxstore;
+namespace voxstore::fuzz {
+namespace {
+
+void FuzzOne(std::string_view input) {
   std::unique_ptr<FileSystem> fs = NewMemoryFileSystem();
-  if (!WriteBlobFile(fs.get(), index::kIndexFileName, index::kIndexBlobKind, fuzz::AsText(data, size)).ok()) return 0;
+  if (!WriteBlobFile(fs.get(), index::kIndexFileName, index::kIndexBlobKind, input).ok()) return;
   auto bytes = ReadBlobFile(fs.get(), index::kIndexFileName, index::kIndexBlobKind);
-  if (!bytes.ok()) return 0;
+  if (!bytes.ok()) return;
   auto tree = index::CompactIntervalTree::Deserialize(*bytes, ScalarType::kUint8, index::kIndexFileName);
-  if (!tree.ok()) return 0;
+  if (!tree.ok()) return;
   std::vector<index::BrickRange> ranges;
   for (int lambda = 0; lambda <= 256; ++lambda) tree->Query(lambda, &ranges);
   (void)tree->stats();
+}
+
+}  // namespace
+}  // namespace voxstore::fuzz
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  voxstore::fuzz::FuzzOne(voxstore::fuzz::AsText(data, size));
   return 0;
 }

@@ -4,17 +4,26 @@
 #include "index/spatial/metacell_map.h"
 #include "tests/fuzz/fuzz_support.h"
 
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  using namespace voxstore;
-  std::unique_ptr<FileSystem> fs = fuzz::FileSystemWith(index::kMetacellMapFileName, fuzz::AsText(data, size));
+namespace voxstore::fuzz {
+namespace {
+
+void FuzzOne(std::string_view input) {
+  std::unique_ptr<FileSystem> fs = FileSystemWith(index::kMetacellMapFileName, input);
   const MetacellGrid grid(Dims{17, 17, 17}, 8);
   auto map = index::MetacellMap::Open(fs.get(), index::kMetacellMapFileName, grid, ScalarType::kUint8);
-  if (!map.ok()) return 0;
+  if (!map.ok()) return;
   const int sub_blocks = index::SubBlockCount(8);
   for (uint32_t id = 0; id < grid.total(); ++id) {
     (void)(*map)->range(id);
     (void)(*map)->RecordOf(id);
     for (int i = 0; i < sub_blocks; ++i) (void)(*map)->SubBlockRange(id, i);
   }
+}
+
+}  // namespace
+}  // namespace voxstore::fuzz
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  voxstore::fuzz::FuzzOne(voxstore::fuzz::AsText(data, size));
   return 0;
 }

@@ -3,13 +3,15 @@
 #include "render/transfer_function.h"
 #include "tests/fuzz/fuzz_support.h"
 
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  using namespace voxstore;
-  std::unique_ptr<FileSystem> fs = fuzz::FileSystemWith("tf.json", fuzz::AsText(data, size));
+namespace voxstore::fuzz {
+namespace {
+
+void FuzzOne(std::string_view input) {
+  std::unique_ptr<FileSystem> fs = FileSystemWith("tf.json", input);
   auto text = ReadFileToString(fs.get(), "tf.json");
-  if (!text.ok()) return 0;
+  if (!text.ok()) return;
   auto tf = render::ParseTransferFunctionJson(*text, "tf.json");
-  if (!tf.ok()) return 0;
+  if (!tf.ok()) return;
   (void)tf->PeakOpacity();
   for (double v = -1; v <= 4100; v += 41) {
     for (double g = 0; g <= 400; g += 100) {
@@ -18,5 +20,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       (void)tf->MinOpacityBound(v, v + 41, g, g + 100);
     }
   }
+}
+
+}  // namespace
+}  // namespace voxstore::fuzz
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  voxstore::fuzz::FuzzOne(voxstore::fuzz::AsText(data, size));
   return 0;
 }

@@ -17,7 +17,8 @@ namespace voxstore {
 namespace {
 
 Result<std::unique_ptr<VolumeSource>> Sphere(int64_t n = 17) {
-  return MakeProceduralSource(ProceduralSpec{.kind = "sphere", .dims = {n, n, n}, .type = ScalarType::kUint8});
+  return MakeProceduralSource(
+      ProceduralSpec{.kind = "sphere", .dims = {n, n, n}, .type = ScalarType::kUint8});
 }
 
 Status WriteSamples(FileSystem* fs, const std::string& path, int64_t n) {
@@ -54,11 +55,13 @@ Status WriteAll(const std::string& out) {
   VOXSTORE_RETURN_IF_ERROR(WriteStore(fs, JoinPath(out, "store_parts"), Compression::kNone, 2));
   VOXSTORE_ASSIGN_OR_RETURN(auto source, Sphere());
   const int sizes[] = {4, 8};
-  VOXSTORE_RETURN_IF_ERROR(render::BuildBlockDirectory(fs, JoinPath(out, "blocks"), source.get(), sizes, NoProgress()));
+  VOXSTORE_RETURN_IF_ERROR(
+      render::BuildBlockDirectory(fs, JoinPath(out, "blocks"), source.get(), sizes, NoProgress()));
   VOXSTORE_RETURN_IF_ERROR(WriteSamples(fs, JoinPath(out, "sphere_9x9x9_uint8.raw"), 9));
   VOXSTORE_RETURN_IF_ERROR(WriteMesh(fs, JoinPath(out, "mesh.ply"), false));
   VOXSTORE_RETURN_IF_ERROR(WriteMesh(fs, JoinPath(out, "mesh_normals.ply"), true));
-  const render::Camera camera{.eye = {40, -30, 25}, .center = {8, 8, 8}, .up = {0, 0, 1}, .width = 64, .height = 48};
+  const render::Camera camera{
+      .eye = {40, -30, 25}, .center = {8, 8, 8}, .up = {0, 0, 1}, .width = 64, .height = 48};
   return WriteFileAtomically(fs, JoinPath(out, "camera.json"), render::CameraToJson(camera));
 }
 
