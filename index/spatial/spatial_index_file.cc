@@ -43,7 +43,7 @@ void EncodeHeader(const Header& h, char* p) {
 
 Result<Header> DecodeHeader(const char* p, const std::string& what) {
   if (std::memcmp(p, kMagic, 8) != 0) return Status::Corruption(what + ": not a spatial index file (bad magic)");
-  if (LoadLE<uint64_t>(p + 56) != Checksum64(p, 56)) return Status::Corruption(what + ": header checksum mismatch");
+  if (!ChecksumMatches(LoadLE<uint64_t>(p + 56), p, 56)) return Status::Corruption(what + ": header checksum mismatch");
   if (LoadLE<uint32_t>(p + 8) != kVersion) {
     return Status::Unsupported(what + ": spatial index version " + std::to_string(LoadLE<uint32_t>(p + 8)) +
                                ", expected " + std::to_string(kVersion));
@@ -159,8 +159,11 @@ Result<std::unique_ptr<SpatialIndexFile>> SpatialIndexFile::Open(FileSystem* fs,
                               std::to_string(grid.b()) + "^3 of " + std::string(ScalarTypeName(type)));
   }
   const uint64_t record = RecordBytes(h.b, h.type);
-  const uint64_t chunks = Chunks(h);
-  if (h.per_chunk != PerChunk(h.b, h.type) || h.records > h.blocks ||
+  // per_chunk is checked before Chunks() divides by it, bono_bytes before the sum (a fuzzed header
+  // held 0 records per chunk).
+  const bool per_chunk_ok = h.per_chunk == PerChunk(h.b, h.type);
+  const uint64_t chunks = per_chunk_ok ? Chunks(h) : 0;
+  if (!per_chunk_ok || h.records > h.blocks || h.bono_bytes > size ||
       size != kHeaderBytes + h.bono_bytes + h.records * record + chunks * 8 + kFooterBytes) {
     return Status::Corruption(path + ": holds " + std::to_string(size) + " bytes, which its header does not describe");
   }
@@ -173,7 +176,7 @@ Result<std::unique_ptr<SpatialIndexFile>> SpatialIndexFile::Open(FileSystem* fs,
   std::string table(chunks * 8 + kFooterBytes, '\0');
   VOXSTORE_RETURN_IF_ERROR(ReadExactly(file, f->records_offset_ + h.records * record, table.data(), table.size()));
   const char* footer = table.data() + chunks * 8;
-  if (std::memcmp(footer + 8, kEndMagic, 8) != 0 || LoadLE<uint64_t>(footer) != Checksum64(table.data(), chunks * 8)) {
+  if (std::memcmp(footer + 8, kEndMagic, 8) != 0 || !ChecksumMatches(LoadLE<uint64_t>(footer), table.data(), chunks * 8)) {
     return Status::Corruption(path + ": chunk table checksum mismatch");
   }
   f->chunk_checksums_.resize(chunks);
@@ -211,7 +214,7 @@ Result<std::optional<BlockOctree>> SpatialIndexFile::ReadOctree(uint32_t id) con
   char chunk[kChunkTargetBytes + BlockOctree::kMaxNodes * 2 * sizeof(float)];
   const size_t n = (last - first) * record;
   VOXSTORE_RETURN_IF_ERROR(ReadExactly(*file_, records_offset_ + first * record, chunk, n));
-  if (Checksum64(chunk, n) != chunk_checksums_[c]) {
+  if (!ChecksumMatches(chunk_checksums_[c], chunk, n)) {
     return Status::Corruption(path() + ": octree chunk " + std::to_string(c) + " (the octree of block " +
                               std::to_string(id) + ") checksum mismatch");
   }
