@@ -15,7 +15,7 @@ void FuzzOne(std::string_view input) {
   if (files.size() > 1) WriteFile(fs.get(), JoinPath("store", index::kPartitionLayoutFileName), files[1]);
   auto store = index::OpenPartitionedStore(fs.get(), "store");
   if (!store.ok()) return;
-  (void)index::DescribeTimesteps(store->catalog);
+  (void)DescribeTimesteps(store->catalog.timesteps());
   // A handful of partitions is enough to reach every path; the count itself is the catalog's.
   for (int r = 0; r < std::min(store->partitions(), 4); ++r) {
     if (files.size() > 2 && store->partitions() > 1) {

@@ -30,7 +30,7 @@ Status WriteSamples(FileSystem* fs, const std::string& path, int64_t n) {
 
 Status WriteStore(FileSystem* fs, const std::string& dir, Compression compression, int partitions) {
   VOXSTORE_ASSIGN_OR_RETURN(auto source, Sphere());
-  const index::IngestOptions options{.metacell_size = 8, .compression = compression, .threads = 1};
+  const IngestOptions options{.metacell_size = 8, .compression = compression, .threads = 1};
   if (partitions == 1) return index::IngestTimeStep(fs, dir, 0, source.get(), options, NoProgress()).status();
   return index::IngestPartitionedTimeStep(fs, dir, 0, source.get(), options, {.partitions = partitions},
                                           NoProgress())
