@@ -25,7 +25,8 @@ function(voxstore_test name source)
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${labels_file}")
 endfunction()
 
-add_library(voxstore_test_support STATIC support/test_support.cc support/memory_volume_source.cc)
+add_library(voxstore_test_support STATIC support/test_support.cc support/memory_volume_source.cc
+  support/child_process.cc)
 target_include_directories(voxstore_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(voxstore_test_support PUBLIC voxstore_storage GTest::gtest)
 # Defaults for SharedDataDir() and VoxstoreBinary(); the environment variables override them.
