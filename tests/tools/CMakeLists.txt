@@ -17,5 +17,7 @@ add_dependencies(demo_command_test voxstore)
 voxstore_test(source_options_test source_options_test.cc voxstore_tools voxstore_sources_test_util
   voxstore_python_writer)
 target_compile_definitions(source_options_test PRIVATE VOXSTORE_HAVE_HDF5=$<BOOL:${VOXSTORE_HAVE_HDF5}>)
+voxstore_test(live_ingest_stress_test live_ingest_stress_test.cc nlohmann_json::nlohmann_json LABELS slow stress)
+add_dependencies(live_ingest_stress_test voxstore)
 voxstore_test(resource_limits_test resource_limits_test.cc LABELS slow)
 add_dependencies(resource_limits_test voxstore)
