@@ -7,10 +7,8 @@
 // until then a read of it must fail in one line. The second test SIGKILLs the writer at random
 // points and checks the store after each kill. VOXSTORE_STRESS_SECONDS sets how long the readers run
 // in each test (default 25 s, so each test stays under about a minute; the run is 60 s).
-#include <signal.h>
-
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
+#include <signal.h>
 
 #include <algorithm>
 #include <array>
@@ -20,6 +18,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <thread>
 
@@ -61,8 +60,11 @@ class LiveIngestStressTest : public ::testing::Test {
     for (int v = 0; v < 2; ++v) {
       const std::string raw = dir_.File("v" + std::to_string(v) + ".raw");
       std::string log;
-      ASSERT_EQ(testing::RunCommand(bin_ + " synth --kind noise --dims 48,44,40 --seed " + std::to_string(v + 1) +
-                                        " --out " + raw, &log), 0) << log;
+      ASSERT_EQ(testing::RunCommand(bin_ + " synth --kind noise --dims 48,44,40 --seed " +
+                                        std::to_string(v + 1) + " --out " + raw,
+                                    &log),
+                0)
+          << log;
       inputs_[v] = dir_.File("v" + std::to_string(v) + ".nhdr");
       const std::string ref = dir_.File("ref" + std::to_string(v));
       const auto start = Clock::now();
@@ -74,13 +76,15 @@ class LiveIngestStressTest : public ::testing::Test {
         refs_[v][op] = a.text;
       }
     }
-    for (int op = 0; op < kOps; ++op) ASSERT_NE(refs_[0][op], refs_[1][op]) << kOpNames[op] << " cannot tell the volumes apart";
+    for (int op = 0; op < kOps; ++op)
+      ASSERT_NE(refs_[0][op], refs_[1][op]) << kOpNames[op] << " cannot tell the volumes apart";
     ASSERT_EQ(Ingest(store_, 0, 0), 0);
     holds_ = {0, -1};
   }
 
   std::vector<std::string> IngestArgs(const std::string& store, int64_t t, int v) const {
-    return {bin_, "ingest", "--input", inputs_[v], "--store", store, "--timestep", std::to_string(t), "--threads", "1"};
+    return {bin_,  "ingest",     "--input",         inputs_[v],  "--store",
+            store, "--timestep", std::to_string(t), "--threads", "1"};
   }
   int Ingest(const std::string& store, int64_t t, int v) {
     std::string out;
@@ -95,11 +99,14 @@ class LiveIngestStressTest : public ::testing::Test {
     std::remove(out.c_str());
     const std::string ts = std::to_string(t);
     std::vector<std::string> args;
-    if (op == kQuery) args = {bin_, "query", "--store", store, "--timestep", ts, "--iso", "127.5", "--threads", "2", "--json"};
-    if (op == kExtract) args = {bin_, "extract", "--store", store, "--timestep", ts, "--box", "5,3,2:37,40,33", "--out", out};
+    if (op == kQuery)
+      args = {bin_,    "query", "--store",   store, "--timestep", ts,
+              "--iso", "127.5", "--threads", "2",   "--json"};
+    if (op == kExtract)
+      args = {bin_, "extract", "--store", store, "--timestep", ts, "--box", "5,3,2:37,40,33", "--out", out};
     if (op == kRender) {
-      args = {bin_, "render", "--store", store, "--timestep", ts, "--iso", "127.5", "--view", "far", "--size", "40x32",
-              "--threads", "2", "--out", out};
+      args = {bin_,     "render", "--store", store,   "--timestep", ts,  "--iso", "127.5",
+              "--view", "far",    "--size",  "40x32", "--threads",  "2", "--out", out};
     }
     Answer a;
     a.rc = testing::Run(args, log, &a.text);
@@ -133,7 +140,8 @@ class LiveIngestStressTest : public ::testing::Test {
       std::lock_guard<std::mutex> lock(mu_);
       ++reads_;
       if (!before.empty() && before != after) ++overlapping_;
-      if (!problem.empty()) failures_.push_back(std::string(kOpNames[op]) + " of step " + std::to_string(t) + " " + problem);
+      if (!problem.empty())
+        failures_.push_back(std::string(kOpNames[op]) + " of step " + std::to_string(t) + " " + problem);
     }
   }
 
@@ -145,7 +153,8 @@ class LiveIngestStressTest : public ::testing::Test {
     for (int id = 0; id < 3; ++id) readers.emplace_back([this, id, end] { ReadUntil(id, end); });
     while (Clock::now() < end && !HasFatalFailure()) writer();
     for (auto& r : readers) r.join();
-    std::printf("%d reads (%d overlapped a replace of their step), %d replaces\n", reads_, overlapping_, replaces_);
+    std::printf("%d reads (%d overlapped a replace of their step), %d replaces\n", reads_, overlapping_,
+                replaces_);
     RecordProperty("reads", reads_);
     RecordProperty("overlapping_reads", overlapping_);
     EXPECT_TRUE(failures_.empty()) << failures_.size() << " bad reads, the first: " << failures_.front();
@@ -201,7 +210,8 @@ TEST_F(LiveIngestStressTest, AWriterKilledAtRandomPointsLeavesEveryStepReadable)
     const int v = NextVolume();
     const pid_t pid = testing::Spawn(IngestArgs(store_, t, v), dir_.File("killed.log"));
     ASSERT_GT(pid, 0);
-    std::this_thread::sleep_for(std::chrono::microseconds(std::uniform_int_distribution<int64_t>(0, max_us)(rng)));
+    std::this_thread::sleep_for(
+        std::chrono::microseconds(std::uniform_int_distribution<int64_t>(0, max_us)(rng)));
     kill(pid, SIGKILL);
     const int rc = testing::Wait(pid);
     ASSERT_TRUE(rc == -SIGKILL || rc == 0) << "ingest: " << testing::Slurp(dir_.File("killed.log"));

@@ -63,7 +63,9 @@ class ResourceLimitsTest : public ::testing::Test {
   int Run(const std::string& args, const std::string& limits = "") {
     return testing::RunCommand("sh -c '" + limits + " exec " + bin_ + " " + args + "'", &out_);
   }
-  static std::string Query(const std::string& store) { return "query --store " + store + " --iso 127.5 --count-only"; }
+  static std::string Query(const std::string& store) {
+    return "query --store " + store + " --iso 127.5 --count-only";
+  }
   static std::string Render(const std::string& store, const std::string& out) {
     return "render --store " + store + " --timestep 0 --iso 127.5 --view far --size 32x24 --out " + out;
   }
@@ -118,7 +120,8 @@ TEST_F(ResourceLimitsTest, AReadOnlyStoreIsReadAndRefusesIngestInOneLine) {
   ASSERT_EQ(Run(Render(ro, png)), 0) << out_;
   EXPECT_TRUE(SameImage(png));
   EXPECT_EQ(Run("info --verify --store " + ro), 0) << out_;
-  ExpectOneLineFailure(Run("ingest --input " + dir_.File("v.nhdr") + " --store " + ro + " --timestep 1"), out_, "ingest");
+  ExpectOneLineFailure(Run("ingest --input " + dir_.File("v.nhdr") + " --store " + ro + " --timestep 1"),
+                       out_, "ingest");
   EXPECT_EQ(Listing(store_), before);
 }
 
@@ -138,7 +141,8 @@ TEST_F(ResourceLimitsTest, AnIngestOutOfSpaceFailsInOneLineAndLeavesNothingBehin
   const std::vector<std::string> published = Listing(store);
   for (int t : {1, 0}) {
     SCOPED_TRACE("ingest of step " + std::to_string(t));
-    const int rc = Run("ingest --input " + dir_.File("v.nhdr") + " --store " + store + " --timestep " + std::to_string(t));
+    const int rc = Run("ingest --input " + dir_.File("v.nhdr") + " --store " + store + " --timestep " +
+                       std::to_string(t));
     ExpectOneLineFailure(rc, out_, "ingest");
     EXPECT_NE(out_.find("No space left on device"), std::string::npos) << out_;
     EXPECT_EQ(Listing(store), published) << "the failed ingest left files behind";
