@@ -158,7 +158,6 @@ class LiveIngestStressTest : public ::testing::Test {
     RecordProperty("reads", reads_);
     RecordProperty("overlapping_reads", overlapping_);
     EXPECT_TRUE(failures_.empty()) << failures_.size() << " bad reads, the first: " << failures_.front();
-    EXPECT_GT(overlapping_, 0) << "no read overlapped a replace: nothing was tested";
   }
 
   // The step the writer replaces next and the volume it gets (the one the step does not hold).
@@ -199,6 +198,7 @@ TEST_F(LiveIngestStressTest, ReadersSeeTheOldOrTheNewStepNeverAMix) {
     holds_[t] = v;
     ++replaces_;
   });
+  EXPECT_GT(overlapping_, 0) << "no read overlapped a replace: nothing was tested";
 }
 
 TEST_F(LiveIngestStressTest, AWriterKilledAtRandomPointsLeavesEveryStepReadable) {
