@@ -23,3 +23,7 @@ add_test(NAME mesh_formats_test
          COMMAND ${VOXSTORE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/mesh_formats_test.py $<TARGET_FILE:voxstore>
                  ${CMAKE_CURRENT_BINARY_DIR}/mesh_formats_test.work)
 set_tests_properties(mesh_formats_test PROPERTIES LABELS "tools;slow" SKIP_RETURN_CODE 77)
+voxstore_test(live_ingest_stress_test live_ingest_stress_test.cc nlohmann_json::nlohmann_json LABELS slow stress)
+add_dependencies(live_ingest_stress_test voxstore)
+voxstore_test(resource_limits_test resource_limits_test.cc LABELS slow)
+add_dependencies(resource_limits_test voxstore)
