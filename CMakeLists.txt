@@ -44,3 +44,5 @@ endif()
 if(VOXSTORE_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+
+include(cmake/voxstore_install.cmake)

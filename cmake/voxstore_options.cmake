@@ -9,9 +9,11 @@ if(VOXSTORE_SANITIZE)
   target_link_options(voxstore_flags INTERFACE -fsanitize=${VOXSTORE_SANITIZE})
 endif()
 
-# voxstore_library(NAME SOURCES...): one static library per folder, include root at the repo top.
+# voxstore_library(NAME SOURCES...): one static library per folder. The repo top is the include root
+# of the internal headers in the build tree only: an install has include/voxstore/ (from voxstore_base).
+# voxstore_flags reaches the project's own targets but is left out of the exported usage requirements.
 function(voxstore_library name)
   add_library(${name} STATIC ${ARGN})
-  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
-  target_link_libraries(${name} PUBLIC voxstore_base voxstore_flags)
+  target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+  target_link_libraries(${name} PUBLIC voxstore_base $<BUILD_INTERFACE:voxstore_flags>)
 endfunction()

@@ -8,7 +8,7 @@ add_library(voxstore_base STATIC
 target_include_directories(voxstore_base PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_compile_features(voxstore_base PUBLIC cxx_std_20)
-target_link_libraries(voxstore_base PRIVATE voxstore_flags)
+target_link_libraries(voxstore_base PRIVATE $<BUILD_INTERFACE:voxstore_flags>)
 
 # voxstore_storage: file systems, volume sources, metacells, bricks, the catalog (DESIGN.md).
 # Each sub-folder adds its sources to this one target with target_sources().

@@ -3,4 +3,4 @@ target_sources(voxstore_index PRIVATE
   partition_layout.cc
   span_space_striping.cc
 )
-target_link_libraries(voxstore_index PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(voxstore_index PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)  # header-only: not a dependency of an install

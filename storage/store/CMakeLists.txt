@@ -10,4 +10,4 @@ target_sources(voxstore_storage PRIVATE
   writer_directory.cc
   zstd_frame.cc
 )
-target_link_libraries(voxstore_storage PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(voxstore_storage PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)  # header-only: not a dependency of an install
