@@ -170,8 +170,9 @@ class Store {
   // Opens the store in `dir`: kNotFound "S: not a voxstore store (no catalog.json)" when there is
   // none; one line naming the file for a damaged catalog. `fs` null = DefaultFileSystem().
   static Result<std::unique_ptr<Store>> Open(const std::string& dir, FileSystem* fs = nullptr);
-  // Opens the store in `dir` or, when there is none yet, prepares one there (the directory is
-  // created by the first ingest, which fixes the dataset).
+  // The store in `dir`, existing or not yet (the directory is created by the first ingest, which
+  // fixes the dataset). Reads nothing: an existing store is checked by each Ingest, under the
+  // store's lock, so several processes may create one store at once.
   static Result<std::unique_ptr<Store>> Create(const std::string& dir, FileSystem* fs = nullptr);
 
   virtual ~Store() = default;

@@ -151,7 +151,8 @@ Result<std::unique_ptr<Store>> Store::Open(const std::string& dir, FileSystem* f
 
 Result<std::unique_ptr<Store>> Store::Create(const std::string& dir, FileSystem* fs) {
   if (fs == nullptr) fs = DefaultFileSystem();
-  if (fs->FileExists(JoinPath(dir, kCatalogFileName))) return Open(dir, fs);
+  // Nothing is read here: another writer may be creating the store right now (a partitioned store's
+  // catalog.json exists before its partitions.json); the ingest checks the store under its lock.
   if (fs->FileExists(dir) && !fs->IsDirectory(dir)) {
     return Status::InvalidArgument(dir + ": not a directory (a store is a directory)");
   }
