@@ -19,7 +19,7 @@ namespace {
 
 using namespace std::chrono_literals;
 
-render::Image Frame(int rank, int size, int pixels) {
+Image Frame(int rank, int size, int pixels) {
   const render::testing::TestMesh mesh = render::testing::CompositeScene();
   render::Rasterizer rasterizer(render::testing::CompositeSceneCamera(pixels, pixels));
   (void)rasterizer.AddTriangles(mesh.positions, render::testing::ShareOfTriangles(mesh, rank, size));
@@ -33,7 +33,7 @@ double Median(std::vector<double> v) {
 
 // One rank's repetitions; returns its composite times in seconds.
 Result<std::vector<double>> RunRank(Communicator& comm, int pixels, int reps, uint64_t* bytes_sent) {
-  const render::Image frame = Frame(comm.rank(), comm.size(), pixels);
+  const Image frame = Frame(comm.rank(), comm.size(), pixels);
   std::vector<double> seconds;
   for (int r = 0; r < reps; ++r) {
     render::CompositeStats stats;

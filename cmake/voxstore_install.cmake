@@ -7,9 +7,9 @@ include(CMakePackageConfigHelpers)
 # voxstore::voxstore: everything the public API needs, for users who do not pick libraries.
 add_library(voxstore_api INTERFACE)
 set_target_properties(voxstore_api PROPERTIES EXPORT_NAME voxstore)
-target_link_libraries(voxstore_api INTERFACE voxstore_query)
+target_link_libraries(voxstore_api INTERFACE voxstore_query voxstore_render)
 
-set(voxstore_api_libraries voxstore_query voxstore_index voxstore_storage voxstore_base)
+set(voxstore_api_libraries voxstore_query voxstore_render voxstore_index voxstore_storage voxstore_base)
 install(TARGETS ${voxstore_api_libraries} voxstore_api EXPORT voxstoreTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/voxstore DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
@@ -24,7 +24,7 @@ install(FILES ${PROJECT_BINARY_DIR}/voxstoreConfig.cmake ${PROJECT_BINARY_DIR}/v
   DESTINATION ${voxstore_cmake_dir})
 
 # voxstore.pc: the static libraries need their dependencies at link time, so they are in Requires/Libs.
-set(VOXSTORE_PC_REQUIRES "libzstd libxxhash zlib")
+set(VOXSTORE_PC_REQUIRES "libzstd libxxhash zlib libpng OpenEXR")
 set(VOXSTORE_PC_LIBS "-lboost_iostreams -pthread")
 if(VOXSTORE_HAVE_HDF5)
   string(APPEND VOXSTORE_PC_REQUIRES " hdf5")

@@ -10,3 +10,6 @@ target_link_libraries(ingest_and_query PRIVATE voxstore::voxstore)
 
 add_executable(store_info store_info.cc)
 target_link_libraries(store_info PRIVATE voxstore::voxstore_index)
+
+add_executable(render_image render_image.cc)
+target_link_libraries(render_image PRIVATE voxstore::voxstore)

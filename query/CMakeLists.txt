@@ -4,6 +4,7 @@ voxstore_library(voxstore_query
   glb_writer.cc
   isosurface.cc
   isosurface_query.cc
+  query_budget.cc
   marching_cubes.cc
   mesh_merger.cc
   mesh_sink.cc

@@ -7,6 +7,7 @@
 #include <thread>
 #include <vector>
 
+#include "query/query_budget.h"
 #include "storage/metacell/metacell_record.h"
 
 namespace voxstore::query {
@@ -110,7 +111,11 @@ Status ReadActiveRecords(const index::TimeStep& step, double iso, const QueryOpt
   reads.reserve(ranges.size());
   for (const index::BrickRange& r : ranges) reads.push_back({r.first_record, r.record_count, r.prefix_only, r.bounded});
   // One pipelined read over all ranges: requests stay in flight across range boundaries.
-  VOXSTORE_RETURN_IF_ERROR(step.bricks->ReadRangeViews(reads, below_iso, sink).status());
+  BrickReadStats io;
+  const Status read = step.bricks->ReadRangeViews(reads, below_iso, sink, &io).status();
+  stats->bytes_read = io.bytes_read;
+  stats->requests = io.requests;
+  VOXSTORE_RETURN_IF_ERROR(read);
   if (batch.records > 0 && !queue->Push(std::move(batch))) return stopped;
   stats->retrieval_seconds = SecondsSince(start);
   return Status::Ok();
@@ -140,15 +145,9 @@ Status Triangulate(const index::TimeStep& step, double iso, const QueryOptions& 
   return status;
 }
 
-}  // namespace
-
-Status RunIsosurfaceQuery(const index::TimeStep& step, double iso, const QueryOptions& options,
-                          MeshSink* sink, QueryStats* stats) {
-  const auto start = Clock::now();
-  *stats = QueryStats();
-  VOXSTORE_RETURN_IF_ERROR(ValidateIsovalue(iso, step.type));
-  const BrickReadStats io_before = step.bricks->stats();
-
+// The query with options.batch_bytes fitted to the budget; `start` is when the call began.
+Status RunWithinBudget(const index::TimeStep& step, double iso, const QueryOptions& options, MeshSink* sink,
+                       QueryStats* stats, Clock::time_point start) {
   BatchQueue queue(static_cast<size_t>(std::max(1, options.queue_batches)));
   Status read_status;
   std::thread reader([&] {
@@ -171,9 +170,6 @@ Status RunIsosurfaceQuery(const index::TimeStep& step, double iso, const QueryOp
   VOXSTORE_RETURN_IF_ERROR(status);
   VOXSTORE_RETURN_IF_ERROR(read_status);
 
-  const BrickReadStats io_after = step.bricks->stats();
-  stats->bytes_read = io_after.bytes_read - io_before.bytes_read;
-  stats->requests = io_after.requests - io_before.requests;
   stats->active_bytes = stats->active_metacells * step.bricks->record_bytes();
   stats->triangles = iso_stats.triangles;
   stats->vertices = iso_stats.vertices;
@@ -182,6 +178,18 @@ Status RunIsosurfaceQuery(const index::TimeStep& step, double iso, const QueryOp
   stats->triangulation_seconds = std::max(0.0, iso_stats.seconds - iso_stats.output_seconds);
   stats->total_seconds = SecondsSince(start);
   return Status::Ok();
+}
+
+}  // namespace
+
+Status RunIsosurfaceQuery(const index::TimeStep& step, double iso, const QueryOptions& options,
+                          MeshSink* sink, QueryStats* stats) {
+  const auto start = Clock::now();
+  *stats = QueryStats();
+  VOXSTORE_RETURN_IF_ERROR(ValidateIsovalue(iso, step.type));
+  QueryOptions budgeted = options;
+  VOXSTORE_ASSIGN_OR_RETURN(budgeted.batch_bytes, BatchBytesWithinBudget(options, step.bricks->options()));
+  return RunWithinBudget(step, iso, budgeted, sink, stats, start);
 }
 
 }  // namespace voxstore::query

@@ -1,7 +1,6 @@
 // The isosurface queries of the public API (voxstore/query.h) over a Store's Step: each partition's
 // tree and bricks through RunIsosurfaceQuery (query/isosurface_query.h).
 #include <cmath>
-#include <cstdio>
 #include <string>
 
 #include "index/store/store_step.h"
@@ -50,19 +49,6 @@ void Accumulate(const QueryStats& part, QueryStats* total) {
 }
 
 }  // namespace
-
-Status ValidateIsovalue(double iso, ScalarType type) {
-  if (std::isnan(iso) || !std::isfinite(iso))
-    return Status::InvalidArgument("isovalue " + std::to_string(iso) + ": expected a finite number");
-  const double lo = ScalarTypeLowest(type), hi = ScalarTypeMax(type);
-  if (iso < lo || iso > hi) {
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "isovalue %g: outside the range of %s (%g..%g)", iso,
-                  std::string(ScalarTypeName(type)).c_str(), lo, hi);
-    return Status::InvalidArgument(buf);
-  }
-  return Status::Ok();
-}
 
 Status QueryIsosurface(const Step& step, double iso, const QueryOptions& options, MeshSink* sink, QueryStats* stats) {
   const index::StoreStep& store_step = index::AsStoreStep(step);

@@ -15,7 +15,11 @@ voxstore_library(voxstore_render
   iso_renderer.cc
   iso_tracer.cc
   paged_volume.cc
-  png_writer.cc
+  png_encoder.cc
+  renderer.cc
+  frame_stats_json.cc
+  transfer_function_handle.cc
+  image_files.cc
   ray_cell_intersection.cc
   tile_schedule.cc
   transfer_function.cc
@@ -25,6 +29,6 @@ voxstore_library(voxstore_render
   transfer_function_step_table.cc
 )
 target_link_libraries(voxstore_render PUBLIC voxstore_index voxstore_storage
-  PRIVATE PNG::PNG OpenEXR::OpenEXR nlohmann_json::nlohmann_json)
+  PRIVATE PNG::PNG OpenEXR::OpenEXR $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)  # header-only: not a dependency of an install
 add_subdirectory(raster)
 add_subdirectory(composite)

@@ -47,18 +47,28 @@ BlockCache::Entry BlockCache::InsertLocked(Entry entry) {
   if (it != map_.end()) return *it->second;  // another thread loaded it meanwhile
   lru_.push_front(entry);
   map_[entry->id] = lru_.begin();
-  const size_t block = BlockBytes();
-  while (lru_.size() > 1 && lru_.size() * block > budget_) {
+  EvictLocked(1);
+  EvictLocked(0);  // a budget below one block keeps nothing
+  return entry;
+}
+
+void BlockCache::EvictLocked(size_t keep) {
+  while (lru_.size() > keep && lru_.size() * BlockBytes() > budget_) {
     map_.erase(lru_.back()->id);
     lru_.pop_back();
     ++stats_.evictions;
   }
-  if (lru_.size() * block > budget_) {  // a budget below one block keeps nothing
-    map_.erase(entry->id);
-    lru_.pop_back();
-    ++stats_.evictions;
-  }
-  return entry;
+}
+
+size_t BlockCache::budget_bytes() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return budget_;
+}
+
+void BlockCache::SetBudget(size_t budget_bytes) {
+  std::lock_guard<std::mutex> lock(mu_);
+  budget_ = budget_bytes;
+  EvictLocked(0);
 }
 
 Result<std::shared_ptr<const CachedBlock>> BlockCache::Get(uint32_t id) {

@@ -59,7 +59,9 @@ class BlockCache {
 
   BlockCacheStats stats() const;
   size_t resident_bytes() const;
-  size_t budget_bytes() const { return budget_; }
+  size_t budget_bytes() const;
+  // Changes the budget; a smaller one evicts least recently used blocks down to it at once.
+  void SetBudget(size_t budget_bytes);
   // Memory one cached block takes.
   size_t BlockBytes() const;
 
@@ -72,12 +74,14 @@ class BlockCache {
   Result<Entry> MakeEntry(uint32_t id, std::vector<float> values) const;
   // REQUIRES: mu_ held. Inserts (or finds) `entry`, evicting least recently used blocks.
   Entry InsertLocked(Entry entry);
+  // REQUIRES: mu_ held. Evicts least recently used blocks while more than `keep` blocks and over budget.
+  void EvictLocked(size_t keep);
   void PrefetchLoop();
 
   const BlockSource* source_;
   const index::SpatialIndexFile* octrees_;
-  const size_t budget_;
   mutable std::mutex mu_;
+  size_t budget_;  // guarded by mu_
   std::list<Entry> lru_;  // front: most recently used
   std::unordered_map<uint32_t, std::list<Entry>::iterator> map_;
   BlockCacheStats stats_;

@@ -5,7 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace voxstore::render {
+namespace voxstore {
 namespace {
 
 constexpr double kDegree = std::numbers::pi / 180;
@@ -94,6 +94,10 @@ Camera MakeViewCamera(ViewKind kind, double phi_deg, double theta_deg, const Dim
   c.height = height;
   return c;
 }
+
+}  // namespace voxstore
+
+namespace voxstore::render {
 
 CameraRays::CameraRays(const Camera& camera) : camera_(camera) {
   f_ = Normalize(camera.center - camera.eye);

@@ -70,6 +70,7 @@ class DvrRenderer {
                          threads_, lists);
                    },
                    volume_.values->grid().total(), {}, /*cast_groups=*/true};
+    spec.progress = options_.progress;
     if (options_.prefetch) {
       if (tf_.uses_gradient()) spec.prefetch.push_back(&volume_.gradient->cache());
       spec.prefetch.push_back(&volume_.values->cache());

@@ -20,6 +20,7 @@
 #include "render/frame_stats.h"
 #include "render/image.h"
 #include "render/paged_volume.h"
+#include "voxstore/progress.h"
 #include "render/transfer_function.h"
 
 namespace voxstore::render {
@@ -33,6 +34,7 @@ struct DvrRenderOptions {
   bool preintegrate = false;  // pre-integrated 1D transfer function (§2.2.5)
   bool shading = false;       // gradient (headlight) shading
   bool prefetch = true;       // page the listed blocks in ahead of Phase II
+  Progress* progress = nullptr;  // told the tiles; may cancel the frame (frame_driver.h)
   int value_bins = 256;       // discrimination table size (value × gradient magnitude)
   int gradient_bins = 64;
 };

@@ -112,23 +112,4 @@ Result<Image> ReadExr(FileSystem* fs, const std::string& path) {
   }
 }
 
-namespace {
-
-bool EndsWith(const std::string& path, const std::string& ext) {
-  return path.size() >= ext.size() && path.compare(path.size() - ext.size(), ext.size(), ext) == 0;
-}
-
-}  // namespace
-
-Status CheckImagePath(const std::string& path) {
-  if (EndsWith(path, ".png") || EndsWith(path, ".exr")) return Status::Ok();
-  return Status::InvalidArgument(path + ": output must end in .png or .exr");
-}
-
-Status WriteImage(FileSystem* fs, const std::string& path, const Image& image) {
-  VOXSTORE_RETURN_IF_ERROR(CheckImagePath(path));
-  if (EndsWith(path, ".png")) return WritePng(fs, path, image);
-  return WriteExr(fs, path, image, ExrPixelType::kHalf);
-}
-
 }  // namespace voxstore::render

@@ -28,6 +28,7 @@
 #include "render/frame_stats.h"
 #include "render/thread_team.h"
 #include "render/tile_schedule.h"
+#include "voxstore/progress.h"
 #include "voxstore/status.h"
 
 namespace voxstore::render {
@@ -45,6 +46,9 @@ struct FrameSpec {
   // Hybrid Phase II calls the cast once per 2 × 2 group (BlockLists::kGroupSize), with the group's
   // first pixel, instead of once per pixel: the caster then traces the group's rays together.
   bool cast_groups = false;
+  // Told the frame's tiles (Start once, Advance per tile done) and asked before each tile whether to
+  // stop: the frame then ends with kCancelled. May be null.
+  Progress* progress = nullptr;
 };
 
 // The hybrid frame's Phase I output: the lists and the Phase II schedule.
@@ -63,6 +67,15 @@ double SecondsSince(std::chrono::steady_clock::time_point start);
 
 namespace frame_internal {
 
+// Before a tile: kCancelled when the frame's Progress asks to stop.
+inline Status CheckNotCancelled(const FrameSpec& spec) {
+  return spec.progress != nullptr && spec.progress->Cancelled() ? Status::Cancelled("render cancelled") : Status::Ok();
+}
+
+inline void TileDone(const FrameSpec& spec) {
+  if (spec.progress != nullptr) spec.progress->Advance(1);
+}
+
 template <typename ThreadWork, typename CastPixel>
 Status RunBaseline(const FrameSpec& spec, FrameStats<ThreadWork>* stats, CastPixel& cast) {
   const auto start = std::chrono::steady_clock::now();
@@ -70,16 +83,19 @@ Status RunBaseline(const FrameSpec& spec, FrameStats<ThreadWork>* stats, CastPix
   const int tx = (w + kTileSize - 1) / kTileSize, ty = (h + kTileSize - 1) / kTileSize;
   std::atomic<int> next{0};
   stats->tile_groups = int64_t{tx} * ty;
+  if (spec.progress != nullptr) spec.progress->Start(static_cast<uint64_t>(tx) * ty);
   ThreadTeam team;
   Status s = team.Run(spec.threads, [&](int t) -> Status {
     const auto thread_start = std::chrono::steady_clock::now();
     ThreadWork work{};
     for (int tile; !team.failed() && (tile = next.fetch_add(1)) < tx * ty;) {
+      VOXSTORE_RETURN_IF_ERROR(CheckNotCancelled(spec));
       const int x0 = tile % tx * kTileSize, y0 = tile / tx * kTileSize;
       for (int j = y0; j < std::min(y0 + kTileSize, h); ++j)
         for (int i = x0; i < std::min(x0 + kTileSize, w); ++i) {
           VOXSTORE_RETURN_IF_ERROR(cast(t, i, j, static_cast<const BlockLists*>(nullptr), &work));
         }
+      TileDone(spec);
     }
     work.phase2_seconds = SecondsSince(thread_start);
     stats->per_thread[t] = work;
@@ -100,6 +116,7 @@ Status RunHybrid(const FrameSpec& spec, FrameStats<ThreadWork>* stats, CastPixel
   }
   stats->tile_groups = static_cast<int64_t>(plan.groups.size());
   stats->phase1_seconds = SecondsSince(start);
+  if (spec.progress != nullptr) spec.progress->Start(plan.tiles.size());
 
   start = std::chrono::steady_clock::now();
   std::atomic<size_t> next{0};
@@ -109,6 +126,8 @@ Status RunHybrid(const FrameSpec& spec, FrameStats<ThreadWork>* stats, CastPixel
     ThreadWork work = stats->per_thread[t];  // Phase I fields
     for (size_t g; !team.failed() && (g = next.fetch_add(1)) < plan.groups.size();) {
       for (int n = plan.groups[g].first; n < plan.groups[g].last; ++n) {
+        VOXSTORE_RETURN_IF_ERROR(CheckNotCancelled(spec));
+        TileDone(spec);
         if (plan.weights[n] == 0) continue;
         const Tile& tile = plan.tiles[n];
         const int stride = spec.cast_groups ? kGroupSize : 1;  // tiles hold whole groups

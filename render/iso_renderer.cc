@@ -35,6 +35,7 @@ class Renderer {
     FrameSpec spec{image_.width, image_.height, threads_, options_.k, TileWeightRule::kNonEmptyLists,
                    [&](BlockLists* lists) { return GenerateBlockLists(*volume_, rays_, options_.iso, threads_, lists); },
                    volume_->grid().total(), {}};
+    spec.progress = options_.progress;
     if (options_.prefetch) spec.prefetch.push_back(&volume_->cache());
     threads_state_ = std::vector<ThreadState>(static_cast<size_t>(threads_));
     VOXSTORE_RETURN_IF_ERROR(

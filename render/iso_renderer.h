@@ -18,6 +18,7 @@
 #include "render/frame_stats.h"
 #include "render/image.h"
 #include "render/paged_volume.h"
+#include "voxstore/progress.h"
 
 namespace voxstore::render {
 
@@ -26,6 +27,7 @@ struct IsoRenderOptions {
   int k = 22;            // list bound per 2 × 2 group (§5.6.2); 0 = octree ray caster baseline
   int threads = 0;       // 0 = all hardware threads
   bool prefetch = true;  // page the listed blocks in ahead of Phase II
+  Progress* progress = nullptr;  // told the tiles; may cancel the frame (frame_driver.h)
 };
 
 struct RenderThreadWork : FrameThreadWork {

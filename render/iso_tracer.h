@@ -19,7 +19,7 @@
 
 #include "render/block_memo.h"
 #include "render/paged_volume.h"
-#include "render/vec3.h"
+#include "voxstore/vec3.h"
 
 namespace voxstore::render {
 

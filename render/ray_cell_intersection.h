@@ -11,7 +11,7 @@
 
 #include <optional>
 
-#include "render/vec3.h"
+#include "voxstore/vec3.h"
 
 namespace voxstore::render {
 

@@ -14,14 +14,12 @@
 #include <tuple>
 #include <vector>
 
-#include "render/camera.h"
-#include "render/iso_renderer.h"
-#include "render/paged_volume.h"
 #include "tools/bench_command.h"
 #include "tools/cli_values.h"
 #include "tools/format.h"
 #include "tools/render_volume.h"
 #include "tools/terminal_progress.h"
+#include "voxstore/render.h"
 
 namespace voxstore::tools {
 namespace {
@@ -46,23 +44,22 @@ struct Key {
 
 class RenderBench {
  public:
-  RenderBench(std::shared_ptr<const Step> step, double iso, size_t budget, int repeats, Progress* progress)
-      : step_(std::move(step)), iso_(iso), budget_(budget), repeats_(repeats), progress_(progress) {}
+  RenderBench(std::unique_ptr<Renderer> renderer, double iso, int repeats, Progress* progress)
+      : renderer_(std::move(renderer)), iso_(iso), repeats_(repeats), progress_(progress) {}
 
   // Renders the six views of `kind` at size² with k and threads; the k = 0 run of a (size, kind)
   // is the reference whose hit pixels every other run must reproduce.
-  Result<Measurement> Measure(render::ViewKind kind, int size, int k, int threads) {
+  Result<Measurement> Measure(ViewKind kind, int size, int k, int threads) {
     Measurement m;
     double seconds = 0;
     int view = 0;
     for (double phi : kPhis) {
       for (double theta : kThetas) {
-        const render::Camera camera = render::MakeViewCamera(kind, phi, theta, step_->info().dims, size, size);
-        VOXSTORE_ASSIGN_OR_RETURN(render::PagedVolume * volume, Volume(render::ChooseBlockSize(camera, step_->info().dims)));
+        const Camera camera = MakeViewCamera(kind, phi, theta, renderer_->info().dims, size, size);
         std::vector<double> frame_seconds;
-        render::IsoRenderResult last;
+        Frame last;
         for (int r = 0; r <= repeats_; ++r) {
-          VOXSTORE_ASSIGN_OR_RETURN(last, render::RenderIsosurface(volume, camera, {iso_, k, threads, true}));
+          VOXSTORE_ASSIGN_OR_RETURN(last, renderer_->RenderIsosurface(camera, {.iso = iso_, .k = k, .threads = threads}));
           if (r > 0) frame_seconds.push_back(last.stats.phase1_seconds + last.stats.phase2_seconds);
           progress_->Advance(1);
         }
@@ -77,14 +74,7 @@ class RenderBench {
   }
 
  private:
-  Result<render::PagedVolume*> Volume(int b) {
-    auto& volume = volumes_[b];
-    if (!volume) {
-      VOXSTORE_ASSIGN_OR_RETURN(volume, render::OpenStepPagedVolume(*step_, b, budget_));
-    }
-    return volume.get();
-  }
-  static double Balance(const render::IsoRenderStats& s) {
+  static double Balance(const FrameStats& s) {
     double sum = 0, most = 0;
     for (const auto& w : s.per_thread) {
       sum += w.phase1_seconds + w.phase2_seconds;
@@ -92,7 +82,7 @@ class RenderBench {
     }
     return most > 0 ? sum / static_cast<double>(s.per_thread.size()) / most : 1;
   }
-  Status CheckHits(render::ViewKind kind, int size, int view, int k, int threads, const render::Image& image) {
+  Status CheckHits(ViewKind kind, int size, int view, int k, int threads, const Image& image) {
     std::vector<bool> hits(image.depth.size());
     for (size_t i = 0; i < hits.size(); ++i) hits[i] = image.depth[i] < std::numeric_limits<float>::infinity();
     auto [it, first] = reference_.try_emplace({size, static_cast<int>(kind), view}, hits);
@@ -104,12 +94,10 @@ class RenderBench {
                               std::to_string(differ) + " pixels hit differently from the first run");
   }
 
-  const std::shared_ptr<const Step> step_;
+  const std::unique_ptr<Renderer> renderer_;
   const double iso_;
-  const size_t budget_;
   const int repeats_;
   Progress* progress_;
-  std::map<int, std::unique_ptr<render::PagedVolume>> volumes_;
   std::map<std::tuple<int, int, int>, std::vector<bool>> reference_;  // (size, kind, view) → hits
 };
 
@@ -180,11 +168,11 @@ int RunBenchRender(const std::vector<std::string>& args, CommandContext& ctx) {
   }
   if (k < 1) return fail(Status::InvalidArgument("--k " + std::to_string(k) + ": expected >= 1"));
   if (repeats < 1) return fail(Status::InvalidArgument("--repeats " + std::to_string(repeats) + ": expected >= 1"));
-  std::vector<render::ViewKind> kinds;
+  std::vector<ViewKind> kinds;
   std::vector<std::string> kind_names;
   std::stringstream view_list(views_text);
   for (std::string name; std::getline(view_list, name, ',');) {
-    auto kind = render::ParseViewKind(name);
+    auto kind = ParseViewKind(name);
     if (!kind.ok()) return fail(kind.status());
     kinds.push_back(*kind);
     kind_names.push_back(name);
@@ -193,7 +181,9 @@ int RunBenchRender(const std::vector<std::string>& args, CommandContext& ctx) {
   if (!budget.ok()) return fail(budget.status());
   auto step = OpenStoreStep(ctx.fs, store, timestep);
   if (!step.ok()) return fail(step.status());
-  if (Status s = CheckIsoValue(iso, (*step)->info().type); !s.ok()) return fail(s);
+  if (Status s = ValidateIsovalue(iso, (*step)->info().type); !s.ok()) return fail(s);
+  auto renderer = Renderer::Open(*step, {.memory_budget = *budget});
+  if (!renderer.ok()) return fail(renderer.status());
 
   // Octree and hybrid at every thread count, then the sweep's other ks at the last one.
   const int last_threads = threads->back();
@@ -207,7 +197,7 @@ int RunBenchRender(const std::vector<std::string>& args, CommandContext& ctx) {
     }
   TerminalProgress progress(ctx.out, ctx.interactive, "frames", "frames");
   progress.Start(plan.size() * kViews * static_cast<uint64_t>(1 + repeats));
-  RenderBench bench(*step, iso, *budget, repeats, &progress);
+  RenderBench bench(std::move(renderer).value(), iso, repeats, &progress);
   std::map<Key, Measurement> results;
   for (const Key& key : plan) {
     auto m = bench.Measure(kinds[key.kind], key.size, key.k, key.threads);

@@ -15,7 +15,7 @@
 #include <thread>
 
 #include "query/ply_reader.h"
-#include "render/camera.h"
+#include "voxstore/camera.h"
 #include "voxstore/store.h"
 #include "tools/cluster/mpi_world.h"
 #include "tools/command.h"
@@ -97,9 +97,9 @@ int ClusterStep(const std::string& dir, const std::string& raw_header, int64_t t
   auto description = (*opened)->Describe();
   if (!description.ok()) return ReportError("demo", description.status(), ctx);
   const std::string camera_path = JoinPath(dir, "camera.json");
-  const render::Camera camera =
-      render::MakeViewCamera(render::ViewKind::kFar, 60, 30, description->volume.dims, 512, 512);
-  if (Status s = WriteFileAtomically(ctx.fs, camera_path, render::CameraToJson(camera) + "\n"); !s.ok()) {
+  const Camera camera =
+      MakeViewCamera(ViewKind::kFar, 60, 30, description->volume.dims, 512, 512);
+  if (Status s = WriteFileAtomically(ctx.fs, camera_path, CameraToJson(camera) + "\n"); !s.ok()) {
     return ReportError("demo", s, ctx);
   }
   ctx.out << "\nvoxstore demo: wrote " << camera_path << " (the render steps' view: far, phi 60, theta 30, 512x512)\n";

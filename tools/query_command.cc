@@ -21,7 +21,6 @@
 #include "query/mesh_writer.h"
 #include "query/ply_writer.h"
 #include "storage/base/parallel.h"
-#include "storage/store/brick_file_reader.h"
 #include "tools/cli_values.h"
 #include "tools/cluster/mpi_world.h"
 #include "tools/command.h"
@@ -227,9 +226,6 @@ Status RunRanksInProcess(const QueryPlan& plan, int ranks, CommandContext& ctx) 
   return statuses[0];
 }
 
-// Least budget beyond the brick reader's buffers: batches and the mesh merger's working set.
-constexpr uint64_t kMinQueryWorkingBytes = uint64_t{32} << 20;
-
 }  // namespace
 
 int RunQuery(const std::vector<std::string>& args, CommandContext& ctx) {
@@ -271,23 +267,7 @@ int RunQuery(const std::vector<std::string>& args, CommandContext& ctx) {
   plan.file_options = *file_options;
   auto bytes = ParseByteSize("memory-budget", budget);
   if (!bytes.ok()) return ReportError("query", bytes.status(), ctx);
-  // The brick reader's buffers (requests in flight, free pooled buffers; OpenTimeStep opens the
-  // reader with the default options) come off the budget first. Half the rest for the batches of
-  // records in flight (queued ones, the one triangulated and the one filled, each pinning up to
-  // twice batch_bytes of read buffers); the other half for the mesh merger and output buffers.
-  const BrickReaderOptions reader_options;
-  const uint64_t reader_bytes =
-      uint64_t(reader_options.requests_in_flight) * reader_options.max_request_bytes + reader_options.pooled_bytes;
-  if (*bytes < reader_bytes + kMinQueryWorkingBytes) {
-    return ReportError("query", Status::InvalidArgument("memory budget " + std::to_string(*bytes >> 20) +
-                                                        " MiB: the brick reader's buffers alone take " +
-                                                        std::to_string(reader_bytes >> 20) + " MiB; give at least " +
-                                                        std::to_string((reader_bytes + kMinQueryWorkingBytes) >> 20) +
-                                                        " MiB"), ctx);
-  }
-  const uint64_t pinned_batches = 2 * uint64_t(plan.query_options.queue_batches + 2);
-  plan.query_options.batch_bytes =
-      std::min<size_t>(plan.query_options.batch_bytes, (*bytes - reader_bytes) / 2 / pinned_batches);
+  plan.query_options.memory_budget = *bytes;
   if (plan.out.empty()) plan.count_only = true;
   auto image = QueryImage::Open(ctx.fs, image_args);
   if (!image.ok()) return ReportError("query", image.status(), ctx);

@@ -13,7 +13,7 @@ void AddQueryImageOptions(po::options_description* options, QueryImageArgs* args
       ("camera", po::value(&args->camera), "camera JSON file for --image (DESIGN.md)");
 }
 
-RasterizingMeshSink::RasterizingMeshSink(const render::Camera& camera, MeshSink* next)
+RasterizingMeshSink::RasterizingMeshSink(const Camera& camera, MeshSink* next)
     : rasterizer_(camera), next_(next) {}
 
 Status RasterizingMeshSink::AddVertices(std::span<const float> positions, std::span<const float> normals) {
@@ -36,9 +36,9 @@ Result<std::unique_ptr<QueryImage>> QueryImage::Open(FileSystem* fs, const Query
     return Status::InvalidArgument("--image and --camera: give both or neither");
   }
   if (args.image.empty()) return std::unique_ptr<QueryImage>();
-  VOXSTORE_RETURN_IF_ERROR(render::CheckImagePath(args.image));
+  VOXSTORE_RETURN_IF_ERROR(CheckImagePath(args.image));
   VOXSTORE_ASSIGN_OR_RETURN(const std::string text, ReadFileToString(fs, args.camera));
-  VOXSTORE_ASSIGN_OR_RETURN(const render::Camera camera, render::ParseCameraJson(text, args.camera));
+  VOXSTORE_ASSIGN_OR_RETURN(const Camera camera, ParseCameraJson(text, args.camera));
   return std::unique_ptr<QueryImage>(new QueryImage(args.image, camera));
 }
 
@@ -50,11 +50,11 @@ Status QueryImage::Write(FileSystem* fs, RasterizingMeshSink* sink, Communicator
                          render::CompositeStats* stats) const {
   if (comm == nullptr || comm->size() == 1) {
     if (stats) *stats = render::CompositeStats{};
-    return render::WriteImage(fs, path_, sink->TakeImage());
+    return WriteImage(fs, path_, sink->TakeImage());
   }
-  Result<render::Image> composite = render::CompositeFrames(*comm, sink->TakeImage(), stats);
+  Result<Image> composite = render::CompositeFrames(*comm, sink->TakeImage(), stats);
   Status written = composite.status();
-  if (composite.ok() && comm->rank() == 0) written = render::WriteImage(fs, path_, *composite);
+  if (composite.ok() && comm->rank() == 0) written = WriteImage(fs, path_, *composite);
   return AgreeOnStatus(*comm, kQueryImageTag, written);
 }
 

@@ -49,14 +49,14 @@ void AddQueryImageOptions(boost::program_options::options_description* options, 
 // any vertex appended before it.
 class RasterizingMeshSink final : public MeshSink {
  public:
-  RasterizingMeshSink(const render::Camera& camera, MeshSink* next);
+  RasterizingMeshSink(const Camera& camera, MeshSink* next);
 
   Status AddVertices(std::span<const float> positions, std::span<const float> normals) override;
   Status AddTriangles(std::span<const uint32_t> indices) override;
   Status Finish() override;
 
   const render::Rasterizer& rasterizer() const { return rasterizer_; }
-  render::Image TakeImage() { return rasterizer_.TakeImage(); }
+  Image TakeImage() { return rasterizer_.TakeImage(); }
   // Wall time spent drawing triangles so far (part of the query's output time).
   double rasterization_seconds() const { return rasterization_seconds_; }
 
@@ -83,7 +83,7 @@ class QueryImage {
   // is not .png/.exr, an unreadable or invalid camera file.
   static Result<std::unique_ptr<QueryImage>> Open(FileSystem* fs, const QueryImageArgs& args);
 
-  const render::Camera& camera() const { return camera_; }
+  const Camera& camera() const { return camera_; }
   const std::string& path() const { return path_; }
 
   // The sink for one query: rasterizes, then forwards to `next` (may be null).
@@ -95,9 +95,9 @@ class QueryImage {
   Status Write(FileSystem* fs, RasterizingMeshSink* sink, Communicator* comm, render::CompositeStats* stats) const;
 
  private:
-  QueryImage(std::string path, const render::Camera& camera) : path_(std::move(path)), camera_(camera) {}
+  QueryImage(std::string path, const Camera& camera) : path_(std::move(path)), camera_(camera) {}
   std::string path_;
-  render::Camera camera_;
+  Camera camera_;
 };
 
 }  // namespace voxstore::tools

@@ -1,25 +1,20 @@
 // voxstore render: isosurface ray casting (--mode iso) or direct volume rendering with a 1D/2D
 // transfer function (--mode dvr) of a stored time step (or of an input volume) into a PNG or
-// OpenEXR image, with the renderer's statistics on --stats / --json (DESIGN.md).
+// OpenEXR image, with the renderer's statistics on --stats / --json (DESIGN.md). A thin client of
+// the public Renderer (voxstore/render.h).
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <utility>
 #include <vector>
 
-#include "render/block_source.h"
-#include "render/dvr_renderer.h"
-#include "render/gradient.h"
-#include "render/iso_renderer.h"
-#include "render/paged_volume.h"
-#include "render/transfer_function.h"
-#include "storage/base/parallel.h"
 #include "tools/cli_values.h"
 #include "tools/command.h"
 #include "tools/format.h"
 #include "tools/render_volume.h"
 #include "tools/source_options.h"
 #include "tools/terminal_progress.h"
+#include "voxstore/render.h"
 
 namespace voxstore::tools {
 
@@ -36,44 +31,33 @@ struct RenderArgs {
   SourceArgs source;
 };
 
-// Where the blocks come from: a time step's directory, or block files built from --input in memory.
-struct VolumeOrigin {
-  VolumeInfo info;
-  FileSystem* fs = nullptr;
-  std::string dir;
-  std::unique_ptr<FileSystem> scratch;  // holds the block files built from --input
-  std::unique_ptr<VolumeSource> input;
-  std::shared_ptr<const Step> step;  // with --store
-};
-
-Result<VolumeOrigin> OpenOrigin(const RenderArgs& a, CommandContext& ctx) {
-  VolumeOrigin origin;
+// The step to render: a store's, or --input ingested into a store in memory (`scratch` holds it).
+Result<std::shared_ptr<const Step>> OpenRenderStep(const RenderArgs& a, CommandContext& ctx,
+                                                   std::unique_ptr<FileSystem>* scratch) {
   if (!a.store.empty()) {
     if (!a.source.input.empty()) return Status::InvalidArgument("--store and --input: give one of them");
     if (a.timestep < 0) return Status::InvalidArgument("--timestep: required with --store");
-    VOXSTORE_ASSIGN_OR_RETURN(origin.step, OpenStoreStep(ctx.fs, a.store, a.timestep));
-    origin.info = origin.step->info();
-    origin.fs = ctx.fs;
-    return origin;
+    return OpenStoreStep(ctx.fs, a.store, a.timestep);
   }
   VOXSTORE_ASSIGN_OR_RETURN(SourceSpec spec, MakeSourceSpec(a.source));
-  VOXSTORE_ASSIGN_OR_RETURN(origin.input, OpenVolumeSource(ctx.fs, spec));
-  origin.info = origin.input->info();
-  origin.scratch = NewMemoryFileSystem();
-  origin.fs = origin.scratch.get();
-  origin.dir = "blocks";
-  return origin;
+  VOXSTORE_ASSIGN_OR_RETURN(std::unique_ptr<VolumeSource> input, OpenVolumeSource(ctx.fs, spec));
+  *scratch = NewMemoryFileSystem();
+  VOXSTORE_ASSIGN_OR_RETURN(std::unique_ptr<Store> store, Store::Create("input", scratch->get()));
+  TerminalProgress progress(ctx.out, ctx.interactive, "ingest");
+  VOXSTORE_RETURN_IF_ERROR(store->Ingest(0, input.get(), IngestOptions{}, &progress).status());
+  progress.Finish();
+  return store->OpenStep(0);
 }
 
-Result<render::Camera> MakeCamera(const RenderArgs& a, const Dims& dims, CommandContext& ctx) {
+Result<Camera> MakeCamera(const RenderArgs& a, const Dims& dims, CommandContext& ctx) {
   if (a.camera.empty() == a.view.empty()) return Status::InvalidArgument("--camera or --view: give exactly one");
-  render::Camera camera;
+  Camera camera;
   if (!a.camera.empty()) {
     VOXSTORE_ASSIGN_OR_RETURN(std::string text, ReadFileToString(ctx.fs, a.camera));
-    VOXSTORE_ASSIGN_OR_RETURN(camera, render::ParseCameraJson(text, a.camera));
+    VOXSTORE_ASSIGN_OR_RETURN(camera, ParseCameraJson(text, a.camera));
   } else {
-    VOXSTORE_ASSIGN_OR_RETURN(render::ViewKind kind, render::ParseViewKind(a.view));
-    camera = render::MakeViewCamera(kind, a.phi, a.theta, dims, 512, 512);
+    VOXSTORE_ASSIGN_OR_RETURN(ViewKind kind, ParseViewKind(a.view));
+    camera = MakeViewCamera(kind, a.phi, a.theta, dims, 512, 512);
   }
   if (!a.size.empty()) {
     int w = 0, h = 0;
@@ -84,75 +68,45 @@ Result<render::Camera> MakeCamera(const RenderArgs& a, const Dims& dims, Command
     camera.width = w;
     camera.height = h;
   }
-  VOXSTORE_RETURN_IF_ERROR(render::ValidateCamera(camera, a.camera.empty() ? "camera" : a.camera));
+  VOXSTORE_RETURN_IF_ERROR(ValidateCamera(camera, a.camera.empty() ? "camera" : a.camera));
   return camera;
 }
 
-// What both modes report: the frame, its times and counters, per-thread work (with the mode's own
-// per-thread counter `counter`), the block cache and the BONO tree.
-template <typename ThreadWork>
-nlohmann::json FrameStatsJson(const RenderArgs& a, const render::Camera& camera, int b, int threads,
-                              const render::FrameStats<ThreadWork>& s, const char* counter,
-                              int64_t ThreadWork::*counter_field, const render::PagedVolume& volume,
-                              const std::vector<double>& frame_seconds) {
-  nlohmann::json per_thread = nlohmann::json::array();
-  for (const ThreadWork& w : s.per_thread) {
-    per_thread.push_back({{"rays", w.rays},
-                          {"traversal_steps", w.traversal_steps},
-                          {counter, w.*counter_field},
-                          {"phase1_nodes", w.phase1_nodes},
-                          {"phase1_seconds", w.phase1_seconds},
-                          {"phase2_seconds", w.phase2_seconds}});
+// The library's statistics of the last frame, the cache counts summed over every frame, each
+// frame's seconds, and the options of the mode that are not in them.
+nlohmann::json StatsJson(const RenderArgs& a, const std::vector<Frame>& frames) {
+  nlohmann::json j = nlohmann::json::parse(FrameStatsToJson(frames.back().stats));
+  FrameStats::Cache cache;
+  nlohmann::json seconds = nlohmann::json::array();
+  for (const Frame& f : frames) {
+    cache.hits += f.stats.cache.hits;
+    cache.misses += f.stats.cache.misses;
+    cache.prefetched += f.stats.cache.prefetched;
+    cache.evictions += f.stats.cache.evictions;
+    cache.bytes_read += f.stats.cache.bytes_read;
+    seconds.push_back(f.stats.total_seconds);
   }
-  const auto cache = const_cast<render::PagedVolume&>(volume).cache().stats();
-  nlohmann::json cache_json = {{"hits", cache.hits},         {"misses", cache.misses},
-                               {"prefetched", cache.prefetched}, {"evictions", cache.evictions},
-                               {"bytes_read", cache.bytes_read}};
-  if (auto file_bytes = volume.source().BytesReadFromFiles()) cache_json["file_bytes_read"] = *file_bytes;
-  return {{"width", camera.width},
-          {"height", camera.height},
-          {"k", a.k},
-          {"block_size", b},
-          {"threads", threads},
-          {"seconds", {{"phase1", s.phase1_seconds}, {"phase2", s.phase2_seconds}, {"total", s.total_seconds}}},
-          {"frame_seconds", frame_seconds},
-          {"rays", s.rays},
-          {"rays_without_hit", s.rays_without_hit},
-          {"resumed_rays", s.resumed_rays},
-          {"traversal_steps", s.traversal_steps},
-          {"lists_full", s.lists_full},
-          {"tile_groups", s.tile_groups},
-          {"bono_bytes", volume.bono().SerializedBytes(volume.source().type())},
-          {"spatial_index", volume.stored_index() != nullptr ? "stored" : "built"},
-          {"cache", cache_json},
-          {"per_thread", per_thread}};
-}
-
-nlohmann::json StatsJson(const RenderArgs& a, const render::Camera& camera, int b, int threads,
-                         const render::IsoRenderStats& s, const render::PagedVolume& volume,
-                         const std::vector<double>& frame_seconds) {
-  nlohmann::json j = FrameStatsJson(a, camera, b, threads, s, "intersections", &render::RenderThreadWork::intersections,
-                                    volume, frame_seconds);
-  j.update({{"mode", "iso"}, {"iso", a.iso}, {"intersections", s.intersections}, {"composition_steps", 0}});
-  return j;
-}
-
-nlohmann::json DvrStatsJson(const RenderArgs& a, const render::Camera& camera, int b, int threads,
-                            const render::DvrRenderStats& s, const render::PagedVolume& volume,
-                            const std::vector<double>& frame_seconds) {
-  nlohmann::json j = FrameStatsJson(a, camera, b, threads, s, "composition_steps",
-                                    &render::DvrThreadWork::composition_steps, volume, frame_seconds);
-  j.update({{"mode", "dvr"},
-            {"tf", a.tf},
-            {"step", a.step},
-            {"ert", a.ert},
-            {"epsilon", a.epsilon},
-            {"preintegrate", a.preintegrate},
-            {"shading", a.shading},
-            {"early_terminated", s.early_terminated},
-            {"composition_steps", s.composition_steps},
-            {"composition_steps_beyond_k", s.composition_steps_beyond_k},
-            {"esl_efficiency", s.EslEfficiency()}});
+  j["cache"].update({{"hits", cache.hits},
+                     {"misses", cache.misses},
+                     {"prefetched", cache.prefetched},
+                     {"evictions", cache.evictions},
+                     {"bytes_read", cache.bytes_read}});
+  if (j["cache"].contains("file_bytes_read")) {
+    uint64_t file_bytes = 0;
+    for (const Frame& f : frames) file_bytes += f.stats.cache.file_bytes_read.value_or(0);
+    j["cache"]["file_bytes_read"] = file_bytes;
+  }
+  j["frame_seconds"] = seconds;
+  if (a.mode == "dvr") {
+    j.update({{"tf", a.tf},
+              {"step", a.step},
+              {"ert", a.ert},
+              {"epsilon", a.epsilon},
+              {"preintegrate", a.preintegrate},
+              {"shading", a.shading}});
+  } else {
+    j["iso"] = a.iso;
+  }
   return j;
 }
 
@@ -207,68 +161,51 @@ void PrintDvrStats(const nlohmann::json& j, std::ostream& out) {
   });
 }
 
-// Writes the image, then the statistics as --json / --stats ask; returns the exit status.
-int WriteAndReport(const RenderArgs& a, const render::Image& image, const std::function<nlohmann::json()>& stats_json,
-                   void (*print)(const nlohmann::json&, std::ostream&), CommandContext& ctx) {
-  Status written = render::WriteImage(ctx.fs, a.out, image);
+// Writes the last frame's image, then the statistics as --json / --stats ask; returns the exit status.
+int WriteAndReport(const RenderArgs& a, const std::vector<Frame>& frames, CommandContext& ctx) {
+  Status written = WriteImage(ctx.fs, a.out, frames.back().image);
   if (!written.ok()) return ReportError("render", written, ctx);
-  const nlohmann::json j = stats_json();
+  const nlohmann::json j = StatsJson(a, frames);
   if (a.json) ctx.out << j.dump() << "\n";
-  if (a.stats && !a.json) print(j, ctx.out);
+  if (a.stats && !a.json) (a.mode == "dvr" ? PrintDvrStats : PrintStats)(j, ctx.out);
   return 0;
 }
 
-// Renders `repeat` frames of one volume (its block cache stays warm after the first); returns the
-// last frame's result and every frame's seconds.
-template <typename FrameResult, typename Render>
-Result<std::pair<FrameResult, std::vector<double>>> RenderFrames(int repeat, const Render& render) {
-  std::vector<double> seconds;
-  for (int r = 0;; ++r) {
-    auto result = render();
-    if (!result.ok()) return result.status();
-    seconds.push_back(result->stats.total_seconds);
-    if (r + 1 >= repeat) return std::make_pair(std::move(result).value(), std::move(seconds));
-  }
-}
-
 // --tf FILE or --tf preset:NAME.
-Result<render::TransferFunction> LoadTransferFunction(const std::string& tf, CommandContext& ctx) {
+Result<TransferFunction> LoadTransferFunction(const std::string& tf, CommandContext& ctx) {
   if (tf.empty()) return Status::InvalidArgument("--tf: required with --mode dvr (a JSON file or preset:NAME)");
   constexpr std::string_view kPreset = "preset:";
-  if (tf.rfind(kPreset, 0) == 0) return render::PresetTransferFunction(std::string_view(tf).substr(kPreset.size()));
+  if (tf.rfind(kPreset, 0) == 0) return TransferFunction::Preset(std::string_view(tf).substr(kPreset.size()));
   VOXSTORE_ASSIGN_OR_RETURN(std::string text, ReadFileToString(ctx.fs, tf));
-  return render::ParseTransferFunctionJson(text, tf);
+  return TransferFunction::FromJson(text, tf);
 }
 
-// Renders with --mode dvr and reports; returns the exit status.
-int RenderDvr(RenderArgs& a, const render::Camera& camera, int b, size_t budget, render::PagedVolume* volume,
-              CommandContext& ctx) {
-  auto fail = [&](const Status& s) { return ReportError("render", s, ctx); };
-  auto tf = LoadTransferFunction(a.tf, ctx);
-  if (!tf.ok()) return fail(tf.status());
-  const int threads = ResolveThreads(a.threads);
-  std::unique_ptr<render::PagedVolume> gradient;
-  if (tf->uses_gradient()) {
-    auto opened = render::OpenGradientVolume(volume, budget, threads);
-    if (!opened.ok()) return fail(opened.status());
-    gradient = std::move(opened).value();
+// Renders `a.repeat` frames with one Renderer (its caches stay warm after the first).
+Result<std::vector<Frame>> RenderFrames(const RenderArgs& a, const std::function<Result<Frame>()>& render) {
+  std::vector<Frame> frames;
+  for (int r = 0; r < a.repeat; ++r) {
+    VOXSTORE_ASSIGN_OR_RETURN(Frame frame, render());
+    frames.push_back(std::move(frame));
   }
-  render::DvrRenderOptions options;
-  options.step = a.step;
-  options.ert = a.ert;
-  options.epsilon = a.epsilon;
-  options.k = a.k;
-  options.threads = threads;
-  options.preintegrate = a.preintegrate;
-  options.shading = a.shading;
-  auto result = RenderFrames<render::DvrRenderResult>(a.repeat, [&] {
-    return render::RenderVolumeDvr({volume, gradient.get()}, camera, *tf, options);
-  });
-  if (!result.ok()) return fail(result.status());
-  return WriteAndReport(
-      a, result->first.image,
-      [&] { return DvrStatsJson(a, camera, b, threads, result->first.stats, *volume, result->second); }, PrintDvrStats,
-      ctx);
+  return frames;
+}
+
+// The frames of --mode iso or dvr.
+Result<std::vector<Frame>> RenderRequested(const RenderArgs& a, Renderer& renderer, const Camera& camera, int block,
+                                           CommandContext& ctx) {
+  if (a.mode == "dvr") {
+    VOXSTORE_ASSIGN_OR_RETURN(TransferFunction tf, LoadTransferFunction(a.tf, ctx));
+    const DvrOptions options{a.step, a.ert, a.epsilon, a.k, block, a.preintegrate, a.shading, a.threads};
+    return RenderFrames(a, [&] { return renderer.RenderDvr(camera, tf, options); });
+  }
+  const IsosurfaceOptions options{a.iso, a.k, block, a.threads};
+  return RenderFrames(a, [&] { return renderer.RenderIsosurface(camera, options); });
+}
+
+Result<int> ParseBlockSize(const std::string& block) {
+  if (block == "auto") return 0;
+  if (block == "4" || block == "8") return block[0] - '0';
+  return Status::InvalidArgument("--block " + block + ": expected auto, 4 or 8");
 }
 
 }  // namespace
@@ -296,9 +233,9 @@ int RunRender(const std::vector<std::string>& args, CommandContext& ctx) {
       ("k", po::value(&a.k), "block list bound per 2x2 pixels (default 22 iso, 55 dvr); 0 = octree ray caster")
       ("block", po::value(&a.block)->default_value("auto"), "block size: auto (iso: by view, dvr: 8) | 4 | 8")
       ("threads", po::value(&a.threads)->default_value(0), "threads (0 = all cores)")
-      ("cache-budget", po::value(&a.cache_budget)->default_value("1G"), "block cache budget, e.g. 512M")
+      ("cache-budget", po::value(&a.cache_budget)->default_value("1G"), "memory for the cached blocks (values and gradients together), e.g. 512M")
       ("repeat", po::value(&a.repeat)->default_value(1), "render the frame N times (warm cache after the first); "
-                                                          "the statistics are the last frame's")
+                                                          "the statistics are the last frame's, the cache counts summed over the frames")
       ("stats", po::bool_switch(&a.stats), "print the renderer's statistics")
       ("json", po::bool_switch(&a.json), "print the statistics as one JSON object");
   AddSourceOptions(&options, &a.source);
@@ -316,44 +253,25 @@ int RunRender(const std::vector<std::string>& args, CommandContext& ctx) {
   if (a.threads < 0) return fail(Status::InvalidArgument("--threads: expected >= 0"));
   if (a.repeat < 1) return fail(Status::InvalidArgument("--repeat " + std::to_string(a.repeat) + ": expected >= 1"));
   if (a.store.empty() && a.source.input.empty()) return fail(Status::InvalidArgument("--store or --input: required"));
-  if (Status s = render::CheckImagePath(a.out); !s.ok()) return fail(s);
+  if (Status s = CheckImagePath(a.out); !s.ok()) return fail(s);
   auto budget = ParseByteSize("--cache-budget", a.cache_budget);
   if (!budget.ok()) return fail(budget.status());
-  auto origin = OpenOrigin(a, ctx);
-  if (!origin.ok()) return fail(origin.status());
-  const VolumeInfo& info = origin->info;
+  auto block = ParseBlockSize(a.block);
+  if (!block.ok()) return fail(block.status());
+  std::unique_ptr<FileSystem> scratch;
+  auto step = OpenRenderStep(a, ctx, &scratch);
+  if (!step.ok()) return fail(step.status());
+  const VolumeInfo& info = (*step)->info();
   if (!dvr) {
-    if (Status s = CheckIsoValue(a.iso, info.type); !s.ok()) return fail(s);
+    if (Status s = ValidateIsovalue(a.iso, info.type); !s.ok()) return fail(s);
   }
   auto camera = MakeCamera(a, info.dims, ctx);
   if (!camera.ok()) return fail(camera.status());
-  int b = 0;
-  if (a.block == "auto") {
-    b = dvr ? render::kDvrBlockSize : render::ChooseBlockSize(*camera, info.dims);
-  } else if (a.block == "4" || a.block == "8") {
-    b = a.block[0] - '0';
-  } else {
-    return fail(Status::InvalidArgument("--block " + a.block + ": expected auto, 4 or 8"));
-  }
-  if (origin->input) {
-    TerminalProgress progress(ctx.out, ctx.interactive, "blocks");
-    const int sizes[] = {b};
-    Status built = render::BuildBlockDirectory(origin->fs, origin->dir, origin->input.get(), sizes, &progress);
-    progress.Finish();
-    if (!built.ok()) return fail(built);
-  }
-  auto opened = origin->input ? render::OpenPagedVolume(origin->fs, origin->dir, b, *budget)
-                              : render::OpenStepPagedVolume(*origin->step, b, *budget);
-  if (!opened.ok()) return fail(opened.status());
-  render::PagedVolume& volume = **opened;
-  if (dvr) return RenderDvr(a, *camera, b, *budget, &volume, ctx);
-  const int threads = ResolveThreads(a.threads);
-  auto result = RenderFrames<render::IsoRenderResult>(
-      a.repeat, [&] { return render::RenderIsosurface(&volume, *camera, {a.iso, a.k, threads, true}); });
-  if (!result.ok()) return fail(result.status());
-  return WriteAndReport(
-      a, result->first.image,
-      [&] { return StatsJson(a, *camera, b, threads, result->first.stats, volume, result->second); }, PrintStats, ctx);
+  auto renderer = Renderer::Open(*step, {.memory_budget = *budget});
+  if (!renderer.ok()) return fail(renderer.status());
+  auto frames = RenderRequested(a, **renderer, *camera, *block, ctx);
+  if (!frames.ok()) return fail(frames.status());
+  return WriteAndReport(a, *frames, ctx);
 }
 
 }  // namespace voxstore::tools

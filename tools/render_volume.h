@@ -1,5 +1,5 @@
 // What `voxstore render` and `voxstore bench render` share to get a volume to render: a store's
-// time step and the isovalue check.
+// time step.
 // Thread safety: plain functions.
 #pragma once
 
@@ -7,9 +7,7 @@
 #include <memory>
 #include <string>
 
-#include "voxstore/scalar_type.h"
 #include "voxstore/status.h"
-#include "voxstore/volume_info.h"
 #include "voxstore/file_system.h"
 #include "voxstore/store.h"
 
@@ -17,7 +15,5 @@ namespace voxstore::tools {
 
 // Opens `timestep` of the store at `store` for rendering.
 Result<std::shared_ptr<const Step>> OpenStoreStep(FileSystem* fs, const std::string& store, int64_t timestep);
-// `iso` must lie in `type`'s range ("--iso X: outside the uint8 range [0, 255]").
-Status CheckIsoValue(double iso, ScalarType type);
 
 }  // namespace voxstore::tools

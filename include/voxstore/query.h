@@ -89,7 +89,11 @@ class MemoryMeshSink final : public MeshSink {
 struct QueryOptions {
   bool normals = false;                  // per-vertex normals from the gradient
   int threads = 0;                       // triangulation threads; 0 = all hardware threads
-  size_t batch_bytes = size_t{4} << 20;  // records handed from the reads to the triangulation at once
+  // Memory the query may use: the brick reads' buffers (96 MiB) first, then half the rest for the
+  // records in flight and half for the mesh merger. Below 128 MiB the query fails with
+  // kInvalidArgument naming the least workable budget. A MemoryMeshSink's mesh comes on top.
+  uint64_t memory_budget = uint64_t{1} << 30;
+  size_t batch_bytes = size_t{4} << 20;  // at most this many record bytes handed to the triangulation at once
   int queue_batches = 4;                 // batches in flight between reads and triangulation
   bool triangulate = true;               // false: retrieve the active records only (I/O benchmarks)
 };
@@ -109,8 +113,6 @@ struct QueryStats {
   double total_seconds = 0;          // wall time of the whole query
 };
 
-// Checks that λ is a finite value inside the range of `type` (one-line error naming it otherwise).
-Status ValidateIsovalue(double iso, ScalarType type);
 
 // The isosurface λ of `step` into `sink`, finished on success (with triangulate == false the sink
 // gets nothing and is not finished). A partitioned store's partitions are queried in turn into the

@@ -11,6 +11,8 @@
 #include <string>
 #include <string_view>
 
+#include "voxstore/status.h"
+
 namespace voxstore {
 
 enum class ScalarType : uint8_t {  // stored on disk; never renumber
@@ -32,6 +34,9 @@ std::optional<ScalarType> ParseScalarType(std::string_view name);
 // Smallest and largest representable value, as double (float32: ±FLT_MAX).
 double ScalarTypeLowest(ScalarType type);
 double ScalarTypeMax(ScalarType type);
+// Checks that an isovalue λ is finite and inside the range of `type` (one-line error naming it
+// otherwise: "isovalue 300: outside the range of uint8 (0..255)").
+Status ValidateIsovalue(double iso, ScalarType type);
 
 template <typename T> struct ScalarTypeOf;
 template <> struct ScalarTypeOf<uint8_t> { static constexpr ScalarType value = ScalarType::kUint8; };

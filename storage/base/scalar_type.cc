@@ -1,5 +1,9 @@
 #include "voxstore/scalar_type.h"
 
+#include <cmath>
+#include <cstdio>
+#include <string>
+
 namespace voxstore {
 
 size_t ScalarSize(ScalarType type) {
@@ -29,6 +33,19 @@ double ScalarTypeLowest(ScalarType type) {
 
 double ScalarTypeMax(ScalarType type) {
   return VisitScalarType(type, []<typename T>() { return static_cast<double>(std::numeric_limits<T>::max()); });
+}
+
+Status ValidateIsovalue(double iso, ScalarType type) {
+  if (std::isnan(iso) || !std::isfinite(iso))
+    return Status::InvalidArgument("isovalue " + std::to_string(iso) + ": expected a finite number");
+  const double lo = ScalarTypeLowest(type), hi = ScalarTypeMax(type);
+  if (iso < lo || iso > hi) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "isovalue %g: outside the range of %s (%g..%g)", iso,
+                  std::string(ScalarTypeName(type)).c_str(), lo, hi);
+    return Status::InvalidArgument(buf);
+  }
+  return Status::Ok();
 }
 
 }  // namespace voxstore

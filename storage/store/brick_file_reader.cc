@@ -245,6 +245,9 @@ class BrickFileReader::Pipeline {
       window_.pop_front();
       Wait(r.get());
       reader_.bytes_read_.fetch_add(r->requested, std::memory_order_relaxed);
+      counted_.bytes_read += r->requested;
+      counted_.requests += r->parts.size();
+      for (const Part& p : r->parts) counted_.chunks += p.end - p.first;
       // A failed read is the request's last part: the records of the parts before it go out first.
       const size_t good = r->status.ok() ? r->parts.size() : r->parts.size() - 1;
       bool go_on = true;
@@ -261,6 +264,8 @@ class BrickFileReader::Pipeline {
     }
     return taken_;
   }
+  // The requests this pipeline has waited for.
+  const BrickReadStats& counted() const { return counted_; }
 
  private:
   void Wait(Request* r) {
@@ -406,6 +411,7 @@ class BrickFileReader::Pipeline {
   size_t next_range_ = 0;
   uint64_t next_chunk_ = 0;  // next chunk to request of ranges_[next_range_] (0: its first)
   uint64_t taken_ = 0;
+  BrickReadStats counted_;
   std::unique_ptr<ZSTD_DCtx, DCtxFree> dctx_;
 };
 
@@ -482,11 +488,13 @@ BrickFileReader::IoThreads* BrickFileReader::io_threads() const {
 }
 
 Result<uint64_t> BrickFileReader::ReadRangeViews(std::span<const RecordRange> ranges,
-                                                 const RecordPredicate& predicate,
-                                                 const RecordViewSink& sink) const {
+                                                 const RecordPredicate& predicate, const RecordViewSink& sink,
+                                                 BrickReadStats* call_stats) const {
   for (const RecordRange& r : ranges) VOXSTORE_RETURN_IF_ERROR(CheckRange(r.first, r.count));
   Pipeline pipeline(*this, ranges, predicate, sink);
-  return pipeline.Run();
+  Result<uint64_t> records = pipeline.Run();
+  if (call_stats != nullptr) *call_stats = pipeline.counted();
+  return records;
 }
 
 Result<uint64_t> BrickFileReader::ReadRanges(std::span<const RecordRange> ranges,

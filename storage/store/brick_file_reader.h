@@ -69,7 +69,8 @@ struct RecordRange {
   bool bounded = false;
 };
 
-// Cumulative I/O of a reader (all threads), since Open() or ResetStats().
+// I/O of a reader: cumulative over all threads since Open() or ResetStats() (stats()), or of one
+// call (ReadRangeViews' call_stats; chunks there are the chunks its requests spanned).
 struct BrickReadStats {
   uint64_t bytes_read = 0;  // bytes requested from the file (or touched in the mapping)
   uint64_t requests = 0;    // read requests (mapped spans count as one request each)
@@ -112,6 +113,7 @@ class BrickFileReader {
   uint32_t record_bytes() const { return footer_.layout.record_bytes; }
   uint32_t records_per_chunk() const { return footer_.layout.records_per_chunk; }
   Compression compression() const { return footer_.layout.compression; }
+  const BrickReaderOptions& options() const { return options_; }
   uint64_t file_size() const { return footer_.file_size; }
   const std::vector<ChunkEntry>& chunks() const { return chunks_; }
   const std::string& path() const { return file_->path(); }
@@ -141,9 +143,10 @@ class BrickFileReader {
   // ReadRanges() handing out views of the read buffers instead of records to copy: one view per
   // request (direct, buffered) or chunk (compressed, mapped) touched, holding its buffer until the
   // view's owner is released. Buffers come from a pool of the reader, kept up to
-  // BrickReaderOptions::pooled_bytes free.
+  // BrickReaderOptions::pooled_bytes free. `call_stats` (may be null) receives this call's own
+  // requests, bytes and chunks, exact while other calls read the same file at once.
   Result<uint64_t> ReadRangeViews(std::span<const RecordRange> ranges, const RecordPredicate& predicate,
-                                  const RecordViewSink& sink) const;
+                                  const RecordViewSink& sink, BrickReadStats* call_stats = nullptr) const;
   // Reads every chunk, verifying checksums and decompressed sizes.
   Status VerifyAll() const;
 

@@ -10,9 +10,9 @@ void FuzzOne(std::string_view input) {
   std::unique_ptr<FileSystem> fs = FileSystemWith("camera.json", input);
   auto text = ReadFileToString(fs.get(), "camera.json");
   if (!text.ok()) return;
-  auto camera = render::ParseCameraJson(*text, "camera.json");
-  if (!camera.ok() || !render::ValidateCamera(*camera, "camera.json").ok()) return;
-  if (!render::ParseCameraJson(render::CameraToJson(*camera), "round trip").ok()) __builtin_trap();
+  auto camera = ParseCameraJson(*text, "camera.json");
+  if (!camera.ok() || !ValidateCamera(*camera, "camera.json").ok()) return;
+  if (!ParseCameraJson(CameraToJson(*camera), "round trip").ok()) __builtin_trap();
 }
 
 }  // namespace

@@ -60,9 +60,9 @@ Status WriteAll(const std::string& out) {
   VOXSTORE_RETURN_IF_ERROR(WriteSamples(fs, JoinPath(out, "sphere_9x9x9_uint8.raw"), 9));
   VOXSTORE_RETURN_IF_ERROR(WriteMesh(fs, JoinPath(out, "mesh.ply"), false));
   VOXSTORE_RETURN_IF_ERROR(WriteMesh(fs, JoinPath(out, "mesh_normals.ply"), true));
-  const render::Camera camera{
+  const Camera camera{
       .eye = {40, -30, 25}, .center = {8, 8, 8}, .up = {0, 0, 1}, .width = 64, .height = 48};
-  return WriteFileAtomically(fs, JoinPath(out, "camera.json"), render::CameraToJson(camera));
+  return WriteFileAtomically(fs, JoinPath(out, "camera.json"), CameraToJson(camera));
 }
 
 }  // namespace

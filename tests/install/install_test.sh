@@ -23,3 +23,4 @@ cmake -S "$source/examples" -B "$tmp/examples" -DCMAKE_PREFIX_PATH="$prefix" -DC
 cmake --build "$tmp/examples" >/dev/null
 "$tmp/examples/ingest_and_query" "$tmp/store"
 "$tmp/examples/store_info" "$tmp/store"
+"$tmp/examples/render_image" "$tmp/store" 0 128 "$tmp/sphere"

@@ -1,6 +1,6 @@
 // QueryIsosurface (voxstore/query.h) on a Store's Step against the brute-force marching cubes of the
 // whole volume: plain and partitioned stores, several isovalues, per-call statistics when queries
-// run at once on one Step, and the isovalue check.
+// run at once on one Step, the query's own budget, and the isovalue check.
 #include "voxstore/query.h"
 
 #include <gtest/gtest.h>
@@ -100,7 +100,25 @@ TEST_F(StoreQueryTest, QueriesRunningAtOnceOnOneStepEachGetTheirOwnAnswer) {
     ASSERT_TRUE(statuses[i].ok()) << statuses[i].message();
     EXPECT_EQ(together[i].triangles, alone[i].triangles);
     EXPECT_EQ(together[i].active_metacells, alone[i].active_metacells);
+    // Each query counts its own reads, not those of the others on the same brick file.
+    EXPECT_GT(alone[i].bytes_read, 0u);
+    EXPECT_EQ(together[i].bytes_read, alone[i].bytes_read);
+    EXPECT_EQ(together[i].requests, alone[i].requests);
   }
+}
+
+TEST_F(StoreQueryTest, AQueryDividesItsOwnBudgetAndRefusesOneTooSmall) {
+  const std::shared_ptr<const Step> step = OpenStep(1);
+  CountingMeshSink tight_sink, roomy_sink;
+  QueryStats tight, roomy;
+  // 128 MiB leaves the batches 1.3 MiB of the 4 MiB they may hold: the same mesh, in more batches.
+  ASSERT_TRUE(QueryIsosurface(*step, kIsos[1], {.memory_budget = uint64_t{128} << 20}, &tight_sink, &tight).ok());
+  ASSERT_TRUE(QueryIsosurface(*step, kIsos[1], {}, &roomy_sink, &roomy).ok());
+  EXPECT_EQ(tight.triangles, roomy.triangles);
+  EXPECT_EQ(tight.vertices, roomy.vertices);
+  const Status s = QueryIsosurface(*step, kIsos[1], {.memory_budget = uint64_t{64} << 20}, &tight_sink);
+  EXPECT_EQ(s.code(), Status::Code::kInvalidArgument);
+  EXPECT_EQ(s.message(), "memory budget 64 MiB: the brick reader's buffers alone take 96 MiB; give at least 128 MiB");
 }
 
 TEST_F(StoreQueryTest, AnIsovalueOutsideTheSampleTypeIsRefusedInOneLine) {

@@ -13,5 +13,6 @@ voxstore_test(dvr_transfer_function_step_table_test dvr_transfer_function_step_t
 voxstore_test(dvr_block_discrimination_test dvr_block_discrimination_test.cc voxstore_render)
 voxstore_test(dvr_gradient_test dvr_gradient_test.cc voxstore_render)
 voxstore_test(dvr_command_test dvr_command_test.cc voxstore_tools voxstore_render)
+voxstore_test(renderer_test renderer_test.cc voxstore_render nlohmann_json::nlohmann_json)
 add_subdirectory(raster)
 add_subdirectory(composite)

@@ -136,7 +136,7 @@ TEST_F(RenderCommandTest, RejectsBadArgumentsWithOneLine) {
     EXPECT_EQ(err_.str(), "voxstore render: " + message + "\n");
   };
   expect_error({"--input", input, "--iso", "300", "--view", "far", "--out", "o.png"},
-               "--iso 300.000: outside the uint8 range [0, 255]");
+               "isovalue 300: outside the range of uint8 (0..255)");
   expect_error({"--input", input, "--iso", "30", "--view", "far", "--out", "o.tif"},
                "o.tif: output must end in .png or .exr");
   expect_error({"--input", input, "--iso", "30", "--out", "o.png"}, "--camera or --view: give exactly one");

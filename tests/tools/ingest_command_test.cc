@@ -32,7 +32,7 @@ class IngestCommandTest : public ::testing::Test {
   }
   // Renders step 0 of `store` (or the input volume when `store` is empty) into an EXR (colour and
   // depth) and reads it back.
-  render::Image Render(const std::string& store, const std::string& mode, const std::string& block) {
+  Image Render(const std::string& store, const std::string& mode, const std::string& block) {
     std::vector<std::string> args = {"render", "--mode", mode, "--view", "close", "--phi", "45", "--size", "48x40",
                                      "--block", block, "--out", "frame.exr"};
     if (mode == "iso") args.insert(args.end(), {"--iso", "131.5"});
@@ -45,13 +45,13 @@ class IngestCommandTest : public ::testing::Test {
     EXPECT_EQ(Run(args), 0) << err_.str();
     auto image = render::ReadExr(fs_.get(), "frame.exr");
     EXPECT_TRUE(image.ok()) << image.status().message();
-    return image.ok() ? *image : render::Image{};
+    return image.ok() ? *image : Image{};
   }
   void ExpectSameFrames(const std::string& store) {
     for (const std::string mode : {"iso", "dvr"}) {
       for (const std::string block : {"4", "8"}) {
-        const render::Image expected = Render("", mode, block);
-        const render::Image got = Render(store, mode, block);
+        const Image expected = Render("", mode, block);
+        const Image got = Render(store, mode, block);
         EXPECT_EQ(got.depth, expected.depth) << store << " " << mode << " " << block;
         EXPECT_EQ(got.rgba, expected.rgba) << store << " " << mode << " " << block;
       }

@@ -55,12 +55,12 @@ Status Exchange(Communicator& comm) {
 
 Status Composite(Communicator& comm, int width, int height) {
   const render::testing::TestMesh mesh = render::testing::CompositeScene();
-  const render::Camera camera = render::testing::CompositeSceneCamera(width, height);
+  const Camera camera = render::testing::CompositeSceneCamera(width, height);
   render::Rasterizer mine(camera);
   VOXSTORE_RETURN_IF_ERROR(
       mine.AddTriangles(mesh.positions, render::testing::ShareOfTriangles(mesh, comm.rank(), comm.size())));
   render::CompositeStats stats;
-  VOXSTORE_ASSIGN_OR_RETURN(render::Image composite, render::CompositeFrames(comm, mine.TakeImage(), &stats));
+  VOXSTORE_ASSIGN_OR_RETURN(Image composite, render::CompositeFrames(comm, mine.TakeImage(), &stats));
   if (comm.rank() != 0) return Status::Ok();
   render::Rasterizer all(camera);
   VOXSTORE_RETURN_IF_ERROR(all.AddTriangles(mesh.positions, mesh.indices));

@@ -44,10 +44,10 @@ class QueryImageMpirunTest : public ::testing::Test {
     std::string output;
     ASSERT_EQ(RunCommand(testing::VoxstoreBinary() + " " + args + " 2>&1", &output), 0) << args << "\n" << output;
   }
-  render::Image Read(const std::string& image) const {
+  Image Read(const std::string& image) const {
     auto read = render::ReadExr(DefaultFileSystem(), dir_.File(image));
     EXPECT_TRUE(read.ok()) << read.status().message();
-    return read.ok() ? std::move(*read) : render::Image();
+    return read.ok() ? std::move(*read) : Image();
   }
 
   testing::ScratchDir dir_;
@@ -56,14 +56,14 @@ class QueryImageMpirunTest : public ::testing::Test {
 TEST_F(QueryImageMpirunTest, RanksAsThreadsGiveTheSingleProcessImage) {
   std::string output;
   ASSERT_EQ(RunCommand(Query(1, "single.exr") + " 2>&1", &output), 0) << output;
-  const render::Image single = Read("single.exr");
+  const Image single = Read("single.exr");
   size_t covered = 0;
   for (float z : single.depth) covered += z != std::numeric_limits<float>::infinity();
   EXPECT_GT(covered, 2000u);
   for (int p = 2; p <= 4; ++p) {
     const std::string image = "threads" + std::to_string(p) + ".exr";
     ASSERT_EQ(RunCommand(Query(p, image) + " 2>&1", &output), 0) << output;
-    const render::Image ranks = Read(image);
+    const Image ranks = Read(image);
     EXPECT_EQ(ranks.depth, single.depth) << p << " ranks";
     EXPECT_EQ(ranks.rgba, single.rgba) << p << " ranks";
   }
@@ -73,11 +73,11 @@ TEST_F(QueryImageMpirunTest, MpirunRanksGiveTheSingleProcessImage) {
   VOXSTORE_REQUIRE_MPIRUN();
   std::string output;
   ASSERT_EQ(RunCommand(Query(1, "single.exr") + " 2>&1", &output), 0) << output;
-  const render::Image single = Read("single.exr");
+  const Image single = Read("single.exr");
   for (int p = 1; p <= 4; ++p) {
     const std::string image = "mpi" + std::to_string(p) + ".exr";
     ASSERT_EQ(RunCommand(testing::Mpirun(p) + Query(p, image) + " 2>&1", &output), 0) << output;
-    const render::Image ranks = Read(image);
+    const Image ranks = Read(image);
     EXPECT_EQ(ranks.depth, single.depth) << p << " ranks";
     EXPECT_EQ(ranks.rgba, single.rgba) << p << " ranks";
   }

@@ -50,14 +50,14 @@ std::unique_ptr<QueryImage> OpenImage(FileSystem* fs, const std::string& path) {
 
 TEST(RasterizingMeshSinkTest, DrawsAStreamedMeshLikeTheWholeMeshAndPassesItOn) {
   const TestMesh mesh = render::testing::CompositeScene();
-  const render::Camera camera = render::testing::CompositeSceneCamera(75, 61);
+  const Camera camera = render::testing::CompositeSceneCamera(75, 61);
   MemoryMeshSink next;
   RasterizingMeshSink sink(camera, &next);
   ASSERT_TRUE(Stream(mesh, mesh.indices, &sink).ok());
   render::Rasterizer whole(camera);
   ASSERT_TRUE(whole.AddTriangles(mesh.positions, mesh.indices).ok());
   EXPECT_EQ(sink.rasterizer().stats().triangles, mesh.triangles());
-  const render::Image image = sink.TakeImage();
+  const Image image = sink.TakeImage();
   EXPECT_EQ(image.depth, whole.image().depth);
   EXPECT_EQ(image.rgba, whole.image().rgba);
   EXPECT_TRUE(next.finished());

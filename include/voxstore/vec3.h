@@ -1,10 +1,10 @@
-// Vec3: the renderer's 3-vector of doubles (voxel-space points and directions).
+// Vec3: a 3-vector of doubles — voxel-space points and directions of cameras and rays.
 // Plain value type; thread-safe.
 #pragma once
 
 #include <cmath>
 
-namespace voxstore::render {
+namespace voxstore {
 
 struct Vec3 {
   double x = 0, y = 0, z = 0;
@@ -23,4 +23,4 @@ inline Vec3 Cross(const Vec3& a, const Vec3& b) {
 inline double Length(const Vec3& a) { return std::sqrt(Dot(a, a)); }
 inline Vec3 Normalize(const Vec3& a) { return a * (1.0 / Length(a)); }
 
-}  // namespace voxstore::render
+}  // namespace voxstore
