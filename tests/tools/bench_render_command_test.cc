@@ -72,7 +72,7 @@ TEST_F(BenchRenderCommandTest, PrintsJsonPairsAndFailsOnBadArguments) {
   EXPECT_EQ(Run({"bench", "render", "--store", "s", "--iso", "131.5", "--threads", "0"}), 1);
   EXPECT_NE(err_.str().find("--threads"), std::string::npos) << err_.str();
   EXPECT_EQ(Run({"bench", "render", "--store", "s", "--iso", "300"}), 1);
-  EXPECT_NE(err_.str().find("--iso"), std::string::npos) << err_.str();
+  EXPECT_EQ(err_.str(), "voxstore bench render: isovalue 300: outside the range of uint8 (0..255)\n");
 }
 
 // The bench fails when a configuration hits other pixels than the octree caster; here it passed,
