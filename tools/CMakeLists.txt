@@ -19,6 +19,7 @@ voxstore_library(voxstore_tools
   render_volume.cc
   query_command.cc
   raw_volume_output.cc
+  series_ingest.cc
   source_options.cc
   synth_command.cc
   terminal_progress.cc

@@ -10,13 +10,15 @@ void AddSourceOptions(po::options_description* options, SourceArgs* args) {
   options->add_options()
       ("input", po::value(&args->input),
        "input volume: .raw[.zst|.gz], .nrrd, .nhdr, .mhd, .mha, .nii[.gz], .hdr (+ .img), .h5 (with --dataset), "
-       ".tif/.tiff stacks (one page per slice), a directory of slices (with --slices) or of a DICOM series")
-      ("slices", po::value(&args->slices), "printf-style pattern of the slice files in --input, e.g. CThead.%d")
+       ".tif/.tiff/.btf stacks (one page per slice), a directory of slices (with --slices) or of a DICOM series; "
+       "with ingest --timesteps, a printf pattern naming one of these per step (run/step_%04d.nhdr)")
+      ("slices", po::value(&args->slices),
+       "printf-style pattern of the slice files in --input, e.g. CThead.%d (raw) or img_%04d.tif (TIFF)")
       ("dims", po::value(&args->dims), "raw input grid X,Y,Z (default: from a name like vol_64x64x64_uint8.raw)")
       ("type", po::value(&args->type), "raw sample type: uint8, uint16, int16, float32")
       ("endian", po::value(&args->endian)->default_value("little"), "raw byte order: little or big")
       ("header-bytes", po::value(&args->header_bytes)->default_value(0), "raw bytes to skip at the start of each file")
-      ("volume", po::value(&args->volume)->default_value(0), "4-D input (NIfTI, HDF5): the volume (time step) to read, from 0")
+      ("volume", po::value(&args->volume)->default_value(0), "4-D input (NIfTI, HDF5): the volume (time step) to read, from 0 (ingest --timesteps reads several)")
       ("dataset", po::value(&args->dataset), "HDF5: the dataset to read, e.g. /scan/density (the error lists them)")
       ("time-axis", po::value(&args->time_axis)->default_value(0), "4-D HDF5 dataset: its time axis (0-3, C order); the others are z, y, x")
       ("series", po::value(&args->series), "DICOM directory with several series: the SeriesInstanceUID to read");

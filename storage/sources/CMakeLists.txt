@@ -5,11 +5,13 @@ target_sources(voxstore_storage PRIVATE
   inflate_decoder.cc
   metaimage_source.cc
   nrrd_source.cc
+  number_pattern.cc
   open_volume_source.cc
   raw_source.cc
   rescaled_source.cc
   slice_stack_source.cc
   stream_volume_source.cc
+  time_series.cc
   zstd_decoder.cc
 )
 

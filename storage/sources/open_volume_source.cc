@@ -47,8 +47,15 @@ Result<std::unique_ptr<VolumeSource>> OpenHdf5(const SourceSpec& spec) {
 #endif
 }
 
+bool IsTiffName(const std::string& name) {
+  return HasExtension(name, ".tif") || HasExtension(name, ".tiff") || HasExtension(name, ".btf") ||
+         HasExtension(name, ".tf8");
+}
+
+// A TIFF file, or with a slice pattern a directory of TIFF files.
 Result<std::unique_ptr<VolumeSource>> OpenTiff(FileSystem* fs, const SourceSpec& spec) {
 #ifdef VOXSTORE_HAVE_TIFF
+  if (!spec.slice_pattern.empty()) return OpenTiffSliceSource(fs, spec.path, spec.slice_pattern);
   return OpenTiffSource(fs, spec.path);
 #else
   (void)fs;
@@ -69,7 +76,10 @@ Result<std::unique_ptr<VolumeSource>> OpenDirectory(const SourceSpec& spec) {
 }  // namespace
 
 Result<std::unique_ptr<VolumeSource>> OpenVolumeSource(FileSystem* fs, const SourceSpec& spec) {
-  if (!spec.slice_pattern.empty()) return OpenSliceStackSource(fs, spec.path, spec.slice_pattern, spec.raw);
+  if (!spec.slice_pattern.empty()) {
+    if (IsTiffName(spec.slice_pattern)) return OpenTiff(fs, spec);
+    return OpenSliceStackSource(fs, spec.path, spec.slice_pattern, spec.raw);
+  }
   if (!fs->FileExists(spec.path)) return Status::NotFound(spec.path + ": no such file or directory");
   if (fs->IsDirectory(spec.path)) return OpenDirectory(spec);
   if (HasExtension(spec.path, ".nrrd") || HasExtension(spec.path, ".nhdr"))
@@ -82,9 +92,7 @@ Result<std::unique_ptr<VolumeSource>> OpenVolumeSource(FileSystem* fs, const Sou
     return OpenNifti(fs, spec);
   if (HasExtension(spec.path, ".h5") || HasExtension(spec.path, ".hdf5") || HasExtension(spec.path, ".he5"))
     return OpenHdf5(spec);
-  if (HasExtension(spec.path, ".tif") || HasExtension(spec.path, ".tiff") ||
-      HasExtension(spec.path, ".btf") || HasExtension(spec.path, ".tf8"))
-    return OpenTiff(fs, spec);
+  if (IsTiffName(spec.path)) return OpenTiff(fs, spec);
   return OpenRawSource(fs, spec.path, spec.raw);
 }
 

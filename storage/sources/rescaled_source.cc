@@ -136,7 +136,10 @@ ScalarType RescaledType(ScalarType stored, double slope, double intercept, int s
   double lo = 0, hi = 0;
   TypeRange(stored, stored_bits, &lo, &hi);
   const double a = slope * lo + intercept, b = slope * hi + intercept;
-  return std::min(a, b) >= -32768 && std::max(a, b) <= 32767 ? ScalarType::kInt16 : ScalarType::kFloat32;
+  const double lo_out = std::min(a, b), hi_out = std::max(a, b);
+  if (lo_out >= -32768 && hi_out <= 32767) return ScalarType::kInt16;
+  if (lo_out >= 0 && hi_out <= 65535) return ScalarType::kUint16;
+  return ScalarType::kFloat32;
 }
 
 std::unique_ptr<VolumeSource> NewRescaledSource(std::unique_ptr<VolumeSource> stored, double slope,

@@ -19,8 +19,8 @@ namespace voxstore {
 bool IsRescaling(double slope, double intercept);
 
 // The type that holds slope·v + intercept for every v of `stored`: `stored` itself when nothing
-// changes; int16 when slope and intercept are integers, the stored type is an integer one and the
-// mapped range of its values fits int16; float32 otherwise. The values' range is the type's, or
+// changes; when slope and intercept are integers and the stored type is an integer one, int16 if
+// the mapped range of its values fits int16, else uint16 if it fits uint16; float32 otherwise. The values' range is the type's, or
 // with `stored_bits` > 0 that of so many bits (DICOM BitsStored; signed when the type is).
 ScalarType RescaledType(ScalarType stored, double slope, double intercept, int stored_bits = 0);
 

@@ -13,12 +13,18 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "voxstore/status.h"
 #include "voxstore/file_system.h"
 #include "voxstore/volume_source.h"
 
 namespace voxstore {
+
+// The files of `dir` whose names `pattern` produces, ordered by their number: the slices of a stack
+// (raw here, or TIFF files: tiff_source.h). One-line errors for a malformed pattern (or one naming
+// another directory) and for no matching file.
+Result<std::vector<std::string>> FindSliceFiles(FileSystem* fs, const std::string& dir, const std::string& pattern);
 
 // `layout.dims` gives x and y; its z, when not 0, must equal the number of slices found.
 Result<std::unique_ptr<VolumeSource>> OpenSliceStackSource(FileSystem* fs, const std::string& dir,

@@ -7,6 +7,7 @@
 #include <optional>
 #include <vector>
 
+#include "storage/sources/slice_stack_source.h"
 #include "storage/sources/stream_volume_source.h"
 
 namespace voxstore {
@@ -78,15 +79,74 @@ Result<ScalarType> PageType(TIFF* tif, const std::string& where) {
                              " samples are not supported (8-bit unsigned, 16-bit, 32-bit float)");
 }
 
+// One TIFF file opened through FileSystem.
+struct OpenedTiff {
+  std::unique_ptr<ClientFile> client;
+  std::unique_ptr<TIFF, TiffClose> tif;
+};
+
+Result<OpenedTiff> OpenTiffFile(FileSystem* fs, const std::string& path) {
+  OpenedTiff out;
+  out.client = std::make_unique<ClientFile>();
+  VOXSTORE_ASSIGN_OR_RETURN(out.client->file, fs->NewReadableFile(path));
+  TIFFOpenOptions* options = TIFFOpenOptionsAlloc();
+  TIFFOpenOptionsSetErrorHandlerExtR(options, KeepError, out.client.get());
+  TIFFOpenOptionsSetWarningHandlerExtR(options, DropWarning, out.client.get());
+  out.tif.reset(TIFFClientOpenExt(path.c_str(), "rm", out.client.get(), ClientRead, ClientWrite, ClientSeek,
+                                  ClientClose, ClientSize, ClientMap, ClientUnmap, options));
+  TIFFOpenOptionsFree(options);
+  if (!out.tif) {
+    return Status::Corruption(path + ": expected a TIFF or BigTIFF file" +
+                              (out.client->last_error.empty() ? "" : " (" + out.client->last_error + ")"));
+  }
+  return out;
+}
+
+// Where slice z is: a page (image file directory) of one of the files.
+struct Page {
+  size_t file = 0;
+  uint64_t offset = 0;  // of its directory
+  int64_t number = 0;   // the page's index inside its file, for errors
+};
+
+// The pages of `path`, appended to *pages (file index `file`); every page must match *info, which
+// the first page of all fills (info->dims.z stays as it is).
+Status ScanPages(FileSystem* fs, const std::string& path, size_t file, VolumeInfo* info, std::vector<Page>* pages) {
+  VOXSTORE_ASSIGN_OR_RETURN(OpenedTiff opened, OpenTiffFile(fs, path));
+  TIFF* tif = opened.tif.get();
+  int64_t number = 0;
+  do {
+    const std::string where = path + ": page " + std::to_string(number);
+    uint32_t width = 0, height = 0;
+    TIFFGetField(tif, TIFFTAG_IMAGEWIDTH, &width);
+    TIFFGetField(tif, TIFFTAG_IMAGELENGTH, &height);
+    VOXSTORE_ASSIGN_OR_RETURN(ScalarType type, PageType(tif, where));
+    if (pages->empty()) {
+      info->dims.x = width, info->dims.y = height, info->type = type;
+    } else if (width != info->dims.x || height != info->dims.y || type != info->type) {
+      return Status::Corruption(where + ": " + std::to_string(width) + "x" + std::to_string(height) + " " +
+                                std::string(ScalarTypeName(type)) + ", expected " + std::to_string(info->dims.x) +
+                                "x" + std::to_string(info->dims.y) + " " + std::string(ScalarTypeName(info->type)) +
+                                " like page 0" + (file == 0 ? "" : " of the first file"));
+    }
+    pages->push_back(Page{file, TIFFCurrentDirOffset(tif), number++});
+  } while (TIFFReadDirectory(tif));
+  if (!opened.client->last_error.empty()) {
+    return Status::Corruption(path + ": page " + std::to_string(number) + ": cannot read the directory (" +
+                              opened.client->last_error + ")");
+  }
+  return Status::Ok();
+}
+
 class TiffSource final : public VolumeSource {
  public:
-  TiffSource(std::unique_ptr<ClientFile> client, std::unique_ptr<TIFF, TiffClose> tif,
-             std::vector<uint64_t> pages, const VolumeInfo& info, std::string path)
-      : client_(std::move(client)),
-        tif_(std::move(tif)),
+  TiffSource(FileSystem* fs, std::vector<std::string> paths, std::vector<Page> pages, const VolumeInfo& info,
+             std::string description)
+      : fs_(fs),
+        paths_(std::move(paths)),
         pages_(std::move(pages)),
         info_(info),
-        path_(std::move(path)) {}
+        description_(std::move(description)) {}
 
   const VolumeInfo& info() const override { return info_; }
 
@@ -94,25 +154,29 @@ class TiffSource final : public VolumeSource {
     VOXSTORE_RETURN_IF_ERROR(CheckSliceRange(info_, z_begin, z_count));
     for (int64_t z = z_begin; z < z_begin + z_count; ++z) {
       char* slice = static_cast<char*>(out) + (z - z_begin) * info_.SliceBytes();
-      VOXSTORE_RETURN_IF_ERROR(ReadPage(z, slice));
+      VOXSTORE_RETURN_IF_ERROR(ReadPage(pages_[static_cast<size_t>(z)], slice));
     }
     return Status::Ok();
   }
 
-  std::string Describe() const override { return "tiff " + path_; }
+  std::string Describe() const override { return description_; }
 
  private:
-  Status Fail(int64_t z, const std::string& what) {
-    std::string message = path_ + ": page " + std::to_string(z) + ": " + what;
-    if (!client_->last_error.empty()) message += " (" + client_->last_error + ")";
-    client_->last_error.clear();
+  Status Fail(const Page& page, const std::string& what) {
+    std::string message = paths_[page.file] + ": page " + std::to_string(page.number) + ": " + what;
+    if (!open_.client->last_error.empty()) message += " (" + open_.client->last_error + ")";
+    open_.client->last_error.clear();
     return Status::Corruption(message);
   }
 
-  Status ReadPage(int64_t z, char* slice) {
-    TIFF* tif = tif_.get();
-    if (!TIFFSetSubDirectory(tif, pages_[static_cast<size_t>(z)]))
-      return Fail(z, "cannot read the directory");
+  Status ReadPage(const Page& page, char* slice) {
+    if (!open_.tif || open_file_ != page.file) {  // a stack of files keeps one open at a time
+      open_ = {};
+      VOXSTORE_ASSIGN_OR_RETURN(open_, OpenTiffFile(fs_, paths_[page.file]));
+      open_file_ = page.file;
+    }
+    TIFF* tif = open_.tif.get();
+    if (!TIFFSetSubDirectory(tif, page.offset)) return Fail(page, "cannot read the directory");
     const size_t elem = ScalarSize(info_.type);
     const size_t row_bytes = static_cast<size_t>(info_.dims.x) * elem;
     const uint32_t height = static_cast<uint32_t>(info_.dims.y), width = static_cast<uint32_t>(info_.dims.x);
@@ -125,14 +189,14 @@ class TiffSource final : public VolumeSource {
         const tmsize_t want = static_cast<tmsize_t>(rows * row_bytes);
         const tmsize_t got =
             TIFFReadEncodedStrip(tif, TIFFComputeStrip(tif, row, 0), slice + row * row_bytes, want);
-        if (got != want) return Fail(z, "strip at row " + std::to_string(row) + " is truncated or corrupt");
+        if (got != want) return Fail(page, "strip at row " + std::to_string(row) + " is truncated or corrupt");
       }
       return Status::Ok();
     }
     uint32_t tile_w = 0, tile_h = 0;
     TIFFGetField(tif, TIFFTAG_TILEWIDTH, &tile_w);
     TIFFGetField(tif, TIFFTAG_TILELENGTH, &tile_h);
-    if (tile_w == 0 || tile_h == 0) return Fail(z, "tiles of size 0");
+    if (tile_w == 0 || tile_h == 0) return Fail(page, "tiles of size 0");
     tile_.resize(static_cast<size_t>(TIFFTileSize(tif)));
     for (uint32_t ty = 0; ty < height; ty += tile_h) {
       for (uint32_t tx = 0; tx < width; tx += tile_w) {
@@ -140,7 +204,7 @@ class TiffSource final : public VolumeSource {
                                                  static_cast<tmsize_t>(tile_.size()));
         if (got < static_cast<tmsize_t>(static_cast<size_t>(tile_w) * tile_h * elem))
           return Fail(
-              z, "tile at (" + std::to_string(tx) + ", " + std::to_string(ty) + ") is truncated or corrupt");
+              page, "tile at (" + std::to_string(tx) + ", " + std::to_string(ty) + ") is truncated or corrupt");
         const uint32_t w = std::min(tile_w, width - tx), h = std::min(tile_h, height - ty);
         for (uint32_t r = 0; r < h; ++r) {
           std::memcpy(slice + (ty + r) * row_bytes + tx * elem, tile_.data() + r * tile_w * elem, w * elem);
@@ -150,56 +214,40 @@ class TiffSource final : public VolumeSource {
     return Status::Ok();
   }
 
-  std::unique_ptr<ClientFile> client_;
-  std::unique_ptr<TIFF, TiffClose> tif_;
-  std::vector<uint64_t> pages_;  // directory offset of each page (z)
+  FileSystem* fs_;
+  std::vector<std::string> paths_;
+  std::vector<Page> pages_;  // slice z's page
   VolumeInfo info_;
-  std::string path_;
+  std::string description_;
+  OpenedTiff open_;  // the file of the last page read
+  size_t open_file_ = 0;
   std::vector<char> tile_;
 };
+
+Result<std::unique_ptr<VolumeSource>> OpenTiffPages(FileSystem* fs, std::vector<std::string> paths,
+                                                    const std::string& where, std::string description) {
+  VolumeInfo info;
+  std::vector<Page> pages;
+  for (size_t i = 0; i < paths.size(); ++i) VOXSTORE_RETURN_IF_ERROR(ScanPages(fs, paths[i], i, &info, &pages));
+  info.dims.z = static_cast<int64_t>(pages.size());
+  VOXSTORE_RETURN_IF_ERROR(ValidateDims(info.dims, where));
+  return std::unique_ptr<VolumeSource>(
+      new TiffSource(fs, std::move(paths), std::move(pages), info, std::move(description)));
+}
 
 }  // namespace
 
 Result<std::unique_ptr<VolumeSource>> OpenTiffSource(FileSystem* fs, const std::string& path) {
-  auto client = std::make_unique<ClientFile>();
-  VOXSTORE_ASSIGN_OR_RETURN(client->file, fs->NewReadableFile(path));
-  TIFFOpenOptions* options = TIFFOpenOptionsAlloc();
-  TIFFOpenOptionsSetErrorHandlerExtR(options, KeepError, client.get());
-  TIFFOpenOptionsSetWarningHandlerExtR(options, DropWarning, client.get());
-  std::unique_ptr<TIFF, TiffClose> tif(TIFFClientOpenExt(path.c_str(), "rm", client.get(), ClientRead,
-                                                         ClientWrite, ClientSeek, ClientClose, ClientSize,
-                                                         ClientMap, ClientUnmap, options));
-  TIFFOpenOptionsFree(options);
-  if (!tif) {
-    return Status::Corruption(path + ": expected a TIFF or BigTIFF file" +
-                              (client->last_error.empty() ? "" : " (" + client->last_error + ")"));
-  }
-  VolumeInfo info;
-  std::vector<uint64_t> pages;
-  do {
-    const std::string where = path + ": page " + std::to_string(pages.size());
-    uint32_t width = 0, height = 0;
-    TIFFGetField(tif.get(), TIFFTAG_IMAGEWIDTH, &width);
-    TIFFGetField(tif.get(), TIFFTAG_IMAGELENGTH, &height);
-    VOXSTORE_ASSIGN_OR_RETURN(ScalarType type, PageType(tif.get(), where));
-    if (pages.empty()) {
-      info.dims.x = width, info.dims.y = height, info.type = type;
-    } else if (width != info.dims.x || height != info.dims.y || type != info.type) {
-      return Status::Corruption(where + ": " + std::to_string(width) + "x" + std::to_string(height) + " " +
-                                std::string(ScalarTypeName(type)) + ", expected " +
-                                std::to_string(info.dims.x) + "x" + std::to_string(info.dims.y) + " " +
-                                std::string(ScalarTypeName(info.type)) + " like page 0");
-    }
-    pages.push_back(TIFFCurrentDirOffset(tif.get()));
-  } while (TIFFReadDirectory(tif.get()));
-  if (!client->last_error.empty()) {
-    return Status::Corruption(path + ": page " + std::to_string(pages.size()) +
-                              ": cannot read the directory (" + client->last_error + ")");
-  }
-  info.dims.z = static_cast<int64_t>(pages.size());
-  VOXSTORE_RETURN_IF_ERROR(ValidateDims(info.dims, path + ": pages of width x height, page count"));
-  return std::unique_ptr<VolumeSource>(
-      new TiffSource(std::move(client), std::move(tif), std::move(pages), info, path));
+  return OpenTiffPages(fs, {path}, path + ": pages of width x height, page count", "tiff " + path);
+}
+
+Result<std::unique_ptr<VolumeSource>> OpenTiffSliceSource(FileSystem* fs, const std::string& dir,
+                                                          const std::string& pattern) {
+  VOXSTORE_ASSIGN_OR_RETURN(std::vector<std::string> paths, FindSliceFiles(fs, dir, pattern));
+  const std::string description =
+      "tiff slices " + JoinPath(dir, pattern) + " (" + std::to_string(paths.size()) + " files)";
+  return OpenTiffPages(fs, std::move(paths), JoinPath(dir, pattern) + ": pages of width x height, page count",
+                       description);
 }
 
 }  // namespace voxstore

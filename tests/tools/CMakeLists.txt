@@ -27,3 +27,12 @@ voxstore_test(live_ingest_stress_test live_ingest_stress_test.cc nlohmann_json::
 add_dependencies(live_ingest_stress_test voxstore)
 voxstore_test(resource_limits_test resource_limits_test.cc LABELS slow)
 add_dependencies(resource_limits_test voxstore)
+voxstore_test(series_ingest_test series_ingest_test.cc voxstore_tools)
+voxstore_test(series_ingest_kill_test series_ingest_kill_test.cc voxstore_index LABELS slow)
+add_dependencies(series_ingest_kill_test voxstore)
+# NIfTI and TIFF files written by nibabel and tifffile, ingested (4-D NIfTI as a time series) and
+# extracted, against those libraries' own reading (Python; exit code 77 = a module is missing).
+add_test(NAME nifti_tiff_ingest_test
+         COMMAND ${VOXSTORE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/nifti_tiff_ingest_test.py $<TARGET_FILE:voxstore>
+                 ${CMAKE_CURRENT_BINARY_DIR}/nifti_tiff_ingest_test.work)
+set_tests_properties(nifti_tiff_ingest_test PROPERTIES LABELS "tools;slow" SKIP_RETURN_CODE 77)

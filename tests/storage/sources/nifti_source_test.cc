@@ -112,6 +112,10 @@ void ExpectValues(VolumeSource* source, const std::string& expected_f32) {
       int16_t v;
       std::memcpy(&v, got.data() + 2 * i, 2);
       ASSERT_EQ(v, want) << "voxel " << i;
+    } else if (info.type == ScalarType::kUint16) {
+      uint16_t v;
+      std::memcpy(&v, got.data() + 2 * i, 2);
+      ASSERT_EQ(v, want) << "voxel " << i;
     } else {
       float v;
       std::memcpy(&v, got.data() + 4 * i, 4);
@@ -130,6 +134,8 @@ TEST(NiftiSourceTest, AppliesSlopeAndInterceptInTheTypeTheyNeed) {
   const Case cases[] = {
       {ScalarType::kUint8, 2, -100, ScalarType::kInt16},     // [-100, 410] fits int16
       {ScalarType::kInt16, 1, -1024, ScalarType::kFloat32},  // [-33792, 31743] does not
+      {ScalarType::kUint8, 200, 1000, ScalarType::kUint16},  // [1000, 52000] fits uint16, not int16
+      {ScalarType::kUint16, 1, 1, ScalarType::kFloat32},     // [1, 65536] fits neither
       {ScalarType::kUint16, 0.25, 3, ScalarType::kFloat32},  // fractional slope
       {ScalarType::kFloat32, 2, 0.5, ScalarType::kFloat32},
       {ScalarType::kInt16, -1, 0, ScalarType::kFloat32},  // -(-32768) does not fit

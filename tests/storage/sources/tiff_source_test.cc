@@ -73,6 +73,50 @@ TEST(TiffSourceTest, ReadsThroughTheFileSystemSoTheInMemoryOneWorks) {
   EXPECT_TRUE(ReadsVolume(source->get(), native));
 }
 
+// A directory of one-page TIFF files (--slices): slices in the order of the files' numbers, not of
+// their names; strips and tiles, 8/16-bit and float.
+TEST(TiffSourceTest, ReadsADirectoryOfTifffileSlicesInNumberOrder) {
+  VOXSTORE_REQUIRE_PYTHON_MODULE("tifffile", "python3-tifffile");
+  testing::ScratchDir dir;
+  const std::string numbers = "3,9,10,27,100,101";  // "100" sorts before "27" and "3" by name
+  for (ScalarType type : {ScalarType::kUint8, ScalarType::kUint16, ScalarType::kInt16, ScalarType::kFloat32}) {
+    for (const std::string layout : {"", "--tile 16,16 --compression zlib", "--bigtiff"}) {
+      SCOPED_TRACE(std::string(ScalarTypeName(type)) + " " + layout);
+      const std::string slices = dir.File(std::string("slices_") + std::string(ScalarTypeName(type)) +
+                                          (layout.empty() ? "" : layout.substr(2, 4)));
+      ASSERT_TRUE(DefaultFileSystem()->CreateDirs(slices).ok());
+      const std::string native = testing::MakeSamples(type, kDims, 7);
+      ASSERT_TRUE(WriteTiff(dir, native, slices,
+                            "--dims 37,21,6 --dtype " + NumpyType(type) + " " + layout +
+                                " --slices img_%d.tif --numbers " + numbers));
+      SourceSpec spec;
+      spec.path = slices;
+      spec.slice_pattern = "img_%d.tif";
+      auto source = OpenVolumeSource(DefaultFileSystem(), spec);
+      ASSERT_TRUE(source.ok()) << source.status().message();
+      EXPECT_EQ((*source)->info().dims, kDims);
+      EXPECT_EQ((*source)->info().type, type);
+      EXPECT_EQ((*source)->Describe(), "tiff slices " + slices + "/img_%d.tif (6 files)");
+      EXPECT_TRUE(ReadsVolume(source->get(), native));
+    }
+  }
+  // A slice of another size or type is named, with the page inside it.
+  const std::string mixed = dir.File("mixed");
+  ASSERT_TRUE(DefaultFileSystem()->CreateDirs(mixed).ok());
+  ASSERT_TRUE(WriteTiff(dir, testing::MakeSamples(ScalarType::kUint8, kDims), mixed,
+                        "--dims 37,21,6 --dtype uint8 --slices s%02d.tif --numbers 0,1,2,3,4,5"));
+  ASSERT_TRUE(WriteTiff(dir, testing::MakeSamples(ScalarType::kUint16, Dims{37, 21, 1}), mixed,
+                        "--dims 37,21,1 --dtype uint16 --slices s%02d.tif --numbers 3"));
+  SourceSpec spec;
+  spec.path = mixed;
+  spec.slice_pattern = "s%02d.tif";
+  EXPECT_TRUE(FailsWith(OpenVolumeSource(DefaultFileSystem(), spec).status(),
+                        {mixed + "/s03.tif: page 0: 37x21 uint16, expected 37x21 uint8 like page 0 of the first file"}));
+  spec.slice_pattern = "t%02d.tif";
+  EXPECT_TRUE(FailsWith(OpenVolumeSource(DefaultFileSystem(), spec).status(),
+                        {mixed + ": no file matches the slice pattern 't%02d.tif'"}));
+}
+
 TEST(TiffSourceTest, MalformedFilesFailInOneLineNamingTheFile) {
   VOXSTORE_REQUIRE_PYTHON_MODULE("tifffile", "python3-tifffile");
   testing::ScratchDir dir;

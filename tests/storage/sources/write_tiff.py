@@ -2,12 +2,14 @@
 
 usage: write_tiff.py RAW OUT --dims X,Y,Z --dtype uint8|int16|uint16|float32|float64|uint32
                      [--bigtiff] [--compression zlib|lzw|packbits] [--tile H,W] [--big-endian]
-                     [--rgb]
+                     [--rgb] [--slices PATTERN --numbers N0,N1,...]
 
 RAW holds little-endian samples of --dtype, x fastest, then y, z; OUT gets one page per z slice
-(--rgb: one RGB page per z slice, each channel the same grey values).
+(--rgb: one RGB page per z slice, each channel the same grey values). With --slices, OUT is a
+directory and slice z is the one-page file OUT/(PATTERN % Nz).
 """
 import argparse
+import os
 import sys
 
 import numpy as np
@@ -29,6 +31,8 @@ def main():
     p.add_argument("--tile")
     p.add_argument("--big-endian", action="store_true")
     p.add_argument("--rgb", action="store_true")
+    p.add_argument("--slices")
+    p.add_argument("--numbers")
     a = p.parse_args()
 
     x, y, z = (int(v) for v in a.dims.split(","))
@@ -44,7 +48,14 @@ def main():
         options["photometric"] = "rgb"
     else:
         options["photometric"] = "minisblack"
-    with tifffile.TiffWriter(a.out, bigtiff=options.pop("bigtiff"), byteorder=options.pop("byteorder")) as w:
+    bigtiff, byteorder = options.pop("bigtiff"), options.pop("byteorder")
+    if a.slices:
+        numbers = [int(v) for v in a.numbers.split(",")]
+        for n, page in zip(numbers, data, strict=True):
+            with tifffile.TiffWriter(os.path.join(a.out, a.slices % n), bigtiff=bigtiff, byteorder=byteorder) as w:
+                w.write(page, **options)
+        return
+    with tifffile.TiffWriter(a.out, bigtiff=bigtiff, byteorder=byteorder) as w:
         for page in data:  # one page per slice, whatever tifffile's default series layout
             w.write(page, contiguous=False, **options)
 
