@@ -6,8 +6,8 @@
 // name. Spacing: x = PixelSpacing[1] (between columns), y = PixelSpacing[0] (between rows), z = the
 // mean distance between consecutive slice positions. Samples: 8-bit unsigned or 16-bit (signed or
 // not, PixelRepresentation), one channel, any transfer syntax GDCM decodes. Rescale Slope/Intercept
-// are applied (int16 when they are integers and the BitsStored range fits, float32 otherwise);
-// they must be the same in every slice. Files that are not DICOM are skipped.
+// are applied (int16 when they are integers and the BitsStored range fits, else uint16 if that
+// fits, float32 otherwise); they must be the same in every slice. Files that are not DICOM are skipped.
 //
 // Errors are one line naming the directory (or the file) and what was expected: no DICOM files,
 // several series, a slice of another size or type, missing or repeated positions, uneven spacing.
