@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 
+#include "storage/sources/data_stream.h"
 #include "storage/sources/rescaled_source.h"
 #include "storage/sources/stream_volume_source.h"
 
@@ -44,11 +45,45 @@ bool EndsWith(const std::string& s, std::string_view suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
+// The file libnifti2 reads the header from: `path`, or for x.img (x.img.gz) the x.hdr (x.hdr.gz)
+// beside it.
+std::string HeaderPath(const std::string& path) {
+  for (const char* img : {".img", ".img.gz"}) {
+    if (EndsWith(path, img)) {
+      return path.substr(0, path.size() - std::string_view(img).size()) + (EndsWith(img, ".gz") ? ".hdr.gz" : ".hdr");
+    }
+  }
+  return path;
+}
+
+// libnifti2 (3.0) trusts a NIfTI-2 header's dim[0] and indexes dim[1..dim[0]] with it, reading past
+// the header for a large one; so dim[0] (1 to 7, the standard says) is checked first. NIfTI-1 and
+// Analyze headers are checked by the library itself (it uses dim[0] to detect their byte order).
+Status CheckNifti2Rank(FileSystem* fs, const std::string& header) {
+  if (!fs->FileExists(header)) return Status::Ok();  // the library says what is missing
+  const Codec codec = EndsWith(header, ".gz") ? Codec::kGzip : Codec::kNone;
+  VOXSTORE_ASSIGN_OR_RETURN(std::unique_ptr<DataStream> stream, OpenDataStream(fs, header, 0, codec));
+  int32_t sizeof_hdr = 0;
+  if (!stream->ReadAt(0, &sizeof_hdr, sizeof sizeof_hdr).ok()) return Status::Ok();
+  const bool swapped = sizeof_hdr == static_cast<int32_t>(__builtin_bswap32(540));
+  if (sizeof_hdr != 540 && !swapped) return Status::Ok();
+  uint64_t dim0 = 0;
+  if (!stream->ReadAt(16, &dim0, sizeof dim0).ok()) {
+    return Status::Corruption(header + ": NIfTI-2 header is truncated (expected 540 bytes)");
+  }
+  const int64_t rank = static_cast<int64_t>(swapped ? __builtin_bswap64(dim0) : dim0);
+  if (rank < 1 || rank > 7) {
+    return Status::Corruption(header + ": NIfTI-2 header: dim[0] = " + std::to_string(rank) + ", expected 1 to 7");
+  }
+  return Status::Ok();
+}
+
 }  // namespace
 
 Result<std::unique_ptr<VolumeSource>> OpenNiftiSource(FileSystem* fs, const std::string& path,
                                                       int64_t volume) {
   if (!fs->FileExists(path)) return Status::NotFound(path + ": no such file or directory");
+  VOXSTORE_RETURN_IF_ERROR(CheckNifti2Rank(fs, HeaderPath(path)));
   nifti_set_debug_level(0);  // the library's messages go to stderr; ours is the one line below
   std::unique_ptr<nifti_image, NiftiImageFree> nim(nifti_image_read(path.c_str(), /*read_data=*/0));
   if (!nim) {

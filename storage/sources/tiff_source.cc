@@ -197,7 +197,16 @@ class TiffSource final : public VolumeSource {
     TIFFGetField(tif, TIFFTAG_TILEWIDTH, &tile_w);
     TIFFGetField(tif, TIFFTAG_TILELENGTH, &tile_h);
     if (tile_w == 0 || tile_h == 0) return Fail(page, "tiles of size 0");
-    tile_.resize(static_cast<size_t>(TIFFTileSize(tif)));
+    // Tiles are multiples of 16 (TIFF 6.0); one larger than the page rounded up to that holds only
+    // padding, and its size is the header's word: refused rather than allocated.
+    const auto round16 = [](uint32_t v) { return (static_cast<uint64_t>(v) + 15) / 16 * 16; };
+    if (tile_w > round16(width) || tile_h > round16(height)) {
+      return Fail(page, "tiles of " + std::to_string(tile_w) + "x" + std::to_string(tile_h) + " are larger than the " +
+                            std::to_string(width) + "x" + std::to_string(height) + " page");
+    }
+    const tmsize_t tile_bytes = TIFFTileSize(tif);
+    if (tile_bytes <= 0) return Fail(page, "cannot size its tiles");
+    tile_.resize(static_cast<size_t>(tile_bytes));
     for (uint32_t ty = 0; ty < height; ty += tile_h) {
       for (uint32_t tx = 0; tx < width; tx += tile_w) {
         const tmsize_t got = TIFFReadEncodedTile(tif, TIFFComputeTile(tif, tx, ty, 0, 0), tile_.data(),

@@ -31,6 +31,8 @@ zlib() { python3 -c 'import sys, zlib; sys.stdout.buffer.write(zlib.compress(sys
 gzip -9n <"$raw" | seed gzip_stream sphere.gz
 zstd -q -19 --no-check <"$raw" | seed zstd_stream sphere.zst
 zstd -q -1 --check <"$raw" | seed zstd_stream sphere_checked.zst
+# NIfTI and TIFF seeds: the sphere written by nibabel and tifffile (the formats' own writers).
+/usr/bin/python3 write_format_seeds.py "$raw" corpus
 
 # catalog: the store's catalog.json, NUL, partitions.json, NUL, a partition's catalog.json.
 seed catalog plain <"$out/store/catalog.json"

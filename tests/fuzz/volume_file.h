@@ -1,4 +1,4 @@
-// Shared by the targets of the volume formats that carry a header (NRRD, MetaImage): open the input
+// Shared by the targets of the volume formats that carry a header (NRRD, MetaImage, NIfTI, TIFF): open the input
 // as the command line's OpenVolumeSource does, then read it slice by slice as an ingest would.
 #pragma once
 
@@ -12,11 +12,10 @@
 
 namespace voxstore::fuzz {
 
-// `path`'s extension picks the format. Reads at most kMaxDecodedBytes of samples in increasing z,
+// `path` of `fs`: its extension picks the format. Reads at most kMaxDecodedBytes of samples in increasing z,
 // then the first slice again (an ingest's second pass: a compressed stream restarts).
-inline void OpenAndReadVolume(const std::string& path, std::string_view bytes) {
-  std::unique_ptr<FileSystem> fs = FileSystemWith(path, bytes);
-  auto source = OpenVolumeSource(fs.get(), SourceSpec{.path = path});
+inline void OpenAndReadVolume(FileSystem* fs, const std::string& path) {
+  auto source = OpenVolumeSource(fs, SourceSpec{.path = path});
   if (!source.ok()) return;
   const VolumeInfo& info = (*source)->info();
   if (info.SliceBytes() <= 0 || info.SliceBytes() > kMaxDecodedBytes) return;
@@ -27,6 +26,12 @@ inline void OpenAndReadVolume(const std::string& path, std::string_view bytes) {
   }
   (void)(*source)->ReadSlices(0, 1, slice.data());
   (void)(*source)->Describe();
+}
+
+// The same for `bytes` as the file `path` of a fresh in-memory file system.
+inline void OpenAndReadVolume(const std::string& path, std::string_view bytes) {
+  std::unique_ptr<FileSystem> fs = FileSystemWith(path, bytes);
+  OpenAndReadVolume(fs.get(), path);
 }
 
 }  // namespace voxstore::fuzz
