@@ -130,6 +130,15 @@ def refused_cases():
         lines = r.stderr.strip().splitlines()
         check(r.returncode != 0 and len(lines) == 1 and path in lines[0],
               f"{label}: expected a one-line error naming the file, got {r.returncode}: {r.stderr!r}")
+    # NIfTI-2 with a huge dim[0]: libnifti2 itself would read past its header (tests/fuzz finding).
+    two = os.path.join(WORK, "good2.nii")
+    nib.save(nib.Nifti2Image(data.astype(np.int16), np.eye(4)), two)
+    whole2 = open(two, "rb").read()
+    path = os.path.join(WORK, "rank.nii")
+    open(path, "wb").write(whole2[:16] + (8323075).to_bytes(8, "little") + whole2[24:])
+    r = run("ingest", "--store", os.path.join(WORK, "refused"), "--input", path)
+    check(r.returncode != 0 and r.stderr.strip() == f"voxstore ingest: {path}: NIfTI-2 header: dim[0] = 8323075, "
+          "expected 1 to 7", f"NIfTI-2 dim[0]: {r.returncode}: {r.stderr!r}")
     # A 4-D series asked for more volumes than the file holds: one line, and nothing published.
     path = os.path.join(WORK, "four.nii")
     nib.save(nib.Nifti1Image(np.zeros((5, 5, 5, 2), np.uint8), np.eye(4)), path)
