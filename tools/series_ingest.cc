@@ -34,13 +34,14 @@ class StepProgress final : public Progress {
 };
 
 // The step's source, checked against the first step's grid and type.
-Result<std::unique_ptr<VolumeSource>> OpenStep(FileSystem* fs, const SeriesStep& step, const VolumeInfo* first,
-                                               const std::string& first_path) {
+Result<std::unique_ptr<VolumeSource>> OpenStep(FileSystem* fs, const SeriesStep& step,
+                                               const VolumeInfo* first, const std::string& first_path) {
   VOXSTORE_ASSIGN_OR_RETURN(std::unique_ptr<VolumeSource> source, OpenVolumeSource(fs, step.spec));
   const VolumeInfo& info = source->info();
   if (first != nullptr && (info.dims != first->dims || info.type != first->type)) {
-    return Status::InvalidArgument(step.spec.path + ": " + ShapeString(info) + ", expected " + ShapeString(*first) + " as " +
-                                   first_path + " (every step of a series has the same grid and type)");
+    return Status::InvalidArgument(step.spec.path + ": " + ShapeString(info) + ", expected " +
+                                   ShapeString(*first) + " as " + first_path +
+                                   " (every step of a series has the same grid and type)");
   }
   return source;
 }
@@ -80,7 +81,8 @@ Result<SeriesIngestResult> IngestSeries(Store* store, FileSystem* fs, const std:
   for (const SeriesStep* step : todo) {
     VOXSTORE_ASSIGN_OR_RETURN(std::unique_ptr<VolumeSource> source, OpenStep(fs, *step, &*first, first_path));
     StepProgress step_progress(progress, step_bytes);
-    VOXSTORE_ASSIGN_OR_RETURN(IngestResult result, store->Ingest(step->timestep, source.get(), options, &step_progress));
+    VOXSTORE_ASSIGN_OR_RETURN(IngestResult result,
+                              store->Ingest(step->timestep, source.get(), options, &step_progress));
     step_progress.Finish();
     out.input_bytes += result.input_bytes;
     out.ingested.push_back({step->timestep, source->Describe(), std::move(result)});

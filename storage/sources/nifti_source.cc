@@ -50,7 +50,8 @@ bool EndsWith(const std::string& s, std::string_view suffix) {
 std::string HeaderPath(const std::string& path) {
   for (const char* img : {".img", ".img.gz"}) {
     if (EndsWith(path, img)) {
-      return path.substr(0, path.size() - std::string_view(img).size()) + (EndsWith(img, ".gz") ? ".hdr.gz" : ".hdr");
+      return path.substr(0, path.size() - std::string_view(img).size()) +
+             (EndsWith(img, ".gz") ? ".hdr.gz" : ".hdr");
     }
   }
   return path;
@@ -73,7 +74,8 @@ Status CheckNifti2Rank(FileSystem* fs, const std::string& header) {
   }
   const int64_t rank = static_cast<int64_t>(swapped ? __builtin_bswap64(dim0) : dim0);
   if (rank < 1 || rank > 7) {
-    return Status::Corruption(header + ": NIfTI-2 header: dim[0] = " + std::to_string(rank) + ", expected 1 to 7");
+    return Status::Corruption(header + ": NIfTI-2 header: dim[0] = " + std::to_string(rank) +
+                              ", expected 1 to 7");
   }
   return Status::Ok();
 }

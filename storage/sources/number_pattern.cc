@@ -21,7 +21,8 @@ std::optional<int64_t> NumberPattern::Match(const std::string& name) const {
   while (!middle.empty() && middle.front() == ' ') middle.remove_prefix(1);
   int64_t n = 0;
   auto [end, ec] = std::from_chars(middle.data(), middle.data() + middle.size(), n);
-  if (ec != std::errc() || end != middle.data() + middle.size() || n < 0 || Format(n) != name) return std::nullopt;
+  if (ec != std::errc() || end != middle.data() + middle.size() || n < 0 || Format(n) != name)
+    return std::nullopt;
   return n;
 }
 
@@ -40,8 +41,9 @@ bool HasConversion(const std::string& text) {
 Result<NumberPattern> ParseNumberPattern(const std::string& pattern, const std::string& what,
                                          const std::string& example) {
   const auto bad = [&] {
-    return Status::InvalidArgument(what + " '" + pattern + "': expected one integer conversion such as %d or %03d (e.g. " +
-                                   example + ")");
+    return Status::InvalidArgument(what + " '" + pattern +
+                                   "': expected one integer conversion such as %d or %03d (e.g. " + example +
+                                   ")");
   };
   NumberPattern out;
   bool seen = false;

@@ -16,7 +16,8 @@ namespace {
 Result<NumberPattern> ParseSlicePattern(const std::string& pattern) {
   VOXSTORE_ASSIGN_OR_RETURN(NumberPattern parsed, ParseNumberPattern(pattern, "slice pattern", "CThead.%d"));
   if (parsed.prefix.find('/') != std::string::npos || parsed.suffix.find('/') != std::string::npos) {
-    return Status::InvalidArgument("slice pattern '" + pattern + "': names files inside the --input directory (no '/')");
+    return Status::InvalidArgument("slice pattern '" + pattern +
+                                   "': names files inside the --input directory (no '/')");
   }
   return parsed;
 }
@@ -58,14 +59,16 @@ class SliceStackSource final : public VolumeSource {
 
 }  // namespace
 
-Result<std::vector<std::string>> FindSliceFiles(FileSystem* fs, const std::string& dir, const std::string& pattern) {
+Result<std::vector<std::string>> FindSliceFiles(FileSystem* fs, const std::string& dir,
+                                                const std::string& pattern) {
   VOXSTORE_ASSIGN_OR_RETURN(NumberPattern parsed, ParseSlicePattern(pattern));
   VOXSTORE_ASSIGN_OR_RETURN(std::vector<std::string> names, fs->ListDir(dir));
   std::vector<std::pair<int64_t, std::string>> numbered;
   for (const std::string& name : names) {
     if (std::optional<int64_t> n = parsed.Match(name)) numbered.emplace_back(*n, JoinPath(dir, name));
   }
-  if (numbered.empty()) return Status::NotFound(dir + ": no file matches the slice pattern '" + pattern + "'");
+  if (numbered.empty())
+    return Status::NotFound(dir + ": no file matches the slice pattern '" + pattern + "'");
   std::sort(numbered.begin(), numbered.end());
   std::vector<std::string> paths;
   for (auto& [n, path] : numbered) paths.push_back(std::move(path));

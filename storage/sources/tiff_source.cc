@@ -111,7 +111,8 @@ struct Page {
 
 // The pages of `path`, appended to *pages (file index `file`); every page must match *info, which
 // the first page of all fills (info->dims.z stays as it is).
-Status ScanPages(FileSystem* fs, const std::string& path, size_t file, VolumeInfo* info, std::vector<Page>* pages) {
+Status ScanPages(FileSystem* fs, const std::string& path, size_t file, VolumeInfo* info,
+                 std::vector<Page>* pages) {
   VOXSTORE_ASSIGN_OR_RETURN(OpenedTiff opened, OpenTiffFile(fs, path));
   TIFF* tif = opened.tif.get();
   int64_t number = 0;
@@ -125,9 +126,10 @@ Status ScanPages(FileSystem* fs, const std::string& path, size_t file, VolumeInf
       info->dims.x = width, info->dims.y = height, info->type = type;
     } else if (width != info->dims.x || height != info->dims.y || type != info->type) {
       return Status::Corruption(where + ": " + std::to_string(width) + "x" + std::to_string(height) + " " +
-                                std::string(ScalarTypeName(type)) + ", expected " + std::to_string(info->dims.x) +
-                                "x" + std::to_string(info->dims.y) + " " + std::string(ScalarTypeName(info->type)) +
-                                " like page 0" + (file == 0 ? "" : " of the first file"));
+                                std::string(ScalarTypeName(type)) + ", expected " +
+                                std::to_string(info->dims.x) + "x" + std::to_string(info->dims.y) + " " +
+                                std::string(ScalarTypeName(info->type)) + " like page 0" +
+                                (file == 0 ? "" : " of the first file"));
     }
     pages->push_back(Page{file, TIFFCurrentDirOffset(tif), number++});
   } while (TIFFReadDirectory(tif));
@@ -189,7 +191,8 @@ class TiffSource final : public VolumeSource {
         const tmsize_t want = static_cast<tmsize_t>(rows * row_bytes);
         const tmsize_t got =
             TIFFReadEncodedStrip(tif, TIFFComputeStrip(tif, row, 0), slice + row * row_bytes, want);
-        if (got != want) return Fail(page, "strip at row " + std::to_string(row) + " is truncated or corrupt");
+        if (got != want)
+          return Fail(page, "strip at row " + std::to_string(row) + " is truncated or corrupt");
       }
       return Status::Ok();
     }
@@ -201,8 +204,9 @@ class TiffSource final : public VolumeSource {
     // padding, and its size is the header's word: refused rather than allocated.
     const auto round16 = [](uint32_t v) { return (static_cast<uint64_t>(v) + 15) / 16 * 16; };
     if (tile_w > round16(width) || tile_h > round16(height)) {
-      return Fail(page, "tiles of " + std::to_string(tile_w) + "x" + std::to_string(tile_h) + " are larger than the " +
-                            std::to_string(width) + "x" + std::to_string(height) + " page");
+      return Fail(page, "tiles of " + std::to_string(tile_w) + "x" + std::to_string(tile_h) +
+                            " are larger than the " + std::to_string(width) + "x" + std::to_string(height) +
+                            " page");
     }
     const tmsize_t tile_bytes = TIFFTileSize(tif);
     if (tile_bytes <= 0) return Fail(page, "cannot size its tiles");
@@ -212,8 +216,8 @@ class TiffSource final : public VolumeSource {
         const tmsize_t got = TIFFReadEncodedTile(tif, TIFFComputeTile(tif, tx, ty, 0, 0), tile_.data(),
                                                  static_cast<tmsize_t>(tile_.size()));
         if (got < static_cast<tmsize_t>(static_cast<size_t>(tile_w) * tile_h * elem))
-          return Fail(
-              page, "tile at (" + std::to_string(tx) + ", " + std::to_string(ty) + ") is truncated or corrupt");
+          return Fail(page, "tile at (" + std::to_string(tx) + ", " + std::to_string(ty) +
+                                ") is truncated or corrupt");
         const uint32_t w = std::min(tile_w, width - tx), h = std::min(tile_h, height - ty);
         for (uint32_t r = 0; r < h; ++r) {
           std::memcpy(slice + (ty + r) * row_bytes + tx * elem, tile_.data() + r * tile_w * elem, w * elem);
@@ -237,7 +241,8 @@ Result<std::unique_ptr<VolumeSource>> OpenTiffPages(FileSystem* fs, std::vector<
                                                     const std::string& where, std::string description) {
   VolumeInfo info;
   std::vector<Page> pages;
-  for (size_t i = 0; i < paths.size(); ++i) VOXSTORE_RETURN_IF_ERROR(ScanPages(fs, paths[i], i, &info, &pages));
+  for (size_t i = 0; i < paths.size(); ++i)
+    VOXSTORE_RETURN_IF_ERROR(ScanPages(fs, paths[i], i, &info, &pages));
   info.dims.z = static_cast<int64_t>(pages.size());
   VOXSTORE_RETURN_IF_ERROR(ValidateDims(info.dims, where));
   return std::unique_ptr<VolumeSource>(

@@ -1,11 +1,10 @@
 // A real `voxstore ingest --timesteps` process killed with SIGKILL in the middle of a series keeps
 // every step it published, and the same command with --resume ingests only the rest: afterwards
 // every step equals its file and the store verifies (tools/series_ingest.h; Store durability).
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
-
-#include <gtest/gtest.h>
 
 #include <chrono>
 #include <fstream>
@@ -60,10 +59,13 @@ TEST(SeriesIngestKillTest, ResumeAfterAKillIngestsOnlyTheRestAndLosesNothing) {
     data.push_back(NoiseVolume(static_cast<uint32_t>(t) + 1));
     char name[64];
     std::snprintf(name, sizeof(name), "step_%02d_128x128x128_uint16.raw", static_cast<int>(t));
-    std::ofstream(dir.File(name), std::ios::binary).write(data.back().data(), static_cast<std::streamsize>(data.back().size()));
+    std::ofstream(dir.File(name), std::ios::binary)
+        .write(data.back().data(), static_cast<std::streamsize>(data.back().size()));
   }
-  const std::vector<std::string> args = {bin, "ingest", "--store", store, "--input", pattern, "--timesteps",
-                                         "0:" + std::to_string(kSteps - 1), "--threads", "1"};
+  const std::vector<std::string> args = {
+      bin,         "ingest", "--store",     store,
+      "--input",   pattern,  "--timesteps", "0:" + std::to_string(kSteps - 1),
+      "--threads", "1"};
   const pid_t pid = fork();
   ASSERT_GE(pid, 0) << "fork failed";
   if (pid == 0) {
@@ -107,7 +109,8 @@ TEST(SeriesIngestKillTest, ResumeAfterAKillIngestsOnlyTheRestAndLosesNothing) {
   for (size_t i = 0; i < kept.size(); ++i) skipped += std::string(i ? "," : "") + std::to_string(kept[i]);
   EXPECT_NE(out.find(skipped + "]"), std::string::npos) << out;
   ASSERT_EQ(Published(store).size(), static_cast<size_t>(kSteps));
-  for (int64_t t = 0; t < kSteps; ++t) EXPECT_EQ(ReadStep(store, t), data[static_cast<size_t>(t)]) << "step " << t;
+  for (int64_t t = 0; t < kSteps; ++t)
+    EXPECT_EQ(ReadStep(store, t), data[static_cast<size_t>(t)]) << "step " << t;
   ASSERT_EQ(testing::RunCommand(bin + " info --store " + store + " --verify", &out), 0) << out;
   auto names = DefaultFileSystem()->ListDir(store);
   ASSERT_TRUE(names.ok());

@@ -34,8 +34,8 @@ class SeriesIngestTest : public ::testing::Test {
     }
     char name[64];
     std::snprintf(name, sizeof(name), "step_%04d", static_cast<int>(t));
-    const std::string header = "NRRD0004\ntype: uint16\ndimension: 3\nsizes: " + std::to_string(dims.x) + " " +
-                               std::to_string(dims.y) + " " + std::to_string(dims.z) +
+    const std::string header = "NRRD0004\ntype: uint16\ndimension: 3\nsizes: " + std::to_string(dims.x) +
+                               " " + std::to_string(dims.y) + " " + std::to_string(dims.z) +
                                "\nencoding: raw\nendian: little\ndata file: " + name + ".raw\n";
     EXPECT_TRUE(fs_->CreateDirs(dir).ok());
     EXPECT_TRUE(WriteFileAtomically(fs_.get(), JoinPath(dir, std::string(name) + ".raw"), data).ok());
@@ -69,7 +69,8 @@ class SeriesIngestTest : public ::testing::Test {
 TEST_F(SeriesIngestTest, IngestsEveryStepOfAPatternAsItsOwnTimeStep) {
   std::vector<std::string> data;
   for (int64_t t = 0; t < 6; ++t) data.push_back(WriteStep("run", t));
-  ASSERT_EQ(Run({"ingest", "--store", "s", "--input", "run/step_%04d.nhdr", "--timesteps", "1:4"}), 0) << err_.str();
+  ASSERT_EQ(Run({"ingest", "--store", "s", "--input", "run/step_%04d.nhdr", "--timesteps", "1:4"}), 0)
+      << err_.str();
   EXPECT_EQ(Timesteps("s"), (std::vector<int64_t>{1, 2, 3, 4}));
   for (int64_t t = 1; t <= 4; ++t) EXPECT_EQ(ReadStep("s", t), data[t]) << "step " << t;
   EXPECT_NE(out_.str().find("ingested 4 time steps (1..4) of run/step_%04d.nhdr into s:"), std::string::npos)
@@ -84,11 +85,13 @@ TEST_F(SeriesIngestTest, IngestsEveryStepOfAPatternAsItsOwnTimeStep) {
 
 TEST_F(SeriesIngestTest, ReplacesPublishedStepsAndResumeSkipsThem) {
   for (int64_t t = 0; t < 4; ++t) WriteStep("run", t);
-  ASSERT_EQ(Run({"ingest", "--store", "s", "--input", "run/step_%04d.nhdr", "--timesteps", "0:1"}), 0) << err_.str();
+  ASSERT_EQ(Run({"ingest", "--store", "s", "--input", "run/step_%04d.nhdr", "--timesteps", "0:1"}), 0)
+      << err_.str();
   // New contents for every step: without --resume steps 0 and 1 are replaced.
   std::vector<std::string> fresh;
   for (int64_t t = 0; t < 4; ++t) fresh.push_back(WriteStep("run", t, /*seed=*/99));
-  ASSERT_EQ(Run({"ingest", "--store", "s", "--input", "run/step_%04d.nhdr", "--timesteps", "0:1"}), 0) << err_.str();
+  ASSERT_EQ(Run({"ingest", "--store", "s", "--input", "run/step_%04d.nhdr", "--timesteps", "0:1"}), 0)
+      << err_.str();
   EXPECT_EQ(ReadStep("s", 0), fresh[0]);
   EXPECT_EQ(ReadStep("s", 1), fresh[1]);
 
@@ -106,7 +109,8 @@ TEST_F(SeriesIngestTest, ReplacesPublishedStepsAndResumeSkipsThem) {
   EXPECT_EQ(ReadStep("s", 2), newer[2]);
   EXPECT_EQ(ReadStep("s", 3), newer[3]);
   // Everything published: nothing to do, and that is not an error.
-  ASSERT_EQ(Run({"ingest", "--store", "s", "--input", "run/step_%04d.nhdr", "--timesteps", "0:3", "--resume"}), 0)
+  ASSERT_EQ(
+      Run({"ingest", "--store", "s", "--input", "run/step_%04d.nhdr", "--timesteps", "0:3", "--resume"}), 0)
       << err_.str();
   EXPECT_NE(out_.str().find("ingested 0 time steps (none)"), std::string::npos) << out_.str();
   EXPECT_NE(out_.str().find("skipped 0..3 (already published)"), std::string::npos) << out_.str();
@@ -116,9 +120,10 @@ TEST_F(SeriesIngestTest, AStepOfAnotherGridOrTypeIsNamedAndNothingIsIngested) {
   for (int64_t t = 0; t < 4; ++t) WriteStep("run", t);
   WriteStep("run", 2, 0, Dims{20, 18, 15});
   EXPECT_NE(Run({"ingest", "--store", "s", "--input", "run/step_%04d.nhdr", "--timesteps", "0:3"}), 0);
-  EXPECT_EQ(err_.str(),
-            "voxstore ingest: run/step_0002.nhdr: 20x18x15 uint16, expected 20x18x16 uint16 as run/step_0000.nhdr "
-            "(every step of a series has the same grid and type)\n");
+  EXPECT_EQ(
+      err_.str(),
+      "voxstore ingest: run/step_0002.nhdr: 20x18x15 uint16, expected 20x18x16 uint16 as run/step_0000.nhdr "
+      "(every step of a series has the same grid and type)\n");
   EXPECT_TRUE(Timesteps("s").empty());
 
   // A missing step is named too, before anything is ingested.
@@ -136,11 +141,15 @@ TEST_F(SeriesIngestTest, BadSeriesArgumentsAreOneLine) {
     EXPECT_EQ(err_.str(), "voxstore ingest: " + message + "\n");
   };
   const std::string input = "run/step_%04d.nhdr";
-  expect_error({"--input", input, "--timesteps", "3:1"}, "--timesteps '3:1': the first step is after the last");
-  expect_error({"--input", input, "--timesteps", "0:2:0"}, "--timesteps '0:2:0': the stride must be 1 or more");
-  expect_error({"--input", input, "--timesteps", "a:b"},
-               "--timesteps 'a:b': expected A:B (A to B inclusive) or A:B:S (every S-th), non-negative integers");
-  expect_error({"--input", input, "--timesteps", "0:1000000"}, "--timesteps '0:1000000': time steps go up to 999999");
+  expect_error({"--input", input, "--timesteps", "3:1"},
+               "--timesteps '3:1': the first step is after the last");
+  expect_error({"--input", input, "--timesteps", "0:2:0"},
+               "--timesteps '0:2:0': the stride must be 1 or more");
+  expect_error(
+      {"--input", input, "--timesteps", "a:b"},
+      "--timesteps 'a:b': expected A:B (A to B inclusive) or A:B:S (every S-th), non-negative integers");
+  expect_error({"--input", input, "--timesteps", "0:1000000"},
+               "--timesteps '0:1000000': time steps go up to 999999");
   expect_error({"--input", "run/step_%d_%d.nhdr", "--timesteps", "0:1"},
                "--input 'run/step_%d_%d.nhdr': expected one integer conversion such as %d or %03d (e.g. "
                "run/step_%04d.nhdr)");
