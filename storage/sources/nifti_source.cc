@@ -57,27 +57,36 @@ std::string HeaderPath(const std::string& path) {
   return path;
 }
 
-// libnifti2 (3.0) trusts a NIfTI-2 header's dim[0] and indexes dim[1..dim[0]] with it, reading past
-// the header for a large one; so dim[0] (1 to 7, the standard says) is checked first. NIfTI-1 and
-// Analyze headers are checked by the library itself (it uses dim[0] to detect their byte order).
-Status CheckNifti2Rank(FileSystem* fs, const std::string& header) {
+// dim[0], the rank (1 to 7, the standard says), checked before the library reads the header:
+// libnifti2 3.0 trusts a NIfTI-2 header's dim[0] and indexes dim[1..dim[0]] with it, reading past
+// the header for a large one; for a NIfTI-1 or Analyze header it prints its own message to stderr
+// (besides ours) when neither byte order gives a valid rank.
+Status CheckRank(FileSystem* fs, const std::string& header) {
   if (!fs->FileExists(header)) return Status::Ok();  // the library says what is missing
   const Codec codec = EndsWith(header, ".gz") ? Codec::kGzip : Codec::kNone;
   VOXSTORE_ASSIGN_OR_RETURN(std::unique_ptr<DataStream> stream, OpenDataStream(fs, header, 0, codec));
   int32_t sizeof_hdr = 0;
   if (!stream->ReadAt(0, &sizeof_hdr, sizeof sizeof_hdr).ok()) return Status::Ok();
-  const bool swapped = sizeof_hdr == static_cast<int32_t>(__builtin_bswap32(540));
-  if (sizeof_hdr != 540 && !swapped) return Status::Ok();
+  const auto bad = [&](const char* version, int64_t rank) {
+    return Status::Corruption(header + ": " + version + " header: dim[0] = " + std::to_string(rank) +
+                              ", expected 1 to 7");
+  };
+  const auto valid = [](int64_t rank) { return rank >= 1 && rank <= 7; };
+  if (sizeof_hdr == 348 || sizeof_hdr == static_cast<int32_t>(__builtin_bswap32(348))) {
+    uint16_t dim0 = 0;
+    if (!stream->ReadAt(40, &dim0, sizeof dim0).ok()) return Status::Ok();  // too short: the library says so
+    const int64_t native = static_cast<int16_t>(dim0),
+                  swapped = static_cast<int16_t>(__builtin_bswap16(dim0));
+    if (!valid(native) && !valid(swapped)) return bad("NIfTI-1", native);
+    return Status::Ok();
+  }
+  if (sizeof_hdr != 540 && sizeof_hdr != static_cast<int32_t>(__builtin_bswap32(540))) return Status::Ok();
   uint64_t dim0 = 0;
   if (!stream->ReadAt(16, &dim0, sizeof dim0).ok()) {
     return Status::Corruption(header + ": NIfTI-2 header is truncated (expected 540 bytes)");
   }
-  const int64_t rank = static_cast<int64_t>(swapped ? __builtin_bswap64(dim0) : dim0);
-  if (rank < 1 || rank > 7) {
-    return Status::Corruption(header + ": NIfTI-2 header: dim[0] = " + std::to_string(rank) +
-                              ", expected 1 to 7");
-  }
-  return Status::Ok();
+  const int64_t rank = static_cast<int64_t>(sizeof_hdr == 540 ? dim0 : __builtin_bswap64(dim0));
+  return valid(rank) ? Status::Ok() : bad("NIfTI-2", rank);
 }
 
 }  // namespace
@@ -85,7 +94,7 @@ Status CheckNifti2Rank(FileSystem* fs, const std::string& header) {
 Result<std::unique_ptr<VolumeSource>> OpenNiftiSource(FileSystem* fs, const std::string& path,
                                                       int64_t volume) {
   if (!fs->FileExists(path)) return Status::NotFound(path + ": no such file or directory");
-  VOXSTORE_RETURN_IF_ERROR(CheckNifti2Rank(fs, HeaderPath(path)));
+  VOXSTORE_RETURN_IF_ERROR(CheckRank(fs, HeaderPath(path)));
   nifti_set_debug_level(0);  // the library's messages go to stderr; ours is the one line below
   std::unique_ptr<nifti_image, NiftiImageFree> nim(nifti_image_read(path.c_str(), /*read_data=*/0));
   if (!nim) {

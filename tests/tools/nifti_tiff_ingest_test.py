@@ -130,6 +130,12 @@ def refused_cases():
         lines = r.stderr.strip().splitlines()
         check(r.returncode != 0 and len(lines) == 1 and path in lines[0],
               f"{label}: expected a one-line error naming the file, got {r.returncode}: {r.stderr!r}")
+    # NIfTI-1 with a rank neither byte order makes valid: our line only, not also libnifti2's.
+    path = os.path.join(WORK, "rank1.nii")
+    open(path, "wb").write(whole[:40] + (900).to_bytes(2, "little") + whole[42:])
+    r = run("ingest", "--store", os.path.join(WORK, "refused"), "--input", path)
+    check(r.returncode != 0 and r.stderr.strip() == f"voxstore ingest: {path}: NIfTI-1 header: dim[0] = 900, "
+          "expected 1 to 7", f"NIfTI-1 dim[0]: {r.returncode}: {r.stderr!r}")
     # NIfTI-2 with a huge dim[0]: libnifti2 itself would read past its header (tests/fuzz finding).
     two = os.path.join(WORK, "good2.nii")
     nib.save(nib.Nifti2Image(data.astype(np.int16), np.eye(4)), two)
