@@ -12,6 +12,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "index/spatial/value_range.h"
 #include "voxstore/progress.h"
@@ -44,6 +45,9 @@ class BlockSource {
   // Bytes this source has read from its files so far, whole chunks included, where it counts them
   // (cold-frame statistics: read ÷ needed); nullopt otherwise.
   virtual std::optional<uint64_t> BytesReadFromFiles() const { return std::nullopt; }
+  // Every block's gradient-magnitude range (render/gradient.h) by id, where the store recorded them
+  // at ingest (exact: the ranges a pass over the gradient blocks finds); nullopt otherwise.
+  virtual std::optional<std::vector<index::ValueRange>> RecordedGradientRanges() const { return std::nullopt; }
 };
 
 // A BlockSource over one block file.

@@ -69,6 +69,17 @@ class BrickBlockSource final : public BlockSource {
     return r;
   }
 
+  std::optional<std::vector<index::ValueRange>> RecordedGradientRanges() const override {
+    // A block of b < m cells lies inside one metacell whose range is only a bound of its own.
+    if (step_->gradient_ranges.empty() || grid_.b() < m_) return std::nullopt;
+    if (grid_.b() == m_) return step_->gradient_ranges;
+    std::vector<index::ValueRange> ranges(static_cast<size_t>(grid_.total()));
+    for (uint32_t id = 0; id < ranges.size(); ++id) {
+      ForEachMetacell(id, [&](uint32_t mc) { ranges[id].Extend(step_->gradient_ranges[mc]); });
+    }
+    return ranges;
+  }
+
   Status ReadBlock(uint32_t id, float* out) const override {
     if (grid_.b() == m_) return ReadMetacell(id, out);
     return GatherBlock(id, out);

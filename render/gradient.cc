@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "index/step/gradient_ranges.h"
 #include "storage/base/parallel.h"
 
 namespace voxstore::render {
@@ -53,7 +54,7 @@ Status ComputeGradientMagnitudes(PagedVolume* values, uint32_t id, float* out) {
         // Local coordinates of the vertex, clamped into the volume.
         int l[3] = {x, y, z};
         for (int a = 0; a < 3; ++a) l[a] = static_cast<int>(std::min<int64_t>(l[a], n[a] - 1 - origin[a]));
-        double sum = 0;
+        double d[3];
         for (int a = 0; a < 3; ++a) {
           const int64_t global = origin[a] + l[a];
           double f[2];
@@ -77,15 +78,21 @@ Status ComputeGradientMagnitudes(PagedVolume* values, uint32_t id, float* out) {
               f[s] = at(self->values.data(), m[0], m[1], m[2]);
             }
           }
-          const double d = span > 0 ? (f[1] - f[0]) / static_cast<double>(span) : 0.0;
-          sum += d * d;
+          d[a] = index::CentralDifference(f[0], f[1], static_cast<int>(span));
         }
-        out[x + side * (y + side * z)] = static_cast<float>(std::sqrt(sum));
+        out[x + side * (y + side * z)] = index::GradientMagnitude(d[0], d[1], d[2]);
       }
   return Status::Ok();
 }
 
 Result<std::unique_ptr<BlockSource>> NewGradientMagnitudeSource(PagedVolume* values, int threads) {
+  if (auto recorded = values->source().RecordedGradientRanges()) {
+    return std::unique_ptr<BlockSource>(std::make_unique<GradientMagnitudeSource>(values, std::move(*recorded)));
+  }
+  return NewGradientMagnitudeSourceByPass(values, threads);
+}
+
+Result<std::unique_ptr<BlockSource>> NewGradientMagnitudeSourceByPass(PagedVolume* values, int threads) {
   const BlockGrid& grid = values->grid();
   std::vector<index::ValueRange> ranges(static_cast<size_t>(grid.total()));
   const int side = grid.side();

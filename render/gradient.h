@@ -10,9 +10,11 @@
 //
 // NewGradientMagnitudeSource() is a BlockSource of such magnitude blocks (float), so a PagedVolume
 // over it gives the (h_min, h_max) BONO tree (same shape as the value tree: node i of one is node i
-// of the other), per-block octrees and an LRU cache for free. Its per-block ranges are computed
-// once, at construction, by one pass over all blocks (the pre-processing of §6.1.1; block files
-// are written by storage/ and carry no gradients).
+// of the other), per-block octrees and an LRU cache for free. Its per-block ranges (the
+// pre-processing of §6.1.1) are those the ingest recorded (BlockSource::RecordedGradientRanges:
+// blocks paged from a store's bricks with b >= m), so the first frame computes only the gradient
+// blocks its rays reach; otherwise (block files of an earlier store, 4³ blocks of 8³ metacells,
+// volumes in memory) one pass over all blocks at construction computes them.
 // Thread safety: the source's methods are safe to call concurrently; it uses (does not own) the
 // value volume, which must outlive it.
 #pragma once
@@ -28,8 +30,12 @@ namespace voxstore::render {
 // repeat the nearest vertex inside) into `out`.
 Status ComputeGradientMagnitudes(PagedVolume* values, uint32_t id, float* out);
 
-// The magnitude blocks of `values`; reads every block once (with `threads` threads) for the ranges.
+// The magnitude blocks of `values`, with their recorded ranges, or else ranges from
+// NewGradientMagnitudeSourceByPass's pass.
 Result<std::unique_ptr<BlockSource>> NewGradientMagnitudeSource(PagedVolume* values, int threads);
+// The same with ranges from a pass that reads every block once (with `threads` threads), whatever
+// was recorded (the reference the recorded ranges are tested against).
+Result<std::unique_ptr<BlockSource>> NewGradientMagnitudeSourceByPass(PagedVolume* values, int threads);
 
 // A PagedVolume over NewGradientMagnitudeSource(values), with its own cache budget.
 Result<std::unique_ptr<PagedVolume>> OpenGradientVolume(PagedVolume* values, size_t cache_budget_bytes, int threads);

@@ -1,6 +1,8 @@
-// voxstore info: the store inspector — grid, steps, Table 4.1's figures per step, and --verify.
+// voxstore info: the store inspector — grid, steps, Table 4.1's figures per step, --verify, and
+// with --histogram each step's recorded value histogram (all bins in --json; 16 merged rows in text).
 // A partitioned store also shows its partition directories and each partition's metacells per step;
 // --verify then checks every partition (its ingest token and every checksum).
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -40,6 +42,45 @@ nlohmann::json StepJson(const TimeStepEntry& e) {
   return j;
 }
 
+// The histogram of a step as --json shows it; null when the step has none recorded.
+Result<nlohmann::json> HistogramJson(const Store& store, int64_t timestep) {
+  VOXSTORE_ASSIGN_OR_RETURN(auto step, store.OpenStep(timestep));
+  auto h = step->Histogram();
+  if (!h.ok()) {
+    if (h.status().code() == Status::Code::kNotFound) return nlohmann::json(nullptr);
+    return h.status();
+  }
+  return nlohmann::json{{"min", h->min},         {"max", h->max},
+                        {"bin_lo", h->bin_lo},   {"bin_width", h->bin_width},
+                        {"bins", h->counts.size()}, {"counts", h->counts}};
+}
+
+// The histogram in a few lines: its bins merged into at most kRows rows of [lo, hi) and a bar.
+void PrintHistogram(const nlohmann::json& h, std::ostream& out) {
+  if (h.is_null()) {
+    out << "    histogram: not recorded (written by an earlier voxstore; ingest the step again)\n";
+    return;
+  }
+  constexpr size_t kRows = 16, kBar = 40;
+  const auto counts = h["counts"].get<std::vector<uint64_t>>();
+  const double lo = h["bin_lo"], width = h["bin_width"];
+  out << "    histogram: " << counts.size() << " bins of width " << width << " from " << lo << "; min "
+      << h["min"].get<double>() << ", max " << h["max"].get<double>() << "\n";
+  const size_t per_row = (counts.size() + kRows - 1) / kRows;
+  std::vector<uint64_t> rows;
+  for (size_t i = 0; i < counts.size(); ++i) {
+    if (i % per_row == 0) rows.push_back(0);
+    rows.back() += counts[i];
+  }
+  const uint64_t peak = std::max<uint64_t>(1, *std::max_element(rows.begin(), rows.end()));
+  for (size_t r = 0; r < rows.size(); ++r) {
+    const double a = lo + static_cast<double>(r * per_row) * width;
+    const double b = width > 0 ? lo + static_cast<double>(std::min(counts.size(), (r + 1) * per_row)) * width : lo;
+    out << "      [" << a << ", " << b << ") " << rows[r] << " "
+        << std::string(static_cast<size_t>(std::ceil(static_cast<double>(rows[r]) * kBar / peak)), '#') << "\n";
+  }
+}
+
 std::string JoinNumbers(const std::vector<uint64_t>& values) {
   std::string out;
   for (size_t i = 0; i < values.size(); ++i) out += (i ? ", " : "") + std::to_string(values[i]);
@@ -52,12 +93,13 @@ int RunInfo(const std::vector<std::string>& args, CommandContext& ctx) {
   po::options_description options("info options");
   std::string store;
   int64_t only = -1;
-  bool json = false, verify = false;
+  bool json = false, verify = false, histogram = false;
   options.add_options()
       ("store", po::value(&store)->required(), "store directory")
       ("timestep", po::value(&only), "show only this time step")
       ("json", po::bool_switch(&json), "print one JSON object")
-      ("verify", po::bool_switch(&verify), "re-read every chunk and index and check their checksums");
+      ("verify", po::bool_switch(&verify), "re-read every chunk and index and check their checksums")
+      ("histogram", po::bool_switch(&histogram), "show each step's value histogram (with --timestep: that step's)");
   po::variables_map vm;
   bool help = false;
   if (!ParseCommandLine("info", options, args, ctx, &vm, &help)) return 2;
@@ -75,6 +117,14 @@ int RunInfo(const std::vector<std::string>& args, CommandContext& ctx) {
   if (!steps.ok()) return ReportError("info", steps.status(), ctx);
   const StoreDescription& d = info->description;
   const bool partitioned = info->partition_paths.size() > 1;
+  std::vector<nlohmann::json> histograms;
+  if (histogram) {
+    for (const StepInfo& step : info->steps) {
+      auto h = HistogramJson(**opened, step.entry.timestep);
+      if (!h.ok()) return ReportError("info", h.status(), ctx);
+      histograms.push_back(std::move(*h));
+    }
+  }
   if (json) {
     nlohmann::json j = {{"dims", {d.volume.dims.x, d.volume.dims.y, d.volume.dims.z}},
                         {"type", ScalarTypeName(d.volume.type)},
@@ -88,8 +138,10 @@ int RunInfo(const std::vector<std::string>& args, CommandContext& ctx) {
                         {"timesteps", nlohmann::json::array()}};
     if (verify) j["verified"] = true;
     if (partitioned) j["partition_dirs"] = info->partition_paths;
-    for (const StepInfo& step : info->steps) {
+    for (size_t i = 0; i < info->steps.size(); ++i) {
+      const StepInfo& step = info->steps[i];
       j["timesteps"].push_back(StepJson(step.entry));
+      if (histogram) j["timesteps"].back()["histogram"] = histograms[i];
       j["timesteps"].back()["files"] = step.file_bytes;
       j["timesteps"].back()["step_bytes"] = step.bytes;
       if (partitioned) j["timesteps"].back()["partition_metacells"] = step.partition_metacells;
@@ -108,7 +160,8 @@ int RunInfo(const std::vector<std::string>& args, CommandContext& ctx) {
     for (const std::string& path : info->partition_paths) ctx.out << " " << path;
     ctx.out << "\n";
   }
-  for (const StepInfo& step : info->steps) {
+  for (size_t i = 0; i < info->steps.size(); ++i) {
+    const StepInfo& step = info->steps[i];
     const TimeStepStats& s = step.entry.stats;
     ctx.out << "  t=" << step.entry.timestep << ": N=" << s.metacells << " metacells, " << s.distinct_intervals
             << " distinct intervals, n=" << s.distinct_endpoints << " endpoints; index " << FormatBytes(s.index_bytes)
@@ -119,6 +172,7 @@ int RunInfo(const std::vector<std::string>& args, CommandContext& ctx) {
     for (const auto& [name, n] : step.file_bytes) ctx.out << " " << name << " " << FormatBytes(n);
     ctx.out << "; step " << FormatBytes(step.bytes) << "\n";
     if (partitioned) ctx.out << "    metacells per partition: " << JoinNumbers(step.partition_metacells) << "\n";
+    if (histogram) PrintHistogram(histograms[i], ctx.out);
   }
   if (verify) {
     ctx.out << "verified: every chunk and index checksum matches"

@@ -141,6 +141,28 @@ struct VoxelBox {
 // "x0,y0,z0:x1,y1,z1" → VoxelBox; one-line errors ("--box '...': expected x0,y0,z0:x1,y1,z1").
 Result<VoxelBox> ParseVoxelBox(const std::string& text);
 
+// The value histogram of one time step, recorded by its ingest: every voxel counted once (the
+// one-voxel overlap of neighbouring metacells is not counted twice; metacells of one value count).
+// Bin i counts the samples v with i == min(counts.size() − 1, floor((v − bin_lo) / bin_width)),
+// evaluated in double (bin_width 0: one bin). The bins:
+//  - uint8: 256, one per value (bin_lo 0, bin_width 1);
+//  - uint16, int16: one per value over [min, max] when that span holds at most 4096 values, else
+//    4096 or fewer bins of a whole number of values each (bin_lo = min, bin_width =
+//    ceil((max − min + 1) / 4096));
+//  - float32: 4096 bins of equal width over [min, max] (bin_lo = min, bin_width = (max − min) / 4096),
+//    the last one closed at max.
+struct StepHistogram {
+  double min = 0, max = 0;  // the smallest and largest sample of the step
+  double bin_lo = 0, bin_width = 0;
+  std::vector<uint64_t> counts;
+  uint64_t total() const {  // nx · ny · nz
+    uint64_t n = 0;
+    for (uint64_t c : counts) n += c;
+    return n;
+  }
+  bool operator==(const StepHistogram&) const = default;
+};
+
 // One published time step, opened: the handle that queries (voxstore/query.h) and renderers
 // (voxstore/render.h) take. What it reads and keeps open inside is the Store's business. Files are
 // opened when first needed (a rank of a partitioned store opens only its own partition).
@@ -157,6 +179,10 @@ class Step {
   // bricks (and, for metacells of one value, from the recorded value). The source keeps the step's
   // files open. kUnsupported for a step written by an earlier voxstore (ingest it again).
   virtual Result<std::unique_ptr<VolumeSource>> ReadBox(const VoxelBox& box) const = 0;
+  // The step's value histogram, read from the small file its ingest wrote (no pass over the data).
+  // kNotFound "... no histogram recorded ..." for a step written by an earlier voxstore (ingest it
+  // again to record one); kCorruption naming the file when it is damaged.
+  virtual Result<StepHistogram> Histogram() const = 0;
 };
 
 struct OpenStepOptions {

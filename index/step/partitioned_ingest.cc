@@ -181,6 +181,12 @@ Result<PartitionedIngestResult> IngestPartitionedTimeStep(FileSystem* fs, const 
   striped.clear();
 
   PartitionBrickWriters writers(fs, steps, static_cast<uint32_t>(rb), brick_options);
+  // The whole step's histogram (every partition's records pass through `append`), in every partition.
+  StepHistogramBuilder histogram = StartStepHistogram(grid, type, pass, options.threads);
+  auto append = [&](const char* records, uint64_t n) {
+    VOXSTORE_RETURN_IF_ERROR(histogram.AddRecords(records, n));
+    return writers.Append(records, n);
+  };
   if (result.external) {
     // One global order, partition after partition; positions map back to (partition, position).
     std::vector<uint32_t> order;
@@ -194,7 +200,7 @@ Result<PartitionedIngestResult> IngestPartitionedTimeStep(FileSystem* fs, const 
       while (n > 0) {
         while (rank < 0 || first >= ends[static_cast<size_t>(rank)]) VOXSTORE_RETURN_IF_ERROR(writers.Open(++rank));
         const uint64_t take = std::min<uint64_t>(n, ends[static_cast<size_t>(rank)] - first);
-        VOXSTORE_RETURN_IF_ERROR(writers.Append(records, take));
+        VOXSTORE_RETURN_IF_ERROR(append(records, take));
         records += take * rb;
         first += take;
         n -= take;
@@ -208,7 +214,7 @@ Result<PartitionedIngestResult> IngestPartitionedTimeStep(FileSystem* fs, const 
       VOXSTORE_RETURN_IF_ERROR(writers.Open(r));
       VOXSTORE_RETURN_IF_ERROR(WriteInRecordOrder(
           pass.records, static_cast<uint64_t>(grid.total()), trees[static_cast<size_t>(r)].RecordOrder(), rb,
-          [&](uint64_t, const char* records, uint64_t n) { return writers.Append(records, n); }));
+          [&](uint64_t, const char* records, uint64_t n) { return append(records, n); }));
     }
     std::vector<char>().swap(pass.records);
   }
@@ -216,7 +222,8 @@ Result<PartitionedIngestResult> IngestPartitionedTimeStep(FileSystem* fs, const 
 
   for (int r = 0; r < p; ++r) {
     const size_t i = static_cast<size_t>(r);
-    auto entry = FinishStepFiles(fs, steps[i], trees[i], standard_bytes[i], bricks[i], grid, type, pass, options);
+    auto entry = FinishStepFiles(fs, steps[i], trees[i], standard_bytes[i], bricks[i], grid, type, pass,
+                                 histogram.histogram(), options);
     if (!entry.ok()) return entry.status().WithContext("partition " + std::to_string(r));
     entry->stats.extra[kIngestTokenKey] = static_cast<double>(result.token);
     TimeStepStats& s = top_entry.stats;

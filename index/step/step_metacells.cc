@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <vector>
 
+#include "index/step/gradient_ranges.h"
 #include "index/step/partitioned_reader.h"
 #include "index/step/time_step_ingest.h"
 #include "storage/blocks/block_format.h"
 #include "storage/metacell/metacell_record.h"
+#include "storage/store/blob_file.h"
 
 namespace voxstore::index {
 
@@ -152,6 +154,13 @@ Result<std::unique_ptr<StepMetacells>> OpenStepMetacells(FileSystem* fs, const P
                                 " locates " + std::to_string(part.map->held()));
     }
     step->parts.push_back(std::move(part));
+    const std::string gradient_path = JoinPath(dir, kGradientRangesFileName);
+    if (r == 0 && fs->FileExists(gradient_path)) {
+      VOXSTORE_ASSIGN_OR_RETURN(std::string payload, ReadBlobFile(fs, gradient_path, kGradientRangesBlobKind));
+      VOXSTORE_ASSIGN_OR_RETURN(step->gradient_ranges, DecodeGradientRanges(payload, static_cast<uint64_t>(
+                                                                                         step->grid.total()),
+                                                                            gradient_path));
+    }
   }
   return step;
 }

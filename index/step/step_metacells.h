@@ -46,6 +46,9 @@ struct StepMetacells {
   std::vector<StepMetacellPart> parts;  // one per partition; empty for a step of an earlier version
   std::string block_dir;                // such a step's directory with its block files; else empty
   std::unique_ptr<RecordChunkCache> chunks;  // the chunks ReadMetacells() read last
+  // Every metacell's gradient-magnitude range by id (index/step/gradient_ranges.h); empty for a step
+  // written before they were recorded.
+  std::vector<ValueRange> gradient_ranges;
 
   // Metacell id's (vmin, vmax); a constant metacell's value is its vmin. REQUIRES: !parts.empty().
   ValueRange range(uint32_t id) const { return parts.front().map->range(id); }

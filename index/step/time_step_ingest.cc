@@ -11,6 +11,7 @@
 #include "index/compact_interval_tree.h"
 #include "index/standard_interval_tree_model.h"
 #include "index/spatial/metacell_map.h"
+#include "index/step/gradient_ranges.h"
 #include "storage/base/endian.h"
 #include "storage/metacell/metacell_encoder.h"
 #include "storage/metacell/metacell_record.h"
@@ -41,7 +42,10 @@ uint64_t IngestFixedMemoryBytes(const VolumeInfo& info, int metacell_size) {
   // needs another id → record table).
   const uint64_t per_metacell = sizeof(MetacellInterval) + sizeof(uint32_t) + sizeof(ValueRange) + sizeof(uint32_t) +
                                 static_cast<uint64_t>(SubBlockCount(metacell_size)) * 2 * ScalarSize(info.type);
-  return encoder + static_cast<uint64_t>(grid.total()) * per_metacell + kWriterBytes;
+  // The gradient ranges' builder (a layer and a plane) and the histogram's bins and tables.
+  const uint64_t summaries = GradientRangeBuilder::MemoryBytes(grid, info.type) + sizeof(ValueRange) * grid.total() +
+                             (uint64_t{1} << 20);
+  return encoder + static_cast<uint64_t>(grid.total()) * per_metacell + summaries + kWriterBytes;
 }
 
 Status ReadStoredMetacells(VolumeSource* source, const MetacellGrid& grid, ScalarType type, uint64_t record_budget,
@@ -49,9 +53,11 @@ Status ReadStoredMetacells(VolumeSource* source, const MetacellGrid& grid, Scala
   const size_t rb = grid.RecordBytes(type);
   out->ranges.resize(static_cast<size_t>(grid.total()));
   const size_t sub_bytes = static_cast<size_t>(SubBlockCount(grid.m())) * 2 * ScalarSize(type);
-  return ForEachMetacellLayer(
+  GradientRangeBuilder gradients(grid, type, threads);
+  VOXSTORE_RETURN_IF_ERROR(ForEachMetacellLayer(
       source, grid, progress,
-      [&](int64_t, const char* records, size_t count) -> Status {
+      [&](int64_t layer, const char* records, size_t count) -> Status {
+        VOXSTORE_RETURN_IF_ERROR(gradients.AddLayer(layer, records, count));
         for (size_t i = 0; i < count; ++i) {
           const char* r = records + i * rb;
           const MetacellInterval interval = RecordInterval(r, type);
@@ -70,7 +76,20 @@ Status ReadStoredMetacells(VolumeSource* source, const MetacellGrid& grid, Scala
         }
         return Status::Ok();
       },
-      MetacellEncodeOptions{.threads = threads});
+      MetacellEncodeOptions{.threads = threads}));
+  VOXSTORE_ASSIGN_OR_RETURN(out->gradient_ranges, gradients.Finish());
+  return Status::Ok();
+}
+
+StepHistogramBuilder StartStepHistogram(const MetacellGrid& grid, ScalarType type, const IngestRecords& pass,
+                                        int threads) {
+  ValueRange all;
+  for (const ValueRange& r : pass.ranges) all.Extend(r);
+  StepHistogramBuilder histogram(grid, type, all.vmin, all.vmax, threads);
+  for (size_t id = 0; id < pass.ranges.size(); ++id) {
+    if (pass.ranges[id].vmin == pass.ranges[id].vmax) histogram.AddConstant(static_cast<uint32_t>(id), pass.ranges[id].vmin);
+  }
+  return histogram;
 }
 
 Status WriteInRecordOrder(const std::vector<char>& records, uint64_t total_metacells,
@@ -173,8 +192,13 @@ BrickFileOptions StepBrickFileOptions(const IngestOptions& options, size_t recor
 Result<TimeStepEntry> FinishStepFiles(FileSystem* fs, const StepWriter& step, const CompactIntervalTree& tree,
                                       uint64_t standard_index_bytes, const BrickFileSummary& bricks,
                                       const MetacellGrid& grid, ScalarType type, const IngestRecords& pass,
-                                      const IngestOptions& options) {
+                                      const StepHistogram& histogram, const IngestOptions& options) {
   const std::string index_bytes = tree.Serialize();
+  VOXSTORE_ASSIGN_OR_RETURN(std::string gradient_bytes, EncodeGradientRanges(pass.gradient_ranges));
+  VOXSTORE_RETURN_IF_ERROR(
+      WriteBlobFile(fs, JoinPath(step.path, kGradientRangesFileName), kGradientRangesBlobKind, gradient_bytes));
+  VOXSTORE_RETURN_IF_ERROR(WriteBlobFile(fs, JoinPath(step.path, kHistogramFileName), kHistogramBlobKind,
+                                         EncodeStepHistogram(histogram)));
   VOXSTORE_RETURN_IF_ERROR(WriteBlobFile(fs, JoinPath(step.path, kIndexFileName), kIndexBlobKind, index_bytes));
   VOXSTORE_ASSIGN_OR_RETURN(MetacellMapSummary map, MetacellMap::Write(fs, JoinPath(step.path, kMetacellMapFileName),
                                                                        grid, type, pass.ranges, tree.RecordOrder(),
@@ -246,7 +270,9 @@ Result<IngestResult> IngestTimeStep(FileSystem* fs, const std::string& store_dir
   const std::string bricks_path = JoinPath(step.path, kBricksFileName);
   VOXSTORE_ASSIGN_OR_RETURN(auto writer,
                             BrickFileWriter::Create(fs, bricks_path, static_cast<uint32_t>(rb), brick_options));
+  StepHistogramBuilder histogram = StartStepHistogram(grid, type, pass, options.threads);
   const PositionedRecordSink append = [&](uint64_t, const char* records, uint64_t n) {
+    VOXSTORE_RETURN_IF_ERROR(histogram.AddRecords(records, n));
     return writer->Append(records, n);
   };
   if (result.external) {
@@ -259,7 +285,8 @@ Result<IngestResult> IngestTimeStep(FileSystem* fs, const std::string& store_dir
   }
   VOXSTORE_ASSIGN_OR_RETURN(BrickFileSummary bricks, writer->Finish());
   VOXSTORE_ASSIGN_OR_RETURN(TimeStepEntry entry,
-                            FinishStepFiles(fs, step, tree, standard.bytes, bricks, grid, type, pass, options));
+                            FinishStepFiles(fs, step, tree, standard.bytes, bricks, grid, type, pass,
+                                                            histogram.histogram(), options));
   VOXSTORE_RETURN_IF_ERROR(catalog.PublishStep(entry, &step));
 
   result.entry = entry;

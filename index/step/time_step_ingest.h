@@ -1,8 +1,10 @@
 // IngestTimeStep: turns one volume into a published time step of a store (dissertation §4.2,
 // §4.5): metacells → compact interval tree → brick file laid out in the tree's record order →
 // index blob and metacell map (index/spatial/metacell_map.h: the BONO tree over all metacells and
-// where each stored one lies, which is all a renderer or a box read-back needs beside the bricks) →
-// atomic publish in the catalog.
+// where each stored one lies, which is all a renderer or a box read-back needs beside the bricks),
+// the value histogram (counted from the records as they are written, index/step/step_histogram.h)
+// and the gradient-magnitude ranges (index/step/gradient_ranges.h, from the first pass) → atomic
+// publish in the catalog.
 //
 // Two paths, chosen by the memory budget:
 //  - in memory: the first pass over the source keeps the non-constant records while they fit in
@@ -27,6 +29,7 @@
 
 #include "index/compact_interval_tree.h"
 #include "index/spatial/value_range.h"
+#include "index/step/step_histogram.h"
 #include "voxstore/progress.h"
 #include "voxstore/status.h"
 #include "voxstore/file_system.h"
@@ -64,10 +67,12 @@ struct IngestRecords {
   std::vector<MetacellInterval> intervals;  // in id order
   std::vector<ValueRange> ranges;           // every metacell's (vmin, vmax), constant ones too, by id
   std::vector<char> sub_blocks;             // the stored ones' sub-block ranges (index/spatial/metacell_map.h), by id
+  std::vector<ValueRange> gradient_ranges;  // every metacell's gradient-magnitude range, by id
   std::vector<char> records;                // their records, same order; empty when they did not fit
   bool records_fit = true;                  // false: the records exceeded record_budget (external path)
 };
-// The first pass: every stored metacell's interval, and its record while they fit in record_budget.
+// The first pass: every stored metacell's interval, and its record while they fit in record_budget;
+// every metacell's range and gradient-magnitude range.
 Status ReadStoredMetacells(VolumeSource* source, const MetacellGrid& grid, ScalarType type, uint64_t record_budget,
                            int threads, Progress* progress, IngestRecords* out);
 
@@ -82,13 +87,18 @@ Status WriteInRecordOrder(const std::vector<char>& records, uint64_t total_metac
 Status WriteExternally(FileSystem* fs, VolumeSource* source, const MetacellGrid& grid, ScalarType type,
                        const std::vector<uint32_t>& order, uint64_t record_budget, const std::string& dir,
                        int threads, Progress* progress, const PositionedRecordSink& sink, uint64_t* bucket_count);
+// The histogram of the step that `pass` read, with its constant metacells counted: the records
+// handed to the sinks are to be added (AddRecords) as they are written.
+StepHistogramBuilder StartStepHistogram(const MetacellGrid& grid, ScalarType type, const IngestRecords& pass,
+                                        int threads);
 // The brick file layout of a step (chunk size, compression).
 BrickFileOptions StepBrickFileOptions(const IngestOptions& options, size_t record_bytes);
-// Writes the step's index blob and metacell map (from the first pass's ranges and sub-block ranges,
-// compressed as options says the bricks are) into step.path, and returns the entry to publish.
+// Writes the step's index blob, metacell map (from the first pass's ranges and sub-block ranges,
+// compressed as options says the bricks are), gradient ranges and histogram into step.path, and
+// returns the entry to publish.
 Result<TimeStepEntry> FinishStepFiles(FileSystem* fs, const StepWriter& step, const CompactIntervalTree& tree,
                                       uint64_t standard_index_bytes, const BrickFileSummary& bricks,
                                       const MetacellGrid& grid, ScalarType type, const IngestRecords& pass,
-                                      const IngestOptions& options);
+                                      const StepHistogram& histogram, const IngestOptions& options);
 
 }  // namespace voxstore::index

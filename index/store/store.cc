@@ -5,6 +5,7 @@
 
 #include "index/step/partitioned_ingest.h"
 #include "index/step/partitioned_reader.h"
+#include "index/step/step_histogram.h"
 #include "index/step/step_metacells.h"
 #include "index/step/time_step_ingest.h"
 #include "index/step/time_step_reader.h"
@@ -113,8 +114,10 @@ class StoreImpl final : public Store {
         VOXSTORE_ASSIGN_OR_RETURN(index::TimeStep step, index::OpenPartitionTimeStep(fs_, store, r, e.timestep));
         VOXSTORE_RETURN_IF_ERROR(step.bricks->VerifyAll());
       }
-      // The metacell maps: their checksums are checked on opening.
+      // The metacell maps and gradient ranges: their checksums are checked on opening.
       VOXSTORE_RETURN_IF_ERROR(index::OpenStepMetacells(fs_, store, e.timestep).status());
+      auto histogram = index::ReadStepHistogram(fs_, store, e.timestep);
+      if (!histogram.ok() && histogram.status().code() != Status::Code::kNotFound) return histogram.status();
     }
     return Status::Ok();
   }

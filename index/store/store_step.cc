@@ -1,6 +1,7 @@
 #include "index/store/store_step.h"
 
 #include "index/step/step_box_source.h"
+#include "index/step/step_histogram.h"
 
 namespace voxstore::index {
 
@@ -40,6 +41,8 @@ Result<std::unique_ptr<VolumeSource>> StoreStep::ReadBox(const VoxelBox& box) co
   }
   return NewStepBoxSource(std::move(metacells), box);
 }
+
+Result<StepHistogram> StoreStep::Histogram() const { return ReadStepHistogram(fs_, store_, timestep()); }
 
 const StoreStep& AsStoreStep(const Step& step) { return static_cast<const StoreStep&>(step); }
 

@@ -31,6 +31,7 @@ class StoreStep final : public Step {
   const StoreDescription& description() const override { return store_.catalog.description(); }
   const TimeStepEntry& entry() const override { return entry_; }
   Result<std::unique_ptr<VolumeSource>> ReadBox(const VoxelBox& box) const override;
+  Result<StepHistogram> Histogram() const override;
 
   FileSystem* fs() const { return fs_; }
   const PartitionedStore& store() const { return store_; }

@@ -1,7 +1,8 @@
 """Checks that docs/store_format.md is enough to read a store: store_reader.py (written from the
 document alone) must find the same active metacells, with the same samples, as a brute-force scan
-of the raw volume, and as many as `voxstore query --json` reports; and the step's metacell map must
-describe the volume's metacells (ranges, held records, sub-block ranges, BONO nodes).
+of the raw volume, and as many as `voxstore query --json` reports; the step's metacell map must
+describe the volume's metacells (ranges, held records, sub-block ranges, BONO nodes); and its
+histogram and gradient ranges must be numpy's count and np.gradient's magnitudes over the volume.
 
 usage: docs_reader_test.py VOXSTORE_BINARY WORK_DIR   (exit 77: skipped, saying why)
 """
@@ -88,6 +89,47 @@ def check_map(step, metacell_map, volume, m, name):
     return failures
 
 
+def check_summaries(catalog, volume, type_name, m, name):
+    """The histogram and gradient ranges against the volume, with numpy, as the document defines them."""
+    failures = []
+    lo, hi, bin_lo, bin_width, counts = store_reader.read_histogram(catalog, TIMESTEP)
+    v = volume.astype(np.float64)
+    vmin, vmax = float(v.min()), float(v.max())
+    if type_name == "uint8":
+        want = (0.0, 1.0, 256)
+    elif type_name == "float32":
+        want = (vmin, (vmax - vmin) / 4096, 4096) if vmax > vmin else (vmin, 0.0, 1)
+    else:
+        width = float(np.ceil((vmax - vmin + 1) / 4096))
+        want = (vmin, width, int(np.ceil((vmax - vmin + 1) / width)))
+    if (lo, hi, bin_lo, bin_width, len(counts)) != (vmin, vmax) + want:
+        failures.append("%s: histogram header %s, expected %s" % (name, (lo, hi, bin_lo, bin_width, len(counts)),
+                                                                 (vmin, vmax) + want))
+    else:
+        bins = np.floor((v - bin_lo) / bin_width) if bin_width > 0 else np.zeros_like(v)
+        expected = np.bincount(np.minimum(bins, len(counts) - 1).astype(np.int64).ravel(), minlength=len(counts))
+        if not np.array_equal(expected, counts):
+            failures.append("%s: histogram counts differ from the volume's in %d bins" %
+                            (name, int(np.count_nonzero(expected != counts))))
+    # np.gradient: central differences inside, one-sided at the border, per axis (z, y, x).
+    gz, gy, gx = np.gradient(v)
+    magnitude = np.sqrt(gx * gx + gy * gy + gz * gz).astype(np.float32)
+    ranges = store_reader.read_gradient_ranges(catalog, TIMESTEP)
+    if ranges is None:
+        return failures  # python3-zstandard is not installed: the frame is not read
+    nz, ny, nx = volume.shape
+    for i, _, _ in metacells(volume, m):
+        g = [-(-(n - 1) // m) for n in (nx, ny, nz)]
+        a, b, c = i % g[0], i // g[0] % g[1], i // (g[0] * g[1])
+        cover = magnitude[m * c:min(m * c + m, nz - 1) + 1, m * b:min(m * b + m, ny - 1) + 1,
+                          m * a:min(m * a + m, nx - 1) + 1]
+        if not np.allclose(ranges[i], (cover.min(), cover.max()), rtol=1e-6, atol=0):
+            failures.append("%s: metacell %d has gradient range %s, the volume %s" %
+                            (name, i, tuple(ranges[i]), (cover.min(), cover.max())))
+            break
+    return failures
+
+
 def isovalues(volume):
     """Sample values (where vmin < λ <= vmax decides ties), the extremes and values between samples."""
     values = np.unique(volume)
@@ -114,6 +156,7 @@ def check(binary, work, kind, type_name, m, compress):
     if [round(e["iso"], 3) for e in engine] != [round(iso, 3) for iso in isos]:
         return ["%s: voxstore query answered isovalues %s for %s" % (name, [e["iso"] for e in engine], isos)]
     failures = check_map(step, store_reader.MetacellMap(catalog, TIMESTEP), volume, m, name)
+    failures += check_summaries(catalog, volume, type_name, m, name)
     # The catalog's statistics are what the document says they equal.
     entry, bricks = catalog.steps[TIMESTEP], step.bricks
     expected = {"metacells": bricks.record_count, "distinct_intervals": step.tree.n_intervals,

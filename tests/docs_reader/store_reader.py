@@ -76,6 +76,24 @@ def read_blob(path, kind):
     return payload
 
 
+def read_histogram(catalog, t):
+    """The step's value histogram ("Histogram file"): (min, max, bin_lo, bin_width, counts)."""
+    payload = read_blob(os.path.join(catalog.step_dir(t), "histogram"), b"hist")
+    lo, hi, bin_lo, bin_width, n = struct.unpack_from("<ddddI", payload)
+    if len(payload) != 36 + 8 * n:
+        raise FormatError("histogram: %d bytes for %d bins" % (len(payload), n))
+    return lo, hi, bin_lo, bin_width, np.frombuffer(payload, dtype="<u8", offset=36)
+
+
+def read_gradient_ranges(catalog, t):
+    """Every metacell's (min, max) gradient magnitude by id ("Gradient ranges file"), float32."""
+    payload = read_blob(os.path.join(catalog.step_dir(t), "gradient_ranges"), b"gradrng")
+    if zstandard is None:
+        return None
+    raw = zstandard.ZstdDecompressor().decompress(payload, max_output_size=8 * int(np.prod(catalog.grid)))
+    return np.frombuffer(raw, dtype="<f4").reshape(-1, 2)
+
+
 class Brick:
     """One index entry: a run of `count` records from `position`, all with this vmax."""
 

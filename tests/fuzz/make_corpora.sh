@@ -41,6 +41,8 @@ for store in store store_zstd; do
   tail -c +49 "$step/index" | seed index_blob "$store"  # the blob's payload, after its 48-byte header
   seed brick_file "$store" <"$step/bricks"
   seed metacell_map "$store" <"$step/metacells"
+  tail -c +49 "$step/histogram" | seed histogram "$store"
+  tail -c +49 "$step/gradient_ranges" | seed gradient_ranges "$store"
 done
 seed block_file blocks8 <"$out/blocks/blocks8.vxb"
 seed spatial_index spatial8 <"$out/blocks/spatial8.vxs"

@@ -27,3 +27,4 @@ voxstore_test(live_ingest_stress_test live_ingest_stress_test.cc nlohmann_json::
 add_dependencies(live_ingest_stress_test voxstore)
 voxstore_test(resource_limits_test resource_limits_test.cc LABELS slow)
 add_dependencies(resource_limits_test voxstore)
+voxstore_test(info_command_test info_command_test.cc voxstore_tools nlohmann_json::nlohmann_json)

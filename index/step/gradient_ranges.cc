@@ -1,0 +1,168 @@
+#include "index/step/gradient_ranges.h"
+
+#include <algorithm>
+#include <limits>
+
+#include "storage/base/endian.h"
+#include "storage/base/parallel.h"
+#include "storage/metacell/metacell_record.h"
+#include "storage/store/zstd_frame.h"
+
+namespace voxstore::index {
+namespace {
+
+constexpr size_t kRangeBytes = 2 * sizeof(float);
+constexpr int kZstdLevel = 1;
+
+// A metacell's vertices with one layer of face neighbours: local coordinates −1 … m + 1 per axis.
+class PaddedCube {
+ public:
+  explicit PaddedCube(int m) : s_(m + 3), v_(static_cast<size_t>(s_) * s_ * s_) {}
+  float& at(int x, int y, int z) { return v_[(x + 1) + static_cast<size_t>(s_) * ((y + 1) + static_cast<size_t>(s_) * (z + 1))]; }
+
+ private:
+  int s_;
+  std::vector<float> v_;
+};
+
+// Vertex (x, y, z) of a record of side `side`.
+template <typename T>
+float RecordAt(const char* record, int side, int x, int y, int z) {
+  return static_cast<float>(RecordValue<T>(record, x + static_cast<size_t>(side) * (y + static_cast<size_t>(side) * z)));
+}
+
+}  // namespace
+
+GradientRangeBuilder::GradientRangeBuilder(const MetacellGrid& grid, ScalarType type, int threads)
+    : grid_(grid), type_(type), threads_(ResolveThreads(threads)), ranges_(static_cast<size_t>(grid.total())) {}
+
+uint64_t GradientRangeBuilder::MemoryBytes(const MetacellGrid& grid, ScalarType type) {
+  const Dims g = grid.counts();
+  return static_cast<uint64_t>(g.x * g.y) * grid.RecordBytes(type) +
+         static_cast<uint64_t>(grid.dims().x * grid.dims().y) * sizeof(float);
+}
+
+Status GradientRangeBuilder::AddLayer(int64_t layer, const char* records, size_t count) {
+  const Dims g = grid_.counts();
+  const size_t rb = grid_.RecordBytes(type_);
+  if (layer != prev_layer_ + 1 || count != static_cast<size_t>(g.x * g.y)) {
+    return Status::InvalidArgument("gradient ranges: layer " + std::to_string(layer) + " of " + std::to_string(count) +
+                            " records out of order");
+  }
+  if (prev_layer_ >= 0) {
+    VOXSTORE_RETURN_IF_ERROR(FinishLayer(records));
+    // The plane z = m·layer − 1 is vertex z = m − 1 of the finished layer (a full one: it has a successor).
+    const int m = grid_.m();
+    const int64_t nx = grid_.dims().x, ny = grid_.dims().y;
+    below_.resize(static_cast<size_t>(nx * ny));
+    VisitScalarType(type_, [&]<typename T>() {
+      for (int64_t y = 0; y < ny; ++y) {
+        const int64_t b = std::min<int64_t>(y / m, g.y - 1);
+        for (int64_t x = 0; x < nx; ++x) {
+          const int64_t a = std::min<int64_t>(x / m, g.x - 1);
+          const char* r = prev_.data() + static_cast<size_t>(a + g.x * b) * rb;
+          below_[x + nx * y] = RecordAt<T>(r, grid_.side(), static_cast<int>(x - m * a), static_cast<int>(y - m * b), m - 1);
+        }
+      }
+    });
+  }
+  prev_.assign(records, records + count * rb);
+  prev_layer_ = layer;
+  return Status::Ok();
+}
+
+Result<std::vector<ValueRange>> GradientRangeBuilder::Finish() {
+  if (prev_layer_ != grid_.counts().z - 1) {
+    return Status::InvalidArgument("gradient ranges: " + std::to_string(prev_layer_ + 1) + " layers seen, expected " +
+                            std::to_string(grid_.counts().z));
+  }
+  VOXSTORE_RETURN_IF_ERROR(FinishLayer(nullptr));
+  std::vector<char>().swap(prev_);
+  std::vector<float>().swap(below_);
+  return std::move(ranges_);
+}
+
+Status GradientRangeBuilder::FinishLayer(const char* next) {
+  const Dims g = grid_.counts();
+  const int m = grid_.m(), side = grid_.side();
+  const size_t rb = grid_.RecordBytes(type_);
+  const int64_t n[3] = {grid_.dims().x, grid_.dims().y, grid_.dims().z};
+  const int64_t c = prev_layer_;
+  const int64_t per_layer = g.x * g.y;
+  const int64_t grain = std::max<int64_t>(1, per_layer / (4 * threads_));
+  return ParallelFor(per_layer, grain, threads_, [&](int64_t begin, int64_t end) -> Status {
+    PaddedCube p(m);
+    VisitScalarType(type_, [&]<typename T>() {
+      for (int64_t i = begin; i < end; ++i) {
+        const int64_t a = i % g.x, b = i / g.x;
+        const char* self = prev_.data() + static_cast<size_t>(i) * rb;
+        auto record = [&](int64_t aa, int64_t bb) { return prev_.data() + static_cast<size_t>(aa + g.x * bb) * rb; };
+        for (int z = 0; z <= m; ++z)
+          for (int y = 0; y <= m; ++y)
+            for (int x = 0; x <= m; ++x) p.at(x, y, z) = RecordAt<T>(self, side, x, y, z);
+        // Face neighbours, where they exist (a vertex whose neighbour is missing never reads them).
+        for (int u = 0; u <= m; ++u)
+          for (int v = 0; v <= m; ++v) {
+            if (a > 0) p.at(-1, u, v) = RecordAt<T>(record(a - 1, b), side, m - 1, u, v);
+            if (a + 1 < g.x) p.at(m + 1, u, v) = RecordAt<T>(record(a + 1, b), side, 1, u, v);
+            if (b > 0) p.at(u, -1, v) = RecordAt<T>(record(a, b - 1), side, u, m - 1, v);
+            if (b + 1 < g.y) p.at(u, m + 1, v) = RecordAt<T>(record(a, b + 1), side, u, 1, v);
+            if (c > 0) {
+              const int64_t gx = std::min(m * a + u, n[0] - 1), gy = std::min(m * b + v, n[1] - 1);
+              p.at(u, v, -1) = below_[gx + n[0] * gy];
+            }
+            if (next != nullptr) p.at(u, v, m + 1) = RecordAt<T>(next + static_cast<size_t>(i) * rb, side, u, v, 1);
+          }
+        const uint32_t id = grid_.Id(a, b, c);
+        const auto cells = grid_.CellExtent(id);
+        const int64_t origin[3] = {m * a, m * b, m * c};
+        ValueRange range;
+        for (int z = 0; z <= cells[2]; ++z)
+          for (int y = 0; y <= cells[1]; ++y)
+            for (int x = 0; x <= cells[0]; ++x) {
+              const int l[3] = {x, y, z};
+              double d[3];
+              for (int axis = 0; axis < 3; ++axis) {
+                const int64_t global = origin[axis] + l[axis];
+                const bool minus = global > 0, plus = global < n[axis] - 1;
+                int lm[3] = {x, y, z}, lp[3] = {x, y, z};
+                if (minus) --lm[axis];
+                if (plus) ++lp[axis];
+                d[axis] = CentralDifference(p.at(lm[0], lm[1], lm[2]), p.at(lp[0], lp[1], lp[2]), int{minus} + int{plus});
+              }
+              range.Extend(GradientMagnitude(d[0], d[1], d[2]));
+            }
+        ranges_[id] = range;
+      }
+    });
+    return Status::Ok();
+  });
+}
+
+Result<std::string> EncodeGradientRanges(const std::vector<ValueRange>& ranges) {
+  std::string raw(ranges.size() * kRangeBytes, '\0');
+  for (size_t i = 0; i < ranges.size(); ++i) {
+    StoreLE<float>(raw.data() + i * kRangeBytes, ranges[i].vmin);
+    StoreLE<float>(raw.data() + i * kRangeBytes + sizeof(float), ranges[i].vmax);
+  }
+  // Runs of equal ranges (constant regions: (0, 0)) are common; zstd's fastest levels find them.
+  return CompressZstdFrame(raw, kZstdLevel);
+}
+
+Result<std::vector<ValueRange>> DecodeGradientRanges(std::string_view payload, uint64_t metacells,
+                                                     const std::string& path) {
+  VOXSTORE_ASSIGN_OR_RETURN(std::string raw, DecompressZstdFrame(payload, metacells * kRangeBytes, path));
+  std::vector<ValueRange> ranges(static_cast<size_t>(metacells));
+  for (size_t i = 0; i < ranges.size(); ++i) {
+    ValueRange r{LoadLE<float>(raw.data() + i * kRangeBytes), LoadLE<float>(raw.data() + i * kRangeBytes + sizeof(float))};
+    const bool empty = r == ValueRange{};
+    if (!empty && !(r.vmin <= r.vmax && r.vmin >= 0)) {
+      return Status::Corruption(path + ": gradient range of metacell " + std::to_string(i) +
+                                " not valid (0 <= min <= max expected)");
+    }
+    ranges[i] = r;
+  }
+  return ranges;
+}
+
+}  // namespace voxstore::index
