@@ -18,7 +18,12 @@ constexpr int kZstdLevel = 1;
 class PaddedCube {
  public:
   explicit PaddedCube(int m) : s_(m + 3), v_(static_cast<size_t>(s_) * s_ * s_) {}
-  float& at(int x, int y, int z) { return v_[(x + 1) + static_cast<size_t>(s_) * ((y + 1) + static_cast<size_t>(s_) * (z + 1))]; }
+  size_t Index(int x, int y, int z) const {
+    return (x + 1) + static_cast<size_t>(s_) * ((y + 1) + static_cast<size_t>(s_) * (z + 1));
+  }
+  float& at(int x, int y, int z) { return v_[Index(x, y, z)]; }
+  const float* data() const { return v_.data(); }
+  int stride(int axis) const { return axis == 0 ? 1 : axis == 1 ? s_ : s_ * s_; }
 
  private:
   int s_;
@@ -30,6 +35,22 @@ template <typename T>
 float RecordAt(const char* record, int side, int x, int y, int z) {
   return static_cast<float>(RecordValue<T>(record, x + static_cast<size_t>(side) * (y + static_cast<size_t>(side) * z)));
 }
+
+// Per local coordinate along one axis: the offsets of the two neighbours in the padded cube (0 for
+// one beyond the volume: the vertex itself) and 1 / span (exact: span is 1 or 2).
+struct AxisStencil {
+  std::vector<ptrdiff_t> minus, plus;
+  std::vector<double> inverse_span;
+  AxisStencil(int64_t origin, int64_t n, int m, int stride) : minus(m + 1), plus(m + 1), inverse_span(m + 1) {
+    for (int l = 0; l <= m; ++l) {
+      const bool has_minus = origin + l > 0, has_plus = origin + l < n - 1;
+      minus[l] = has_minus ? -stride : 0;
+      plus[l] = has_plus ? stride : 0;
+      const int span = int{has_minus} + int{has_plus};
+      inverse_span[l] = span > 0 ? 1.0 / span : 0.0;
+    }
+  }
+};
 
 }  // namespace
 
@@ -93,45 +114,56 @@ Status GradientRangeBuilder::FinishLayer(const char* next) {
   return ParallelFor(per_layer, grain, threads_, [&](int64_t begin, int64_t end) -> Status {
     PaddedCube p(m);
     VisitScalarType(type_, [&]<typename T>() {
+      std::vector<T> values(grid_.ValueCount());
       for (int64_t i = begin; i < end; ++i) {
         const int64_t a = i % g.x, b = i / g.x;
-        const char* self = prev_.data() + static_cast<size_t>(i) * rb;
-        auto record = [&](int64_t aa, int64_t bb) { return prev_.data() + static_cast<size_t>(aa + g.x * bb) * rb; };
-        for (int z = 0; z <= m; ++z)
-          for (int y = 0; y <= m; ++y)
-            for (int x = 0; x <= m; ++x) p.at(x, y, z) = RecordAt<T>(self, side, x, y, z);
-        // Face neighbours, where they exist (a vertex whose neighbour is missing never reads them).
-        for (int u = 0; u <= m; ++u)
-          for (int v = 0; v <= m; ++v) {
-            if (a > 0) p.at(-1, u, v) = RecordAt<T>(record(a - 1, b), side, m - 1, u, v);
-            if (a + 1 < g.x) p.at(m + 1, u, v) = RecordAt<T>(record(a + 1, b), side, 1, u, v);
-            if (b > 0) p.at(u, -1, v) = RecordAt<T>(record(a, b - 1), side, u, m - 1, v);
-            if (b + 1 < g.y) p.at(u, m + 1, v) = RecordAt<T>(record(a, b + 1), side, u, 1, v);
-            if (c > 0) {
-              const int64_t gx = std::min(m * a + u, n[0] - 1), gy = std::min(m * b + v, n[1] - 1);
-              p.at(u, v, -1) = below_[gx + n[0] * gy];
-            }
-            if (next != nullptr) p.at(u, v, m + 1) = RecordAt<T>(next + static_cast<size_t>(i) * rb, side, u, v, 1);
-          }
         const uint32_t id = grid_.Id(a, b, c);
         const auto cells = grid_.CellExtent(id);
-        const int64_t origin[3] = {m * a, m * b, m * c};
+        const char* self = prev_.data() + static_cast<size_t>(i) * rb;
+        auto record = [&](int64_t aa, int64_t bb) { return prev_.data() + static_cast<size_t>(aa + g.x * bb) * rb; };
+        // Face neighbours, where they exist (a vertex whose neighbour is missing never reads them).
+        const bool constant = RecordVmin<T>(self) == RecordVmax<T>(self);
+        const float value = static_cast<float>(RecordVmin<T>(self));
+        bool flat = constant;  // every face neighbour a vertex reads equals the constant value
+        auto face = [&](int x, int y, int z, float v) {
+          p.at(x, y, z) = v;
+          flat = flat && v == value;
+        };
+        for (int u = 0; u <= m; ++u)
+          for (int v = 0; v <= m; ++v) {
+            if (a > 0) face(-1, u, v, RecordAt<T>(record(a - 1, b), side, m - 1, u, v));
+            if (a + 1 < g.x) face(m + 1, u, v, RecordAt<T>(record(a + 1, b), side, 1, u, v));
+            if (b > 0) face(u, -1, v, RecordAt<T>(record(a, b - 1), side, u, m - 1, v));
+            if (b + 1 < g.y) face(u, m + 1, v, RecordAt<T>(record(a, b + 1), side, u, 1, v));
+            if (c > 0) {
+              const int64_t x = std::min(m * a + u, n[0] - 1), y = std::min(m * b + v, n[1] - 1);
+              face(u, v, -1, below_[x + n[0] * y]);
+            }
+            if (next != nullptr) face(u, v, m + 1, RecordAt<T>(next + static_cast<size_t>(i) * rb, side, u, v, 1));
+          }
+        if (flat) {  // every difference is 0
+          ranges_[id] = ValueRange{0, 0};
+          continue;
+        }
+        RecordValues<T>(self, values.size(), values.data());
+        for (int z = 0; z <= m; ++z)
+          for (int y = 0; y <= m; ++y)
+            for (int x = 0; x <= m; ++x) p.at(x, y, z) = static_cast<float>(values[x + side * (y + side * z)]);
+        const AxisStencil sx(m * a, n[0], m, p.stride(0)), sy(m * b, n[1], m, p.stride(1)),
+            sz(m * c, n[2], m, p.stride(2));
+        const float* v = p.data();
         ValueRange range;
         for (int z = 0; z <= cells[2]; ++z)
-          for (int y = 0; y <= cells[1]; ++y)
+          for (int y = 0; y <= cells[1]; ++y) {
+            const float* row = v + p.Index(0, y, z);
             for (int x = 0; x <= cells[0]; ++x) {
-              const int l[3] = {x, y, z};
-              double d[3];
-              for (int axis = 0; axis < 3; ++axis) {
-                const int64_t global = origin[axis] + l[axis];
-                const bool minus = global > 0, plus = global < n[axis] - 1;
-                int lm[3] = {x, y, z}, lp[3] = {x, y, z};
-                if (minus) --lm[axis];
-                if (plus) ++lp[axis];
-                d[axis] = CentralDifference(p.at(lm[0], lm[1], lm[2]), p.at(lp[0], lp[1], lp[2]), int{minus} + int{plus});
-              }
-              range.Extend(GradientMagnitude(d[0], d[1], d[2]));
+              const float* q = row + x;
+              const double dx = (double{q[sx.plus[x]]} - double{q[sx.minus[x]]}) * sx.inverse_span[x];
+              const double dy = (double{q[sy.plus[y]]} - double{q[sy.minus[y]]}) * sy.inverse_span[y];
+              const double dz = (double{q[sz.plus[z]]} - double{q[sz.minus[z]]}) * sz.inverse_span[z];
+              range.Extend(GradientMagnitude(dx, dy, dz));
             }
+          }
         ranges_[id] = range;
       }
     });

@@ -67,7 +67,18 @@ size_t HistogramBin(const StepHistogram& h, double v) {
 
 StepHistogramBuilder::StepHistogramBuilder(const MetacellGrid& grid, ScalarType type, double min, double max,
                                            int threads)
-    : grid_(grid), type_(type), threads_(ResolveThreads(threads)), histogram_(EmptyStepHistogram(type, min, max)) {}
+    : grid_(grid), type_(type), threads_(ResolveThreads(threads)), histogram_(EmptyStepHistogram(type, min, max)) {
+  // Integer samples: one table look-up per sample (every value of the type has its bin).
+  VisitScalarType(type, [&]<typename T>() {
+    if constexpr (!std::is_floating_point_v<T>) {
+      const int64_t lo = std::numeric_limits<T>::lowest();
+      bin_of_value_.resize(size_t{1} << (8 * sizeof(T)));
+      for (size_t i = 0; i < bin_of_value_.size(); ++i) {
+        bin_of_value_[i] = static_cast<uint32_t>(HistogramBin(histogram_, static_cast<double>(lo + static_cast<int64_t>(i))));
+      }
+    }
+  });
+}
 
 uint64_t StepHistogramBuilder::OwnedVertices(uint32_t id) const {
   const auto c = grid_.Coords(id);
@@ -88,20 +99,11 @@ Status StepHistogramBuilder::AddRecords(const char* records, uint64_t n) {
     std::vector<uint64_t> bins(histogram_.counts.size(), 0);
     VisitScalarType(type_, [&]<typename T>() {
       std::vector<T> values(grid_.ValueCount());
-      // Integer samples: one table look-up per sample (every value of the type has its bin).
-      std::vector<uint32_t> lut;
-      if constexpr (!std::is_floating_point_v<T>) {
-        const int64_t lo = std::numeric_limits<T>::lowest();
-        lut.resize(size_t{1} << (8 * sizeof(T)));
-        for (size_t i = 0; i < lut.size(); ++i) {
-          lut[i] = static_cast<uint32_t>(HistogramBin(histogram_, static_cast<double>(lo + static_cast<int64_t>(i))));
-        }
-      }
       const auto bin_of = [&](T v) -> size_t {
         if constexpr (std::is_floating_point_v<T>) {
           return HistogramBin(histogram_, v);
         } else {
-          return lut[static_cast<size_t>(static_cast<int64_t>(v) - std::numeric_limits<T>::lowest())];
+          return bin_of_value_[static_cast<size_t>(static_cast<int64_t>(v) - std::numeric_limits<T>::lowest())];
         }
       };
       for (int64_t i = begin; i < end; ++i) {

@@ -50,6 +50,7 @@ class StepHistogramBuilder {
   ScalarType type_;
   int threads_;
   StepHistogram histogram_;
+  std::vector<uint32_t> bin_of_value_;  // integer types: the bin of each value of the type
 };
 
 // The histogram file's payload (little-endian): f64 min, max, bin_lo, bin_width; u32 bin count n;
