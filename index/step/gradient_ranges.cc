@@ -30,10 +30,17 @@ class PaddedCube {
   std::vector<float> v_;
 };
 
-// Vertex (x, y, z) of a record of side `side`.
+// Vertex (x, y, z) of a record of side `side` (sizeof(T) is the type's ScalarSize).
 template <typename T>
 float RecordAt(const char* record, int side, int x, int y, int z) {
-  return static_cast<float>(RecordValue<T>(record, x + static_cast<size_t>(side) * (y + static_cast<size_t>(side) * z)));
+  constexpr size_t kValues = MetacellGrid::kHeaderIdBytes + 2 * sizeof(T);
+  const size_t index = x + static_cast<size_t>(side) * (y + static_cast<size_t>(side) * z);
+  return static_cast<float>(LoadLE<T>(record + kValues + index * sizeof(T)));
+}
+// A record's (vmin, vmax).
+template <typename T>
+ValueRange RecordRange(const char* record) {
+  return {static_cast<float>(RecordVmin<T>(record)), static_cast<float>(RecordVmax<T>(record))};
 }
 
 // Per local coordinate along one axis: the offsets of the two neighbours in the padded cube (0 for
@@ -59,7 +66,7 @@ GradientRangeBuilder::GradientRangeBuilder(const MetacellGrid& grid, ScalarType 
 
 uint64_t GradientRangeBuilder::MemoryBytes(const MetacellGrid& grid, ScalarType type) {
   const Dims g = grid.counts();
-  return static_cast<uint64_t>(g.x * g.y) * grid.RecordBytes(type) +
+  return static_cast<uint64_t>(g.x * g.y) * (grid.RecordBytes(type) + sizeof(ValueRange)) +
          static_cast<uint64_t>(grid.dims().x * grid.dims().y) * sizeof(float);
 }
 
@@ -87,6 +94,12 @@ Status GradientRangeBuilder::AddLayer(int64_t layer, const char* records, size_t
       }
     });
   }
+  if (prev_layer_ >= 0) {
+    below_ranges_.resize(count);
+    VisitScalarType(type_, [&]<typename T>() {
+      for (size_t i = 0; i < count; ++i) below_ranges_[i] = RecordRange<T>(prev_.data() + i * rb);
+    });
+  }
   prev_.assign(records, records + count * rb);
   prev_layer_ = layer;
   return Status::Ok();
@@ -100,6 +113,7 @@ Result<std::vector<ValueRange>> GradientRangeBuilder::Finish() {
   VOXSTORE_RETURN_IF_ERROR(FinishLayer(nullptr));
   std::vector<char>().swap(prev_);
   std::vector<float>().swap(below_);
+  std::vector<ValueRange>().swap(below_ranges_);
   return std::move(ranges_);
 }
 
@@ -121,14 +135,23 @@ Status GradientRangeBuilder::FinishLayer(const char* next) {
         const auto cells = grid_.CellExtent(id);
         const char* self = prev_.data() + static_cast<size_t>(i) * rb;
         auto record = [&](int64_t aa, int64_t bb) { return prev_.data() + static_cast<size_t>(aa + g.x * bb) * rb; };
+        // A constant metacell whose face neighbours are constant with its value: every difference is 0.
+        const ValueRange own = RecordRange<T>(self);
+        if (own.vmin == own.vmax) {
+          auto same = [&](const ValueRange& r) { return r.vmin == own.vmin && r.vmax == own.vmin; };
+          const bool flat = (a == 0 || same(RecordRange<T>(record(a - 1, b)))) &&
+                            (a + 1 == g.x || same(RecordRange<T>(record(a + 1, b)))) &&
+                            (b == 0 || same(RecordRange<T>(record(a, b - 1)))) &&
+                            (b + 1 == g.y || same(RecordRange<T>(record(a, b + 1)))) &&
+                            (c == 0 || same(below_ranges_[i])) &&
+                            (next == nullptr || same(RecordRange<T>(next + static_cast<size_t>(i) * rb)));
+          if (flat) {
+            ranges_[id] = ValueRange{0, 0};
+            continue;
+          }
+        }
         // Face neighbours, where they exist (a vertex whose neighbour is missing never reads them).
-        const bool constant = RecordVmin<T>(self) == RecordVmax<T>(self);
-        const float value = static_cast<float>(RecordVmin<T>(self));
-        bool flat = constant;  // every face neighbour a vertex reads equals the constant value
-        auto face = [&](int x, int y, int z, float v) {
-          p.at(x, y, z) = v;
-          flat = flat && v == value;
-        };
+        auto face = [&](int x, int y, int z, float v) { p.at(x, y, z) = v; };
         for (int u = 0; u <= m; ++u)
           for (int v = 0; v <= m; ++v) {
             if (a > 0) face(-1, u, v, RecordAt<T>(record(a - 1, b), side, m - 1, u, v));
@@ -141,10 +164,6 @@ Status GradientRangeBuilder::FinishLayer(const char* next) {
             }
             if (next != nullptr) face(u, v, m + 1, RecordAt<T>(next + static_cast<size_t>(i) * rb, side, u, v, 1));
           }
-        if (flat) {  // every difference is 0
-          ranges_[id] = ValueRange{0, 0};
-          continue;
-        }
         RecordValues<T>(self, values.size(), values.data());
         for (int z = 0; z <= m; ++z)
           for (int y = 0; y <= m; ++y)

@@ -8,7 +8,8 @@
 // real vertices. The builder sees the records one metacell layer at a time (the encoder's order);
 // the differences need one vertex beyond each face: along x and y the layer's neighbouring records
 // hold it, along z the builder keeps the previous layer's records and one plane of the layer before,
-// and finishes layer c when layer c + 1 arrives.
+// and finishes layer c when layer c + 1 arrives. A constant metacell whose face neighbours hold
+// the same one value has the range (0, 0) without a look at its vertices.
 // Memory: one layer of records and one nx·ny plane of floats, plus 8 bytes per metacell. Stored
 // as one zstd frame whatever the store's compression: constant regions' ranges are runs of (0, 0).
 // Thread safety: the builder is used from one thread (it spreads each layer over `threads`);
@@ -63,6 +64,7 @@ class GradientRangeBuilder {
   int64_t prev_layer_ = -1;   // the layer in prev_
   std::vector<char> prev_;    // its records
   std::vector<float> below_;  // the plane z = m·prev_layer_ − 1 (x fastest), when prev_layer_ > 0
+  std::vector<ValueRange> below_ranges_;  // the (vmin, vmax) of the layer below prev_'s metacells
   std::vector<ValueRange> ranges_;
 };
 
