@@ -1,6 +1,7 @@
 #include "index/step/gradient_ranges.h"
 
 #include <algorithm>
+#include <array>
 #include <limits>
 
 #include "storage/base/endian.h"
@@ -46,9 +47,10 @@ ValueRange RecordRange(const char* record) {
 // Per local coordinate along one axis: the offsets of the two neighbours in the padded cube (0 for
 // one beyond the volume: the vertex itself) and 1 / span (exact: span is 1 or 2).
 struct AxisStencil {
-  std::vector<ptrdiff_t> minus, plus;
-  std::vector<double> inverse_span;
-  AxisStencil(int64_t origin, int64_t n, int m, int stride) : minus(m + 1), plus(m + 1), inverse_span(m + 1) {
+  static constexpr int kMaxSide = 17;  // m <= 16
+  std::array<ptrdiff_t, kMaxSide> minus, plus;
+  std::array<double, kMaxSide> inverse_span;
+  AxisStencil(int64_t origin, int64_t n, int m, int stride) {
     for (int l = 0; l <= m; ++l) {
       const bool has_minus = origin + l > 0, has_plus = origin + l < n - 1;
       minus[l] = has_minus ? -stride : 0;
