@@ -52,7 +52,8 @@ class RecordedGradientTest : public ::testing::Test {
     testing::MemoryVolumeSource volume = Field(kDims);
     IngestOptions options;
     options.metacell_size = m;
-    const std::string store = std::string("s") + std::to_string(m);
+    std::string store = "s";
+    store += std::to_string(m);
     EXPECT_TRUE(index::IngestTimeStep(fs_.get(), store, 0, &volume, options, nullptr).ok());
     auto step = index::OpenStepMetacells(fs_.get(), store, 0);
     EXPECT_TRUE(step.ok()) << step.status().message();

@@ -73,7 +73,8 @@ class IngestCommandTest : public ::testing::Test {
 
 TEST_F(IngestCommandTest, StoresOneCopyAndRendersLikeBlockFilesOfTheInput) {
   ASSERT_EQ(Run({"ingest", "--input", kInput, "--store", "s"}), 0) << err_.str();
-  EXPECT_EQ(StepFiles("s"), (std::vector<std::string>{"bricks", "index", "metacells"}));
+  EXPECT_EQ(StepFiles("s"),
+            (std::vector<std::string>{"bricks", "gradient_ranges", "histogram", "index", "metacells"}));
   ExpectSameFrames("s");
 }
 

@@ -5,6 +5,7 @@
 #include <random>
 
 #include "index/spatial/metacell_map.h"
+#include "index/step/gradient_ranges.h"
 #include "index/step/time_step_reader.h"
 #include "storage/metacell/metacell_record.h"
 #include "storage/testing_file_system.h"
@@ -67,7 +68,8 @@ TEST(TimeStepIngestTest, ExternalPathWritesTheSameStoreAsTheInMemoryPath) {
       ASSERT_TRUE(catalog.ok());
       auto names = fs->ListDir(catalog->StepPath(*catalog->Find(0)));
       ASSERT_TRUE(names.ok());
-      EXPECT_EQ(*names, (std::vector<std::string>{kBricksFileName, kIndexFileName, kMetacellMapFileName}));
+      EXPECT_EQ(*names, (std::vector<std::string>{kBricksFileName, kGradientRangesFileName, kHistogramFileName,
+                                                  kIndexFileName, kMetacellMapFileName}));
     }
   }
 }
