@@ -16,3 +16,4 @@ voxstore_test(dvr_command_test dvr_command_test.cc voxstore_tools voxstore_rende
 voxstore_test(renderer_test renderer_test.cc voxstore_render nlohmann_json::nlohmann_json)
 add_subdirectory(raster)
 add_subdirectory(composite)
+voxstore_test(recorded_gradient_test recorded_gradient_test.cc voxstore_render)

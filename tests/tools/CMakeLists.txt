@@ -36,3 +36,4 @@ add_test(NAME nifti_tiff_ingest_test
          COMMAND ${VOXSTORE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/nifti_tiff_ingest_test.py $<TARGET_FILE:voxstore>
                  ${CMAKE_CURRENT_BINARY_DIR}/nifti_tiff_ingest_test.work)
 set_tests_properties(nifti_tiff_ingest_test PROPERTIES LABELS "tools;slow" SKIP_RETURN_CODE 77)
+voxstore_test(info_command_test info_command_test.cc voxstore_tools nlohmann_json::nlohmann_json)
