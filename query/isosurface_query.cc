@@ -85,7 +85,16 @@ Status ReadActiveRecords(const index::TimeStep& step, double iso, const QueryOpt
   size_t limit = std::max<size_t>(1, batch_records / 16);
   Batch batch;
   Status stopped = Status::Cancelled("query stopped by its consumer");
+  if (options.progress != nullptr) {
+    uint64_t listed = 0;
+    for (const index::BrickRange& r : ranges) listed += r.record_count;
+    options.progress->Start(listed);
+  }
   auto sink = [&](RecordView view) -> Status {
+    if (options.progress != nullptr) {
+      if (options.progress->Cancelled()) return Status::Cancelled("query cancelled");
+      options.progress->Advance(view.count);
+    }
     stats->active_metacells += view.count;
     while (view.count > 0) {
       const size_t take = std::min(view.count, limit - batch.records);

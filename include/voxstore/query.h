@@ -20,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "voxstore/progress.h"
 #include "voxstore/scalar_type.h"
 #include "voxstore/status.h"
 #include "voxstore/store.h"
@@ -96,6 +97,10 @@ struct QueryOptions {
   size_t batch_bytes = size_t{4} << 20;  // at most this many record bytes handed to the triangulation at once
   int queue_batches = 4;                 // batches in flight between reads and triangulation
   bool triangulate = true;               // false: retrieve the active records only (I/O benchmarks)
+  // Told the active metacells the index lists (an upper bound where a range ends at the first
+  // record below λ) and each one read; when it cancels, the query stops at its next read and
+  // returns kCancelled without finishing the sink. May be null; used by one query at a time.
+  Progress* progress = nullptr;
 };
 
 // The figures of one query (`query --stats`, DESIGN.md).

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cstring>
 #include <thread>
 
@@ -119,6 +120,41 @@ TEST_F(StoreQueryTest, AQueryDividesItsOwnBudgetAndRefusesOneTooSmall) {
   const Status s = QueryIsosurface(*step, kIsos[1], {.memory_budget = uint64_t{64} << 20}, &tight_sink);
   EXPECT_EQ(s.code(), Status::Code::kInvalidArgument);
   EXPECT_EQ(s.message(), "memory budget 64 MiB: the brick reader's buffers alone take 96 MiB; give at least 128 MiB");
+}
+
+// Counts what a query reports; cancels once `cancel` is set.
+class WatchingProgress final : public Progress {
+ public:
+  void Start(uint64_t total) override { total_ += total; }
+  void Advance(uint64_t done) override { done_ += done; }
+  bool Cancelled() const override { return cancel; }
+  uint64_t total() const { return total_; }
+  uint64_t done() const { return done_; }
+  std::atomic<bool> cancel{false};
+
+ private:
+  std::atomic<uint64_t> total_{0}, done_{0};
+};
+
+TEST_F(StoreQueryTest, AProgressSeesTheActiveMetacellsAndCanStopTheQuery) {
+  const std::shared_ptr<const Step> step = OpenStep(1);
+  WatchingProgress watch;
+  MemoryMeshSink sink;
+  QueryStats stats;
+  QueryOptions options;
+  options.progress = &watch;
+  ASSERT_TRUE(QueryIsosurface(*step, kIsos[1], options, &sink, &stats).ok());
+  EXPECT_TRUE(sink.finished());
+  EXPECT_EQ(watch.done(), stats.active_metacells);
+  EXPECT_GE(watch.total(), stats.active_metacells);
+
+  WatchingProgress stop;
+  stop.cancel = true;
+  options.progress = &stop;
+  MemoryMeshSink stopped;
+  const Status s = QueryIsosurface(*step, kIsos[1], options, &stopped);
+  EXPECT_EQ(s.code(), Status::Code::kCancelled) << s.message();
+  EXPECT_FALSE(stopped.finished());
 }
 
 TEST_F(StoreQueryTest, AnIsovalueOutsideTheSampleTypeIsRefusedInOneLine) {
