@@ -15,8 +15,16 @@
 //
 // Durability: a step becomes visible only when it is complete and synced (an atomic replace of the
 // catalog), so a failed, cancelled or killed ingest leaves every published step intact and readable
-// and removes its own unfinished files. Replacing a step publishes a new generation; a Step opened
-// before the replace keeps reading the files it opened.
+// and removes its own unfinished files. Replacing a step publishes a new generation of its files.
+//
+// Readers during a replace: a reader (OpenStep, Info, Verify) sees either the old or the new
+// generation of a step that another thread or process replaces, whole: never a mix of the two and
+// never an error such as a missing file. A Step reads only the generation it opened, including the
+// files it opens lazily long after the replace (a partition, the metacells): OpenStep pins that
+// generation (docs/store_format.md, "Readers"), and writers leave a pinned generation's files in
+// place until the Step is destroyed (a source from ReadBox keeps reading the files it has open);
+// the next ingest then removes them. So a Step held open keeps the disk space of the generation it reads. A reader that cannot
+// write the store (a read-only file system) takes no pin.
 //
 // Errors: every failure is a non-OK Status whose message is one line naming the store, step or file
 // and what was expected (Status::Code says which kind: kNotFound for a missing store or step,

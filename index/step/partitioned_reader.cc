@@ -10,17 +10,18 @@ std::string TokenText(std::optional<uint64_t> token) { return token ? std::to_st
 Result<PartitionedStore> OpenPartitionedStore(FileSystem* fs, const std::string& dir) {
   VOXSTORE_ASSIGN_OR_RETURN(Catalog catalog, Catalog::Open(fs, dir));
   const int p = catalog.description().partitions;
-  if (p == 1) return PartitionedStore{std::move(catalog), PartitionLayout{dir, {"."}}};
+  if (p == 1) return PartitionedStore{std::move(catalog), PartitionLayout{dir, {"."}}, {}};
   VOXSTORE_ASSIGN_OR_RETURN(PartitionLayout layout, ReadPartitionLayout(fs, dir));
   if (layout.partitions() != p) {
     return Status::Corruption(JoinPath(dir, kPartitionLayoutFileName) + ": lists " +
                               std::to_string(layout.partitions()) + " partitions, the catalog expects " +
                               std::to_string(p));
   }
-  return PartitionedStore{std::move(catalog), std::move(layout)};
+  return PartitionedStore{std::move(catalog), std::move(layout), {}};
 }
 
 Result<Catalog> OpenPartitionCatalog(FileSystem* fs, const PartitionedStore& store, int r) {
+  if (!store.partition_catalogs.empty()) return store.partition_catalogs[static_cast<size_t>(r)].Copy();
   if (store.partitions() == 1) return Catalog::Open(fs, store.catalog.dir());
   const std::string path = store.layout.PartitionPath(r);
   const std::string what = "store " + store.catalog.dir() + ": partition " + std::to_string(r) + " (" + path + ")";

@@ -23,13 +23,16 @@ namespace voxstore::index {
 struct PartitionedStore {
   Catalog catalog;         // the top catalog (catalog.description().partitions = p)
   PartitionLayout layout;  // p partition directories (a plain store: the store itself)
+  // When not empty, the p partition catalogs as read once (a Step's snapshot, index/store/): then
+  // OpenPartitionCatalog and everything above it use these instead of re-reading the files.
+  std::vector<Catalog> partition_catalogs;
   int partitions() const { return layout.partitions(); }
 };
 
 // Opens the top catalog and, when it has more than one partition, partitions.json.
 Result<PartitionedStore> OpenPartitionedStore(FileSystem* fs, const std::string& dir);
 
-// Opens partition r's catalog and checks that it describes the store's dataset as a plain store:
+// Opens partition r's catalog (or copies its snapshot, see above) and checks that it describes the store's dataset as a plain store:
 // "store S: partition 1 (S/part-001): S/part-001: not a voxstore store (no catalog.json)".
 Result<Catalog> OpenPartitionCatalog(FileSystem* fs, const PartitionedStore& store, int r);
 

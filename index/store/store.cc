@@ -85,22 +85,22 @@ class StoreImpl final : public Store {
       }
     }
     info.store_bytes = info.catalog_bytes;
-    for (const TimeStepEntry& e : store.catalog.entries()) {
-      info.index_bytes += e.stats.index_bytes;
-      VOXSTORE_ASSIGN_OR_RETURN(auto files, index::StepFileBytes(fs_, store, e.timestep));
-      StepInfo step{e, std::move(files), 0, {}};
+    for (const TimeStepEntry& listed : store.catalog.entries()) {
+      // Each step from a pinned snapshot: a step replaced meanwhile is described old or new, whole.
+      VOXSTORE_ASSIGN_OR_RETURN(std::shared_ptr<const index::StoreStep> opened,
+                                index::StoreStep::Open(fs_, dir_, listed.timestep, {}));
+      const PartitionedStore& snapshot = opened->store();
+      VOXSTORE_ASSIGN_OR_RETURN(auto files, index::StepFileBytes(fs_, snapshot, listed.timestep));
+      StepInfo step{opened->entry(), std::move(files), 0, {}};
       for (const auto& [name, n] : step.file_bytes) step.bytes += n;
-      info.store_bytes += step.bytes;
-      if (!timestep || e.timestep == *timestep) info.steps.push_back(std::move(step));
-    }
-    if (store.partitions() > 1) {
-      for (int r = 0; r < store.partitions(); ++r) {
-        VOXSTORE_ASSIGN_OR_RETURN(Catalog part, index::OpenPartitionCatalog(fs_, store, r));
-        for (StepInfo& step : info.steps) {
-          VOXSTORE_RETURN_IF_ERROR(index::CheckPartitionStep(store, r, part, step.entry.timestep));
-          step.partition_metacells.push_back(part.Find(step.entry.timestep)->stats.metacells);
+      if (store.partitions() > 1) {
+        for (const Catalog& part : snapshot.partition_catalogs) {
+          step.partition_metacells.push_back(part.Find(listed.timestep)->stats.metacells);
         }
       }
+      info.index_bytes += step.entry.stats.index_bytes;
+      info.store_bytes += step.bytes;
+      if (!timestep || listed.timestep == *timestep) info.steps.push_back(std::move(step));
     }
     return info;
   }
@@ -109,20 +109,23 @@ class StoreImpl final : public Store {
     VOXSTORE_ASSIGN_OR_RETURN(PartitionedStore store, index::OpenPartitionedStore(fs_, dir_));
     VOXSTORE_ASSIGN_OR_RETURN(std::vector<TimeStepEntry> selected, SelectedEntries(store, timestep));
     for (const TimeStepEntry& e : selected) {
+      // From a pinned snapshot, so a replace meanwhile cannot remove the files being verified.
+      VOXSTORE_ASSIGN_OR_RETURN(std::shared_ptr<const index::StoreStep> opened,
+                                index::StoreStep::Open(fs_, dir_, e.timestep, {}));
       for (int r = 0; r < store.partitions(); ++r) {
-        VOXSTORE_ASSIGN_OR_RETURN(index::TimeStep step, index::OpenPartitionTimeStep(fs_, store, r, e.timestep));
-        VOXSTORE_RETURN_IF_ERROR(step.bricks->VerifyAll());
+        VOXSTORE_ASSIGN_OR_RETURN(const index::TimeStep* step, opened->Partition(r));
+        VOXSTORE_RETURN_IF_ERROR(step->bricks->VerifyAll());
       }
       // The metacell maps: their checksums are checked on opening.
-      VOXSTORE_RETURN_IF_ERROR(index::OpenStepMetacells(fs_, store, e.timestep).status());
+      VOXSTORE_RETURN_IF_ERROR(opened->Metacells().status());
     }
     return Status::Ok();
   }
 
   Result<std::shared_ptr<const Step>> OpenStep(int64_t timestep, const OpenStepOptions& options) const override {
-    VOXSTORE_ASSIGN_OR_RETURN(PartitionedStore store, index::OpenPartitionedStore(fs_, dir_));
-    if (!store.catalog.Find(timestep)) return NoSuchStep(store, timestep);
-    return std::shared_ptr<const Step>(std::make_shared<index::StoreStep>(fs_, std::move(store), timestep, options));
+    VOXSTORE_ASSIGN_OR_RETURN(std::shared_ptr<const index::StoreStep> step,
+                              index::StoreStep::Open(fs_, dir_, timestep, options));
+    return std::shared_ptr<const Step>(std::move(step));
   }
 
  private:

@@ -2,29 +2,38 @@
 // the query and render layers reach through it: one partition's view of the step for a rank's
 // query, and every partition's metacells as one volume for the renderers and box read-backs.
 //
-// A StoreStep keeps the catalogs as they were when it was opened (a snapshot): what it opens later
-// is that generation of the step, checked against the ingest token the snapshot lists, so a step
-// replaced meanwhile gives one line ("an interrupted ingest? ...", or a missing file), never a mix.
-// Files are opened on first use and kept; a rank of a partitioned store opens only its partition.
+// A StoreStep keeps the catalogs (the top one and every partition's) as they were when it was
+// opened, a snapshot, and pins the step's directories (storage/store/reader_pin.h): what it opens
+// later is that generation of the step, whose files a writer replacing the step leaves in place
+// until the StoreStep is destroyed. So a reader sees the old or the new data, never a mix and never
+// a missing file. Files are opened on first use and kept; a rank of a partitioned store opens only
+// its partition.
 // Thread safety: immutable to its users; the lazily opened parts are guarded by a mutex.
 #pragma once
 
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <string>
 #include <vector>
 
 #include "index/step/partitioned_reader.h"
 #include "index/step/step_metacells.h"
 #include "index/step/time_step_reader.h"
+#include "storage/store/reader_pin.h"
 #include "voxstore/store.h"
 
 namespace voxstore::index {
 
 class StoreStep final : public Step {
  public:
-  // REQUIRES: `store` lists `timestep`.
-  StoreStep(FileSystem* fs, PartitionedStore store, int64_t timestep, const OpenStepOptions& options);
+  // Opens `timestep` of the store in `dir`: reads the catalogs, pins the step's directories, and
+  // re-reads the catalogs to check that the pinned generation is still the published one; when a
+  // writer replaced the step meanwhile (or a partitioned ingest is between its partitions' publishes
+  // and the store's), it starts again, a bounded number of times (about a second in all).
+  // kNotFound "store S: no time step 7 (has 0..3)" when the step is not published.
+  static Result<std::shared_ptr<const StoreStep>> Open(FileSystem* fs, const std::string& dir, int64_t timestep,
+                                                       const OpenStepOptions& options);
 
   int64_t timestep() const override { return entry_.timestep; }
   const VolumeInfo& info() const override { return store_.catalog.description().volume; }
@@ -41,8 +50,14 @@ class StoreStep final : public Step {
   Result<std::shared_ptr<const StepMetacells>> Metacells() const;
 
  private:
+  StoreStep(FileSystem* fs, PartitionedStore store, int64_t timestep, const OpenStepOptions& options,
+            std::vector<std::unique_ptr<ReaderPin>> pins);
+
   FileSystem* fs_;
-  PartitionedStore store_;
+  // Declared before the files: released after they are closed (a source from ReadBox may keep its
+  // files open longer, which POSIX and the in-memory file system allow once they are open).
+  std::vector<std::unique_ptr<ReaderPin>> pins_;
+  PartitionedStore store_;  // with its partition catalogs' snapshot
   TimeStepEntry entry_;
   OpenStepOptions options_;
   mutable std::mutex mu_;  // guards the two below

@@ -7,6 +7,7 @@ target_sources(voxstore_storage PRIVATE
   catalog.cc
   catalog_json.cc
   read_buffer_pool.cc
+  reader_pin.cc
   writer_directory.cc
   zstd_frame.cc
 )

@@ -6,6 +6,7 @@
 
 #include "storage/metacell/metacell_grid.h"
 #include "storage/store/catalog_json.h"
+#include "storage/store/reader_pin.h"
 
 namespace voxstore {
 namespace {
@@ -106,6 +107,8 @@ Result<Catalog> Catalog::Open(FileSystem* fs, const std::string& dir) {
   VOXSTORE_ASSIGN_OR_RETURN(CatalogContents contents, CatalogFromJson(text, path));
   return Catalog(fs, dir, contents.description, std::move(contents.steps));
 }
+
+Catalog Catalog::Copy() const { return Catalog(fs_, dir_, description_, entries()); }
 
 std::vector<int64_t> Catalog::timesteps() const {
   std::lock_guard<std::mutex> lock(*mu_);
@@ -243,6 +246,8 @@ Status Catalog::PublishStep(const TimeStepEntry& entry, StepWriter* step, const 
 }
 
 void Catalog::RemoveDirectory(const std::string& name) {
+  // A reader may still open files of it (storage/store/reader_pin.h): a later writer removes it.
+  if (HasLiveReaders(fs_, dir_, name)) return;
   // Best effort: a directory left behind is unpublished and ownerless, removed by a later writer.
   (void)RemoveTree(fs_, JoinPath(dir_, name));
 }

@@ -8,7 +8,8 @@
 // `writer.lock`; storage/store/writer_directory.h). The caller writes and syncs its files there,
 // then PublishStep() makes it visible atomically: fsync the step directory and the store
 // directory, write catalog.json.tmp, fsync, rename it over catalog.json, fsync the store directory,
-// and only then remove the directory of the generation it replaced. Published files are never
+// and only then remove the directory of the generation it replaced (unless a reader pins it:
+// storage/store/reader_pin.h; a later writer removes it once unpinned). Published files are never
 // modified, so a failed or killed ingest leaves every published step intact and readable. A
 // StepWriter destroyed unpublished (a failed or cancelled ingest) removes its directory.
 //
@@ -91,6 +92,8 @@ class Catalog {
 
   const std::string& dir() const { return dir_; }
   const StoreDescription& description() const { return description_; }
+  // This catalog as last read or published (a snapshot; nothing is re-read).
+  Catalog Copy() const;
   // Published time steps, increasing.
   std::vector<int64_t> timesteps() const;
   std::vector<TimeStepEntry> entries() const;
@@ -118,10 +121,11 @@ class Catalog {
   Catalog(FileSystem* fs, std::string dir, StoreDescription description, std::vector<TimeStepEntry> steps);
   // The published steps as catalog.json now lists them (re-read under the store lock).
   Result<std::vector<TimeStepEntry>> ReadSteps() const;
-  // Removes every step directory not in `published`, other than `keep`, whose writer is gone.
+  // Removes every step directory not in `published`, other than `keep`, whose writer and readers
+  // are gone.
   // REQUIRES: the store lock is held.
   void RemoveAbandonedDirectories(const std::vector<TimeStepEntry>& published, const std::string& keep);
-  // Best-effort removal of `name` and what it holds.
+  // Best-effort removal of `name` and what it holds; kept while a reader pins it.
   void RemoveDirectory(const std::string& name);
 
   FileSystem* fs_;
