@@ -16,6 +16,7 @@
 #include "index/step/time_step_ingest.h"
 #include "index/step/time_step_reader.h"
 #include "storage/store/catalog.h"
+#include "storage/store/reader_pin.h"
 #include "tests/support/test_support.h"
 
 namespace voxstore {
@@ -82,11 +83,17 @@ class ConcurrentIngestTest : public ::testing::Test {
     std::string out;
     EXPECT_EQ(testing::RunCommand(bin_ + " info --store " + store + " --verify", &out), 0) << out;
   }
-  // catalog.json, catalog.lock and exactly the published step directories.
+  // catalog.json, catalog.lock, the readers' pins (none left: every reader has finished) and
+  // exactly the published step directories.
   void ExpectOnlyPublished(const std::string& store) {
     auto catalog = Catalog::Open(Fs(), store);
     ASSERT_TRUE(catalog.ok()) << catalog.status().message();
     std::vector<std::string> want = {kCatalogFileName, kStoreLockFileName};
+    const std::string pins = JoinPath(store, kReaderPinDirName);
+    if (Fs()->IsDirectory(pins)) {
+      want.push_back(kReaderPinDirName);
+      EXPECT_TRUE(Fs()->ListDir(pins)->empty()) << pins << ": a pin outlived its reader";
+    }
     for (const TimeStepEntry& e : catalog->entries()) want.push_back(e.directory);
     std::sort(want.begin(), want.end());
     std::vector<std::string> names = Fs()->ListDir(store).value();

@@ -14,6 +14,7 @@
 #include "index/step/time_step_ingest.h"
 #include "index/step/time_step_reader.h"
 #include "storage/store/catalog.h"
+#include "storage/store/reader_pin.h"
 #include "tests/support/test_support.h"
 
 namespace voxstore {
@@ -106,7 +107,8 @@ TEST(IngestKillTest, KeepsPublishedStepsWhenIngestIsKilled) {
   ASSERT_EQ(testing::RunCommand(bin + " info --store " + store + " --verify", &out), 0) << out;
   auto names = DefaultFileSystem()->ListDir(store);
   ASSERT_TRUE(names.ok());
-  EXPECT_EQ(names->size(), 4u) << "catalog.json, catalog.lock and one directory per published step";
+  EXPECT_EQ(names->size(), 5u) << "catalog.json, catalog.lock, readers/ and one directory per published step";
+  EXPECT_TRUE(DefaultFileSystem()->ListDir(JoinPath(store, kReaderPinDirName))->empty()) << "a pin outlived its reader";
 }
 
 }  // namespace

@@ -164,14 +164,25 @@ class LiveIngestStressTest : public ::testing::Test {
   int64_t NextStep() const { return replaces_ % 2; }
   int NextVolume() const { return holds_[NextStep()] == 0 ? 1 : 0; }
 
-  // catalog.json, catalog.lock and the published step directories, nothing else.
-  void ExpectOnlyPublished() {
-    std::vector<std::string> want = {"catalog.json", "catalog.lock"};
+  // catalog.json, catalog.lock, readers/ (the readers' pins) and the published step directories;
+  // while readers run, also replaced generations that a reader still pinned when they were replaced
+  // (docs/store_format.md, "Readers"), told from a killed writer's directory by having no
+  // writer.lock. With `readers_running` false: none of those, and no pin left.
+  void ExpectOnlyPublished(bool readers_running = true) {
+    std::vector<std::string> want = {"catalog.json", "catalog.lock", "readers"};
     for (int64_t t = 0; t < 2; ++t) {
       if (const std::string d = StepDirectory(store_, t); !d.empty()) want.push_back(d);
     }
     std::vector<std::string> names;
-    for (const auto& e : std::filesystem::directory_iterator(store_)) names.push_back(e.path().filename());
+    for (const auto& e : std::filesystem::directory_iterator(store_)) {
+      const std::string name = e.path().filename();
+      const bool kept_for_a_reader = readers_running && name[0] == 't' && std::find(want.begin(), want.end(), name) == want.end() &&
+                                     !std::filesystem::exists(e.path() / "writer.lock");
+      if (!kept_for_a_reader) names.push_back(name);
+    }
+    if (!readers_running) {
+      EXPECT_TRUE(std::filesystem::is_empty(store_ + "/readers")) << "a pin outlived its reader";
+    }
     std::sort(want.begin(), want.end());
     std::sort(names.begin(), names.end());
     EXPECT_EQ(names, want);
@@ -234,6 +245,9 @@ TEST_F(LiveIngestStressTest, AWriterKilledAtRandomPointsLeavesEveryStepReadable)
   std::printf("%d writers killed\n", kills);
   RecordProperty("kills", kills);
   EXPECT_GT(kills, 0) << "every writer finished before its kill";
+  // With the readers gone, the next ingest removes the generations they kept.
+  ASSERT_EQ(Ingest(store_, NextStep(), NextVolume()), 0);
+  ExpectOnlyPublished(false);
 }
 
 }  // namespace
