@@ -21,7 +21,9 @@ Result<PartitionedStore> OpenPartitionedStore(FileSystem* fs, const std::string&
 }
 
 Result<Catalog> OpenPartitionCatalog(FileSystem* fs, const PartitionedStore& store, int r) {
-  if (!store.partition_catalogs.empty()) return store.partition_catalogs[static_cast<size_t>(r)].Copy();
+  if (!store.partition_catalogs.empty() && store.partition_catalogs[static_cast<size_t>(r)]) {
+    return store.partition_catalogs[static_cast<size_t>(r)]->Copy();
+  }
   if (store.partitions() == 1) return Catalog::Open(fs, store.catalog.dir());
   const std::string path = store.layout.PartitionPath(r);
   const std::string what = "store " + store.catalog.dir() + ": partition " + std::to_string(r) + " (" + path + ")";

@@ -9,6 +9,8 @@
 // Ownership: the FileSystem is not owned. Thread safety: the values are immutable after opening.
 #pragma once
 
+#include <optional>
+
 #include <map>
 
 #include <cstdint>
@@ -24,8 +26,9 @@ struct PartitionedStore {
   Catalog catalog;         // the top catalog (catalog.description().partitions = p)
   PartitionLayout layout;  // p partition directories (a plain store: the store itself)
   // When not empty, the p partition catalogs as read once (a Step's snapshot, index/store/): then
-  // OpenPartitionCatalog and everything above it use these instead of re-reading the files.
-  std::vector<Catalog> partition_catalogs;
+  // OpenPartitionCatalog and everything above it use these instead of re-reading the files (a
+  // partition without one, whose catalog could not be read, is read again when opened).
+  std::vector<std::optional<Catalog>> partition_catalogs;
   int partitions() const { return layout.partitions(); }
 };
 

@@ -93,10 +93,10 @@ class StoreImpl final : public Store {
       VOXSTORE_ASSIGN_OR_RETURN(auto files, index::StepFileBytes(fs_, snapshot, listed.timestep));
       StepInfo step{opened->entry(), std::move(files), 0, {}};
       for (const auto& [name, n] : step.file_bytes) step.bytes += n;
-      if (store.partitions() > 1) {
-        for (const Catalog& part : snapshot.partition_catalogs) {
-          step.partition_metacells.push_back(part.Find(listed.timestep)->stats.metacells);
-        }
+      for (int r = 0; store.partitions() > 1 && r < store.partitions(); ++r) {
+        VOXSTORE_ASSIGN_OR_RETURN(Catalog part, index::OpenPartitionCatalog(fs_, snapshot, r));
+        VOXSTORE_RETURN_IF_ERROR(index::CheckPartitionStep(snapshot, r, part, listed.timestep));
+        step.partition_metacells.push_back(part.Find(listed.timestep)->stats.metacells);
       }
       info.index_bytes += step.entry.stats.index_bytes;
       info.store_bytes += step.bytes;

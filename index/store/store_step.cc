@@ -11,7 +11,8 @@ namespace {
 // Attempts of StoreStep::Open; the waits between them double from 1 ms to at most 64 ms (about
 // 1.2 s in all), longer than a partitioned ingest takes between its partitions' publishes and its
 // top catalog's. An error that persists while no catalog changes is the store's own (a damaged
-// file): it is returned after kSettledAttempts (127 ms of waits).
+// file): after kSettledAttempts (127 ms of waits) it is returned, or for one partition's catalog
+// left to the rank that opens that partition.
 constexpr int kOpenAttempts = 24;
 constexpr int kSettledAttempts = 7;
 
@@ -34,22 +35,25 @@ std::vector<std::string> StepDirectories(const PartitionedStore& store, int64_t 
   std::vector<std::string> dirs;
   auto top = store.catalog.Find(timestep);
   dirs.push_back(top ? top->directory : "");
-  for (const Catalog& part : store.partition_catalogs) {
-    auto e = part.Find(timestep);
+  for (const std::optional<Catalog>& part : store.partition_catalogs) {
+    auto e = part ? part->Find(timestep) : std::nullopt;
     dirs.push_back(e ? e->directory : "");
   }
   return dirs;
 }
 
-// The store's catalogs now, with every partition's step checked against the top catalog.
-Result<PartitionedStore> ReadStore(FileSystem* fs, const std::string& dir, int64_t timestep) {
+// The store's catalogs now, with every partition's step checked against the top catalog. With
+// `lenient`, a partition that fails the check gets no snapshot instead: its error is then the one
+// the rank that opens it reports (the other ranks of a distributed query never read it).
+Result<PartitionedStore> ReadStore(FileSystem* fs, const std::string& dir, int64_t timestep, bool lenient) {
   VOXSTORE_ASSIGN_OR_RETURN(PartitionedStore store, OpenPartitionedStore(fs, dir));
   if (!store.catalog.Find(timestep)) return store;  // the caller names the steps there are
-  std::vector<Catalog> parts;
+  std::vector<std::optional<Catalog>> parts;
   for (int r = 0; r < store.partitions(); ++r) {
-    VOXSTORE_ASSIGN_OR_RETURN(Catalog part, OpenPartitionCatalog(fs, store, r));
-    VOXSTORE_RETURN_IF_ERROR(CheckPartitionStep(store, r, part, timestep));
-    parts.push_back(std::move(part));
+    auto part = OpenPartitionCatalog(fs, store, r);
+    Status checked = part.ok() ? CheckPartitionStep(store, r, *part, timestep) : part.status();
+    if (!checked.ok() && !lenient) return checked;
+    parts.push_back(checked.ok() ? std::optional<Catalog>(std::move(*part)) : std::nullopt);
   }
   store.partition_catalogs = std::move(parts);
   return store;
@@ -65,7 +69,9 @@ std::vector<std::unique_ptr<ReaderPin>> PinStep(FileSystem* fs, const Partitione
   };
   pin(store.catalog);
   if (store.partitions() > 1) {
-    for (const Catalog& part : store.partition_catalogs) pin(part);
+    for (const std::optional<Catalog>& part : store.partition_catalogs) {
+      if (part) pin(*part);
+    }
   }
   return pins;
 }
@@ -78,18 +84,24 @@ Result<std::shared_ptr<const StoreStep>> StoreStep::Open(FileSystem* fs, const s
   auto wait = std::chrono::milliseconds(1);
   std::string catalogs;
   int settled = 0;  // failed attempts in a row with the catalogs unchanged
-  for (int attempt = 0; attempt < kOpenAttempts; ++attempt) {
+  for (int attempt = 0; attempt <= kOpenAttempts; ++attempt) {
+    // Once the error has settled (or the attempts are spent), a partition that fails its check is
+    // left to fail where it is opened.
+    bool lenient = attempt == kOpenAttempts;
     if (attempt > 0) {
       std::string now = CatalogsText(fs, dir);
       settled = now == catalogs ? settled + 1 : 0;
-      if (settled == kSettledAttempts) return last;
+      lenient = lenient || settled >= kSettledAttempts;
       catalogs = std::move(now);
-      std::this_thread::sleep_for(wait);
-      wait = std::min(wait * 2, std::chrono::milliseconds(64));
+      if (!lenient) {
+        std::this_thread::sleep_for(wait);
+        wait = std::min(wait * 2, std::chrono::milliseconds(64));
+      }
     }
-    auto store = ReadStore(fs, dir, timestep);
+    auto store = ReadStore(fs, dir, timestep, lenient);
     if (!store.ok()) {
       last = store.status();  // e.g. a partition holding a newer ingest than the top catalog lists yet
+      if (lenient) return last;
       continue;
     }
     if (!store->catalog.Find(timestep)) {
@@ -98,7 +110,7 @@ Result<std::shared_ptr<const StoreStep>> StoreStep::Open(FileSystem* fs, const s
     }
     std::vector<std::unique_ptr<ReaderPin>> pins = PinStep(fs, *store, timestep);
     // A writer that published before the pins existed may be removing the pinned generation.
-    auto now = ReadStore(fs, dir, timestep);
+    auto now = ReadStore(fs, dir, timestep, lenient);
     if (!now.ok()) {
       last = now.status();
       continue;
