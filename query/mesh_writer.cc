@@ -7,6 +7,7 @@
 #include "query/obj_writer.h"
 #include "query/ply_writer.h"
 #include "query/stl_writer.h"
+#include "voxstore/query.h"
 
 namespace voxstore::query {
 
@@ -35,3 +36,12 @@ Result<std::unique_ptr<SpooledMeshWriter>> OpenMeshWriter(FileSystem* fs, const 
 }
 
 }  // namespace voxstore::query
+
+namespace voxstore {
+
+Result<std::unique_ptr<MeshSink>> OpenMeshFile(const std::string& path, bool normals, FileSystem* fs) {
+  VOXSTORE_ASSIGN_OR_RETURN(auto writer, query::OpenMeshWriter(fs ? fs : DefaultFileSystem(), path, normals));
+  return std::unique_ptr<MeshSink>(std::move(writer));
+}
+
+}  // namespace voxstore

@@ -12,7 +12,7 @@ packages=(
   libopenexr-dev libopenmpi-dev openmpi-bin
   libgtest-dev libgmock-dev libbenchmark-dev
   libnifti2-dev libhdf5-dev libtiff-dev libgdcm-dev
-  python3 python3-vtk9 python3-numpy python3-zstandard python3-xxhash
+  python3 python3-dev pybind11-dev python3-pytest python3-vtk9 python3-numpy python3-zstandard python3-xxhash
   python3-nibabel python3-h5py python3-tifffile python3-pydicom
   xvfb valgrind
 )

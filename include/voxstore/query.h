@@ -16,7 +16,9 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -85,6 +87,13 @@ class MemoryMeshSink final : public MeshSink {
   Mesh mesh_;
   bool finished_ = false;
 };
+
+// A sink that writes the mesh to the file `path` on `fs` (null = DefaultFileSystem()), its format
+// chosen by the extension, case-insensitive: .stl binary STL, .obj Wavefront OBJ, .glb binary glTF,
+// anything else binary little-endian PLY (with normals when `normals`). It streams through spool
+// files beside `path` (a mesh may exceed memory) and publishes `path` atomically in Finish(); a
+// sink destroyed without Finish() removes everything it wrote. `fs` must outlive the sink.
+Result<std::unique_ptr<MeshSink>> OpenMeshFile(const std::string& path, bool normals, FileSystem* fs = nullptr);
 
 struct QueryOptions {
   bool normals = false;                  // per-vertex normals from the gradient

@@ -66,4 +66,12 @@ struct SourceSpec {
 // Errors are one line naming the file and what was expected.
 Result<std::unique_ptr<VolumeSource>> OpenVolumeSource(FileSystem* fs, const SourceSpec& spec);
 
+// A source over samples the caller already holds in memory (a numpy array, a mapped file):
+// info.TotalBytes() bytes of native-endian info.type samples, x fastest, then y, then z. They are
+// read in place, each ReadSlices copying only the slices asked for. The memory is borrowed: it must
+// stay valid and unchanged while the source is used. ReadSlices outside the volume is
+// kInvalidArgument. `description` is what Describe() returns.
+std::unique_ptr<VolumeSource> NewBorrowedVolumeSource(const VolumeInfo& info, const void* samples,
+                                                      std::string description);
+
 }  // namespace voxstore

@@ -1,5 +1,6 @@
 # Sources of voxstore_storage in storage/sources (target_sources(voxstore_storage PRIVATE ...)).
 target_sources(voxstore_storage PRIVATE
+  borrowed_source.cc
   data_stream.cc
   header_text.cc
   inflate_decoder.cc

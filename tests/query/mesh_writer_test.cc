@@ -155,5 +155,21 @@ TEST(MeshWriterTest, AnAbandonedWriterLeavesNothingBehind) {
   EXPECT_TRUE(fs->ListDir("out")->empty());
 }
 
+// The public OpenMeshFile (voxstore/query.h) is the same writer behind the MeshSink interface.
+TEST(MeshWriterTest, OpenMeshFileWritesTheFileOpenMeshWriterWrites) {
+  auto fs = NewMemoryFileSystem();
+  for (const char* name : {"m.stl", "m.obj", "m.glb", "m.ply"}) {
+    for (bool normals : {false, true}) {
+      auto sink = OpenMeshFile(std::string("public_") + name, normals, fs.get());
+      ASSERT_TRUE(sink.ok()) << sink.status().message();
+      ASSERT_TRUE((*sink)->AddVertices(kPositions, normals ? kNormals : std::vector<float>{}).ok());
+      ASSERT_TRUE((*sink)->AddTriangles(kTriangles).ok());
+      ASSERT_TRUE((*sink)->Finish().ok());
+      EXPECT_EQ(ReadFileToString(fs.get(), std::string("public_") + name).value(), Write(fs.get(), name, normals))
+          << name;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace voxstore::query

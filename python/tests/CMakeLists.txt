@@ -1,0 +1,12 @@
+# The Python module's tests: pytest from Debian (python3-pytest), one ctest test per file, run by
+# Python3_EXECUTABLE with the module of this build tree and the voxstore binary (for comparisons
+# with the CLI) found through the environment.
+file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.py)
+foreach(test_file IN LISTS python_tests)
+  get_filename_component(name ${test_file} NAME_WE)
+  add_test(NAME python_${name}
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test_file}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(python_${name} PROPERTIES LABELS python
+    ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:voxstore_python>;VOXSTORE_BINARY=$<TARGET_FILE:voxstore>;VOXSTORE_SHARED_DATA=${VOXSTORE_SHARED_DATA}")
+endforeach()
