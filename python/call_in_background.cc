@@ -40,7 +40,6 @@ Status CallInBackground(const std::function<Status()>& work, std::atomic<bool>& 
     throw;
   }
   finish();
-  if (on_tick) on_tick();
   return done.get();
 }
 

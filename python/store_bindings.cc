@@ -155,10 +155,28 @@ std::shared_ptr<const Step> OpenForQuery(const PyStore& self, int64_t timestep, 
   return opened;
 }
 
+// `value` as a double; TypeError naming `what` for anything but a number (a str included).
+double Number(const py::handle& value, const char* what) {
+  if (!PyNumber_Check(value.ptr()) || py::isinstance<py::str>(value)) {
+    throw py::type_error(std::string(what) + ": expected numbers, not " +
+                         std::string(py::str(value.get_type().attr("__name__"))));
+  }
+  return py::float_(py::reinterpret_borrow<py::object>(value));
+}
+
+// `values` as an iterable; TypeError naming `what` otherwise.
+py::iterator Iterate(const py::handle& values, const char* what) {
+  if (!py::hasattr(values, "__iter__") || py::isinstance<py::str>(values)) {
+    throw py::type_error(std::string(what) + ": expected a number or a sequence of numbers, not " +
+                         std::string(py::str(values.get_type().attr("__name__"))));
+  }
+  return py::iter(values);
+}
+
 std::array<double, 3> Spacing(const py::object& spacing) {
   if (spacing.is_none()) return {1.0, 1.0, 1.0};
   std::vector<double> values;
-  for (const py::handle item : spacing) values.push_back(py::float_(py::reinterpret_borrow<py::object>(item)));
+  for (const py::handle item : Iterate(spacing, "spacing")) values.push_back(Number(item, "spacing"));
   if (values.size() != 3) ThrowStatus(Status::InvalidArgument("spacing: expected (x, y, z)"));
   return {values[0], values[1], values[2]};
 }
@@ -205,6 +223,7 @@ py::dict Ingest(const PyStore& self, const py::object& source, int64_t timestep,
         return result.ok() ? Status::Ok() : result.status();
       },
       cancel, on_tick));
+  if (!progress.is_none()) progress(counter.total(), counter.total());  // the step is published by now
   py::dict d;
   d["timestep"] = result->entry.timestep;
   d["metacells"] = result->entry.stats.metacells;
@@ -232,12 +251,11 @@ PyMesh Query(const PyStore& self, int64_t timestep, double iso, bool normals, in
 
 py::list Count(const PyStore& self, int64_t timestep, const py::object& isos, int threads, const std::string& io) {
   // One number, or any iterable of numbers (numpy arrays and scalars included).
-  if (py::isinstance<py::str>(isos)) throw py::type_error("count: isos must be a number or numbers, not a str");
   std::vector<double> values;
-  if (py::hasattr(isos, "__iter__")) {
-    for (const py::handle item : isos) values.push_back(py::float_(py::reinterpret_borrow<py::object>(item)));
+  if (PyNumber_Check(isos.ptr())) {
+    values.push_back(Number(isos, "count: isos"));
   } else {
-    values.push_back(py::float_(isos));
+    for (const py::handle item : Iterate(isos, "count: isos")) values.push_back(Number(item, "count: isos"));
   }
   QueryOptions options;
   options.threads = threads;
@@ -304,8 +322,9 @@ void BindStore(py::module_& m) {
            "Ingests source as time step `timestep` (adding or replacing it). source: a C-contiguous numpy array "
            "indexed (z, y, x) of uint8, uint16, int16 or float32, read in place (a np.memmap larger than memory "
            "works), or a path the CLI reads (.raw with _XxYxZ_type, .nrrd, .nhdr, .mhd, ...). compress: None or "
-           "'zstd'. progress: called as progress(done, total) while it runs; raising from it cancels. Returns a "
-           "dict of figures.")
+           "'zstd'. progress: called as progress(done, total) while it runs (raising from it cancels the ingest, "
+           "leaving the store as it was) and once more with done == total after the step is published. "
+           "Returns a dict of figures.")
       .def("query", &Query, py::arg("timestep"), py::arg("iso"), py::kw_only(), py::arg("normals") = false,
            py::arg("threads") = 0, py::arg("io") = "direct",
            "The isosurface value >= iso of a time step as a Mesh (voxel space). io: how bricks are read, 'direct' "

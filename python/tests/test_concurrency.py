@@ -4,6 +4,7 @@ import signal
 import subprocess
 import sys
 import threading
+import time
 
 import numpy as np
 
@@ -45,9 +46,10 @@ def test_the_gil_is_released_while_a_query_runs(tmp):
     def count():
         while not stop.is_set():
             counter[0] += 1
+            time.sleep(0)  # hands the GIL back, so the main thread gets it whenever it waits for it
 
-    # With a switch interval this long the interpreter never takes the GIL from a thread: the
-    # counter only advances while the main thread has released it itself.
+    # With a switch interval this long the interpreter never takes the GIL from the main thread:
+    # the counter only advances while the main thread has released the GIL itself.
     old = sys.getswitchinterval()
     sys.setswitchinterval(1000)
     try:
@@ -94,4 +96,6 @@ def test_ctrl_c_stops_a_long_ingest_and_leaves_the_store_unchanged(tmp):
     finally:
         child.kill()
     assert out.strip() == "interrupted []"
-    assert not os.path.exists(os.path.join(path, "catalog.json"))
+    # The ingest removed its unfinished files: an empty catalog and its lock are all there is.
+    assert sorted(os.listdir(path)) == ["catalog.json", "catalog.lock"]
+    assert voxstore.Store.open(path).timesteps == []

@@ -95,7 +95,8 @@ def test_a_path_is_read_as_the_cli_reads_it(tmp):
 
 def test_progress_is_reported_and_raising_from_it_cancels_leaving_the_store_unchanged(tmp):
     store = voxstore.Store.create(os.path.join(tmp, "s.vox"))
-    volume = np.random.default_rng(1).integers(0, 256, (96, 96, 96), dtype=np.uint8)
+    # Large enough that the ingest is still running when the first progress call comes.
+    volume = np.random.default_rng(2).integers(0, 256, (128, 256, 256), dtype=np.uint8)
     seen = []
     store.ingest(volume, timestep=0, progress=lambda done, total: seen.append((done, total)))
     assert seen and seen[-1][0] == seen[-1][1] > 0
@@ -107,7 +108,7 @@ def test_progress_is_reported_and_raising_from_it_cancels_leaving_the_store_unch
         raise Stop()
 
     with pytest.raises(Stop):
-        store.ingest(volume[::-1].copy(), timestep=1, progress=stop)
+        store.ingest(volume[::-1].copy(), timestep=1, progress=stop, threads=1)
     assert store.timesteps == [0]
     store.verify()
 
@@ -121,8 +122,8 @@ def rss_anon_bytes():
 
 
 def test_a_memmap_larger_than_the_budget_is_ingested_within_the_budget(tmp):
-    shape = (256, 256, 256)  # 64 MiB of uint16: four times the budget
-    budget = 16 << 20
+    shape = (384, 256, 256)  # 48 MiB of uint16: twice the budget
+    budget = 24 << 20
     path = os.path.join(tmp, "big.u16")
     out = np.memmap(path, dtype=np.uint16, mode="w+", shape=shape)
     ramp = np.arange(shape[2], dtype=np.uint16) * 200
@@ -138,6 +139,6 @@ def test_a_memmap_larger_than_the_budget_is_ingested_within_the_budget(tmp):
                           progress=lambda done, total: peak.append(rss_anon_bytes()))
     assert result["external"]  # the records did not fit the budget: sorted through bucket files
     assert len(peak) > 2
-    # A copy of the array would add 64 MiB of anonymous memory; the ingest stays near its budget.
-    assert max(peak) - base < budget + (8 << 20), (max(peak) - base) >> 20
+    # A copy of the array would add 48 MiB of anonymous memory; the ingest stays within its budget.
+    assert max(peak) - base < budget, (max(peak) - base) >> 20
     assert store.count(0, 20000.0)[0]["triangles"] > 0
