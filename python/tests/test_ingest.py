@@ -142,3 +142,13 @@ def test_a_memmap_larger_than_the_budget_is_ingested_within_the_budget(tmp):
     # A copy of the array would add 48 MiB of anonymous memory; the ingest stays within its budget.
     assert max(peak) - base < budget, (max(peak) - base) >> 20
     assert store.count(0, 20000.0)[0]["triangles"] > 0
+
+
+def test_spacing_is_recorded_and_checked(tmp):
+    store = voxstore.Store.create(os.path.join(tmp, "s.vox"))
+    store.ingest(sphere((6, 5, 4), np.uint8), spacing=(0.5, 1, 2.25))
+    assert store.info()["spacing"] == [0.5, 1.0, 2.25]
+    with pytest.raises(voxstore.InvalidArgumentError, match=r"spacing: expected \(x, y, z\)"):
+        store.ingest(sphere((6, 5, 4), np.uint8), spacing=(1, 2))
+    with pytest.raises(TypeError, match="spacing: expected numbers"):
+        store.ingest(sphere((6, 5, 4), np.uint8), spacing=("a", 1, 1))

@@ -147,3 +147,14 @@ def test_info_has_the_fields_of_info_json_and_verify_finds_damage(sphere_store):
     done = cli("info", "--store", store.path, "--verify", check=False)
     assert done.stderr.strip() == "voxstore info: " + str(error.value)
     store.verify(3)  # the other step is intact
+
+
+@pytest.mark.parametrize("extension", ["stl", "obj", "glb"])
+def test_mesh_save_writes_the_cli_file_of_every_format(tmp, cli_store, extension):
+    store, cli_path, _ = cli_store
+    theirs = os.path.join(tmp, f"cli.{extension}")
+    cli("query", "--store", cli_path, "--timestep", 5, "--iso", 150, "--out", theirs)
+    ours = os.path.join(tmp, f"ours.{extension}")
+    store.query(5, 150).save(ours)
+    with open(ours, "rb") as a, open(theirs, "rb") as b:
+        assert a.read() == b.read()
