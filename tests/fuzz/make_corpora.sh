@@ -31,6 +31,8 @@ zlib() { python3 -c 'import sys, zlib; sys.stdout.buffer.write(zlib.compress(sys
 gzip -9n <"$raw" | seed gzip_stream sphere.gz
 zstd -q -19 --no-check <"$raw" | seed zstd_stream sphere.zst
 zstd -q -1 --check <"$raw" | seed zstd_stream sphere_checked.zst
+# NIfTI and TIFF seeds: the sphere written by nibabel and tifffile (the formats' own writers).
+/usr/bin/python3 write_format_seeds.py "$raw" corpus
 
 # catalog: the store's catalog.json, NUL, partitions.json, NUL, a partition's catalog.json.
 seed catalog plain <"$out/store/catalog.json"
@@ -41,6 +43,8 @@ for store in store store_zstd; do
   tail -c +49 "$step/index" | seed index_blob "$store"  # the blob's payload, after its 48-byte header
   seed brick_file "$store" <"$step/bricks"
   seed metacell_map "$store" <"$step/metacells"
+  tail -c +49 "$step/histogram" | seed histogram "$store"
+  tail -c +49 "$step/gradient_ranges" | seed gradient_ranges "$store"
 done
 seed block_file blocks8 <"$out/blocks/blocks8.vxb"
 seed spatial_index spatial8 <"$out/blocks/spatial8.vxs"
