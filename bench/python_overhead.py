@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The voxstore Python module's overhead on queries, against the CLI's in-process time.
+"""The voxstore Python module's overhead on queries and frames, against the library's in-process time.
 
 Usage: PYTHONPATH=BUILD/python python3 bench/python_overhead.py BUILD/tools/voxstore [--dims N] [--repeats R]
 Makes a white-noise uint8 volume of N³ voxels with voxstore.synth (a dense isosurface: N = 256
@@ -9,6 +9,8 @@ each, with the page cache warm (io=buffered on both sides):
   py count    store.count(): wall time of the Python call
   py query    store.query(): wall time, the mesh kept as numpy arrays, and the in-process total
               of the same call (mesh.stats), so wall − total is what the binding adds
+  py render   voxstore.Renderer.render() of a 1024² DVR frame (preset rmi, far view) after a warm-up
+              frame: wall time against the frame's in-process seconds.total (frame.stats)
 Prints medians and the ratios to the baseline.
 """
 import argparse
@@ -56,6 +58,18 @@ def main():
         overhead = statistics.median(w - i for w, i in zip(py_wall, py_inside))
         print(f"  py query wall - in-process: {overhead * 1e3:.1f} ms "
               f"({overhead / statistics.median(py_inside) * 100:.2f} % of the query)")
+        renderer = voxstore.Renderer(store, 0)
+        renderer.render(mode="dvr", tf="preset:rmi", size=(1024, 1024))
+        frame_wall, frame_inside = [], []
+        for _ in range(args.repeats):
+            start = time.perf_counter()
+            frame = renderer.render(mode="dvr", tf="preset:rmi", size=(1024, 1024))
+            frame_wall.append(time.perf_counter() - start)
+            frame_inside.append(frame.stats["seconds"]["total"])
+        overhead = statistics.median(w - i for w, i in zip(frame_wall, frame_inside))
+        print(f"  py render 1024^2 dvr (wall) {statistics.median(frame_wall) * 1e3:9.1f} ms, in-process "
+              f"{statistics.median(frame_inside) * 1e3:.1f} ms: {overhead * 1e3:.1f} ms "
+              f"({overhead / statistics.median(frame_inside) * 100:.2f} % of the frame)")
 
 
 if __name__ == "__main__":

@@ -7,11 +7,12 @@ pybind11_add_module(voxstore_python MODULE
   errors.cc
   mesh_bindings.cc
   module.cc
+  render_bindings.cc
   store_bindings.cc
   synth_bindings.cc
 )
 set_target_properties(voxstore_python PROPERTIES OUTPUT_NAME voxstore LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(voxstore_python PRIVATE voxstore_query voxstore_flags Python3::NumPy)
+target_link_libraries(voxstore_python PRIVATE voxstore_query voxstore_render voxstore_flags Python3::NumPy)
 
 # A shared object can only link position-independent code: every static library of the project
 # the module links (directly or through another) is compiled with -fPIC.
@@ -35,6 +36,7 @@ function(voxstore_make_pic target)
   endforeach()
 endfunction()
 voxstore_make_pic(voxstore_query)
+voxstore_make_pic(voxstore_render)
 
 # Debian's dist-packages of that Python under the install prefix (on /usr/bin/python3's sys.path
 # for the prefixes /usr and /usr/local).

@@ -7,6 +7,7 @@ namespace voxstore::python {
 
 void BindErrors(pybind11::module_& m);  // errors.cc
 void BindMesh(pybind11::module_& m);    // mesh_bindings.cc
+void BindRender(pybind11::module_& m);  // render_bindings.cc (after BindStore: it adds Store.render)
 void BindStore(pybind11::module_& m);   // store_bindings.cc
 void BindSynth(pybind11::module_& m);   // synth_bindings.cc
 

@@ -17,6 +17,7 @@
 #include "python/call_in_background.h"
 #include "python/errors.h"
 #include "python/mesh.h"
+#include "python/py_store.h"
 #include "voxstore/query.h"
 #include "voxstore/store.h"
 #include "voxstore/volume_source.h"
@@ -25,34 +26,6 @@ namespace py = pybind11;
 
 namespace voxstore::python {
 namespace {
-
-// One Python Store object. The store is shared with the calls in flight, so close() from one
-// thread never pulls it from under another thread's query.
-class PyStore {
- public:
-  explicit PyStore(std::unique_ptr<Store> store) : store_(std::move(store)), path_(store_->path()) {}
-
-  // The open store, or InvalidArgumentError once closed.
-  std::shared_ptr<Store> Get() const {
-    std::lock_guard lock(mu_);
-    if (!store_) ThrowStatus(Status::InvalidArgument("store " + path_ + " is closed"));
-    return store_;
-  }
-  void Close() {
-    std::lock_guard lock(mu_);
-    store_.reset();
-  }
-  bool closed() const {
-    std::lock_guard lock(mu_);
-    return !store_;
-  }
-  const std::string& path() const { return path_; }
-
- private:
-  mutable std::mutex mu_;
-  std::shared_ptr<Store> store_;
-  std::string path_;
-};
 
 // The dict of one step, with the keys of `voxstore info --json`.
 py::dict StepDict(const StepInfo& step, bool partitioned) {
