@@ -13,6 +13,7 @@ option(VOXSTORE_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(VOXSTORE_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
 option(VOXSTORE_WITH_MPI "Build the Open MPI communicator" ON)
 option(VOXSTORE_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(VOXSTORE_BUILD_PYTHON "Build the voxstore Python module (python/; needs pybind11-dev, python3-dev, python3-numpy)" ON)
 option(VOXSTORE_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (needs clang)" OFF)
 set(VOXSTORE_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
 
@@ -31,6 +32,8 @@ if(VOXSTORE_WITH_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
 endif()
 
+include(cmake/voxstore_python.cmake)
+
 add_subdirectory(storage)
 add_subdirectory(index)
 add_subdirectory(query)
@@ -45,6 +48,9 @@ endif()
 if(VOXSTORE_BUILD_TESTS OR VOXSTORE_FUZZING)
   enable_testing()
   add_subdirectory(tests/fuzz)  # corpus replays in every test build, fuzzers where VOXSTORE_FUZZING
+endif()
+if(VOXSTORE_PYTHON_MODULE)
+  add_subdirectory(python)  # after enable_testing(): its tests are registered with ctest
 endif()
 if(VOXSTORE_BUILD_BENCHMARKS)
   add_subdirectory(bench)
