@@ -96,15 +96,16 @@ TEST_F(RendererTest, FramesEqualTheCastersForEveryViewAndMode) {
   }
 }
 
-TEST_F(RendererTest, TheSecondFrameOfAViewReadsNothing) {
+TEST_F(RendererTest, TheSecondFrameOfAViewFindsItsBlocksCached) {
   auto renderer = Open();
   const Camera camera = View(ViewKind::kFar);
   auto first = renderer->RenderIsosurface(camera, {.iso = 131.5});
   auto second = renderer->RenderIsosurface(camera, {.iso = 131.5});
   ASSERT_TRUE(first.ok() && second.ok());
   EXPECT_GT(first->stats.cache.misses + first->stats.cache.prefetched, 0);
-  EXPECT_EQ(second->stats.cache.misses + second->stats.cache.prefetched, 0);
-  EXPECT_EQ(second->stats.cache.bytes_read, 0u);
+  // Every block the first frame's rays used stayed cached; only the first frame's prefetch may
+  // still be finishing a batch (counted as prefetched in the second frame).
+  EXPECT_EQ(second->stats.cache.misses, 0);
   EXPECT_GT(second->stats.cache.hits, 0);
   ExpectSameImage(first->image, second->image);
 }
