@@ -1,7 +1,10 @@
-"""Meshes and counts out: equal to the CLI's and to brute force, zero-copy, valid after the Store."""
+"""Meshes and counts out: equal to the CLI's, to brute force and to VTK's flying edges, zero-copy, valid after
+the Store."""
 import gc
 import json
 import os
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -158,3 +161,23 @@ def test_mesh_save_writes_the_cli_file_of_every_format(tmp, cli_store, extension
     store.query(5, 150).save(ours)
     with open(ours, "rb") as a, open(theirs, "rb") as b:
         assert a.read() == b.read()
+
+
+def test_mesh_counts_equal_vtk_flying_edges(tmp):
+    """Triangle and vertex counts against vtkFlyingEdges3D (DESIGN.md's reference), where VTK is installed."""
+    pytest.importorskip("vtk")
+    volume = np.asarray(voxstore.synth("marschner-lobb", (30, 26, 22), "uint16"))
+    raw = write_raw(tmp, "ml", volume)
+    store = voxstore.Store.create(os.path.join(tmp, "fe.vox"))
+    store.ingest(volume)
+    script = os.path.join(os.path.dirname(__file__), "..", "..", "bench", "vtk_flying_edges_check.py")
+    isos = [20000, 32768, 45000]
+    nz, ny, nx = volume.shape
+    done = subprocess.run([sys.executable, script, "--raw", raw, "--dims", f"{nx},{ny},{nz}", "--type", "uint16",
+                           *[a for iso in isos for a in ("--iso", str(iso))]], capture_output=True, text=True,
+                          check=True)
+    for line, iso in zip(done.stdout.splitlines(), isos):
+        fe = json.loads(line)
+        mesh = store.query(0, iso)
+        assert mesh.triangle_count > 0
+        assert (mesh.triangle_count, mesh.vertex_count) == (fe["triangles"], fe["vertices"]), iso
