@@ -114,8 +114,8 @@ TEST(SeriesIngestKillTest, ResumeAfterAKillIngestsOnlyTheRestAndLosesNothing) {
   ASSERT_EQ(testing::RunCommand(bin + " info --store " + store + " --verify", &out), 0) << out;
   auto names = DefaultFileSystem()->ListDir(store);
   ASSERT_TRUE(names.ok());
-  EXPECT_EQ(names->size(), static_cast<size_t>(kSteps) + 2)
-      << "catalog.json, catalog.lock and one directory per step: the killed step's files are gone";
+  EXPECT_EQ(names->size(), static_cast<size_t>(kSteps) + 3)
+      << "catalog.json, catalog.lock, readers/ and one directory per step: the killed step's files are gone";
 }
 
 }  // namespace
