@@ -64,7 +64,9 @@ class RecordedGradientTest : public ::testing::Test {
 };
 
 TEST_F(RecordedGradientTest, RangesEqualThePassOverEveryBlock) {
-  for (const auto& [m, b] : {std::pair{8, 8}, std::pair{4, 8}, std::pair{4, 4}, std::pair{16, 16}}) {
+  // Blocks are 4³ or 8³ (the renderers' sizes; BlockOctree holds no more); m = 16 stores are covered
+  // by gradient_ranges_test.
+  for (const auto& [m, b] : {std::pair{8, 8}, std::pair{4, 8}, std::pair{4, 4}}) {
     PagedVolume values(NewBrickBlockSource(Ingest(m), b), kUnlimited);
     ASSERT_TRUE(values.source().RecordedGradientRanges().has_value()) << "m " << m << " b " << b;
     auto recorded = NewGradientMagnitudeSource(&values, 2);
