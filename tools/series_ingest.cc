@@ -58,7 +58,7 @@ Result<SeriesIngestResult> IngestSeries(Store* store, FileSystem* fs, const std:
     VOXSTORE_ASSIGN_OR_RETURN(published, store->Timesteps());
   }
 
-  std::vector<const SeriesStep*> todo;
+  std::vector<const SeriesStep*> pending;
   std::optional<VolumeInfo> first;
   std::string first_path;
   for (const SeriesStep& step : steps) {
@@ -72,13 +72,13 @@ Result<SeriesIngestResult> IngestSeries(Store* store, FileSystem* fs, const std:
       first = source->info();
       first_path = step.spec.path;
     }
-    todo.push_back(&step);
+    pending.push_back(&step);
   }
-  if (todo.empty()) return out;
+  if (pending.empty()) return out;
 
   const uint64_t step_bytes = static_cast<uint64_t>(first->TotalBytes());
-  progress->Start(step_bytes * todo.size());
-  for (const SeriesStep* step : todo) {
+  progress->Start(step_bytes * pending.size());
+  for (const SeriesStep* step : pending) {
     VOXSTORE_ASSIGN_OR_RETURN(std::unique_ptr<VolumeSource> source, OpenStep(fs, *step, &*first, first_path));
     StepProgress step_progress(progress, step_bytes);
     VOXSTORE_ASSIGN_OR_RETURN(IngestResult result,

@@ -3,11 +3,9 @@ import gc
 import json
 import math
 import os
-import struct
 import sys
 import threading
 import time
-import zlib
 
 import numpy as np
 import pytest
@@ -15,46 +13,17 @@ import pytest
 import voxstore
 from conftest import cli, write_raw
 
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "bench"))
+import png_pixels  # noqa: E402
+
 TF = {"type": "1d", "points": [[60, 0.2, 0.4, 1, 0], [140, 1, 0.8, 0.5, 0.08], [220, 1, 1, 1, 0.6]]}
 
 
 def read_png_rgba(path):
-    """The H x W x 4 uint8 pixels of an 8-bit RGBA, non-interlaced PNG, decoded with zlib and the
-    five row filters of the PNG specification (independent of libpng)."""
-    with open(path, "rb") as f:
-        data = f.read()
-    assert data[:8] == b"\x89PNG\r\n\x1a\n"
-    pos, idat, width, height = 8, b"", 0, 0
-    while pos < len(data):
-        length, kind = struct.unpack(">I4s", data[pos:pos + 8])
-        body = data[pos + 8:pos + 8 + length]
-        if kind == b"IHDR":
-            width, height, depth, colour, _, _, interlace = struct.unpack(">IIBBBBB", body)
-            assert (depth, colour, interlace) == (8, 6, 0)
-        elif kind == b"IDAT":
-            idat += body
-        pos += 12 + length
-    raw, stride = zlib.decompress(idat), width * 4
-    out = np.zeros((height, stride), np.int32)
-    for j in range(height):
-        f, row = raw[j * (stride + 1)], np.frombuffer(raw, np.uint8, stride, j * (stride + 1) + 1).astype(np.int32)
-        up = out[j - 1] if j > 0 else np.zeros(stride, np.int32)
-        if f in (0, 2):
-            out[j] = (row + (up if f == 2 else 0)) % 256
-        else:  # sub, average, Paeth depend on the pixel to the left: one pixel at a time
-            for i in range(stride):
-                a = out[j, i - 4] if i >= 4 else 0
-                b, c = up[i], (up[i - 4] if i >= 4 else 0)
-                if f == 1:
-                    pred = a
-                elif f == 3:
-                    pred = (a + b) // 2
-                else:
-                    p = a + b - c
-                    pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
-                    pred = a if pa <= pb and pa <= pc else (b if pb <= pc else c)
-                out[j, i] = (row[i] + pred) % 256
-    return out.astype(np.uint8).reshape(height, width, 4)
+    """The H x W x 4 uint8 pixels of the CLI's PNG, decoded by bench/png_pixels.py (zlib and the PNG
+    row filters, independent of libpng)."""
+    width, height, rows = png_pixels.read_rgba(path)
+    return np.frombuffer(bytes(rows), np.uint8).reshape(height, width, 4)
 
 
 @pytest.fixture
