@@ -70,6 +70,19 @@ py::dict InfoDict(const StoreInfo& info) {
   d["catalog_bytes"] = info.catalog_bytes;
   d["all_index_bytes"] = info.index_bytes;
   d["store_bytes"] = info.store_bytes;
+  if (desc.volume.world) {
+    py::dict world;
+    world["voxel_to_world"] = std::vector<double>(desc.volume.world->voxel_to_world.begin(),
+                                                  desc.volume.world->voxel_to_world.end());
+    world["space"] = desc.volume.world->space;
+    d["world"] = world;
+  }
+  if (desc.volume.rescale) {
+    py::dict rescale;
+    rescale["slope"] = desc.volume.rescale->slope;
+    rescale["intercept"] = desc.volume.rescale->intercept;
+    d["rescale"] = rescale;
+  }
   if (partitioned) d["partition_dirs"] = info.partition_paths;
   py::list steps;
   for (const StepInfo& step : info.steps) steps.append(StepDict(step, partitioned));
@@ -207,14 +220,20 @@ py::dict Ingest(const PyStore& self, const py::object& source, int64_t timestep,
   return d;
 }
 
-PyMesh Query(const PyStore& self, int64_t timestep, double iso, bool normals, int threads, const std::string& io) {
+PyMesh Query(const PyStore& self, int64_t timestep, double iso, bool normals, int threads, const std::string& io,
+             const std::string& units) {
+  if (units != "voxel" && units != "world") {
+    ThrowStatus(Status::InvalidArgument("units '" + units + "': expected 'voxel' or 'world'"));
+  }
   const std::shared_ptr<const Step> step = OpenForQuery(self, timestep, iso, io);
   QueryOptions options;
   options.normals = normals;
   options.threads = threads;
   std::atomic<bool> cancel{false};
   MemoryMeshSink mesh;
-  CancellableSink sink(&mesh, cancel);
+  std::unique_ptr<MeshSink> world;
+  if (units == "world") world = ValueOrThrow(NewWorldUnitsMeshSink(&mesh, VoxelToWorld(step->info())));
+  CancellableSink sink(world ? world.get() : &mesh, cancel);
   QueryStats stats;
   ThrowIfError(CallInBackground([&] { return QueryIsosurface(*step, iso, options, &sink, &stats); }, cancel));
   PyMesh out = WrapMesh(mesh.TakeMesh());
@@ -299,9 +318,10 @@ void BindStore(py::module_& m) {
            "leaving the store as it was) and once more with done == total after the step is published. "
            "Returns a dict of figures.")
       .def("query", &Query, py::arg("timestep"), py::arg("iso"), py::kw_only(), py::arg("normals") = false,
-           py::arg("threads") = 0, py::arg("io") = "direct",
-           "The isosurface value >= iso of a time step as a Mesh (voxel space). io: how bricks are read, 'direct' "
-           "(as the CLI), 'mmap' or 'buffered'.")
+           py::arg("threads") = 0, py::arg("io") = "direct", py::arg("units") = "voxel",
+           "The isosurface value >= iso of a time step as a Mesh. io: how bricks are read, 'direct' (as the CLI), "
+           "'mmap' or 'buffered'. units: 'voxel' (grid indices) or 'world' (through info()['world'], as "
+           "`voxstore query --units world`).")
       .def("count", &Count, py::arg("timestep"), py::arg("isos"), py::kw_only(), py::arg("threads") = 0,
            py::arg("io") = "direct",
            "Counts the isosurface of each isovalue without keeping it: a list of dicts with the keys of "

@@ -8,6 +8,7 @@ voxstore_library(voxstore_query
   marching_cubes.cc
   mesh_merger.cc
   mesh_sink.cc
+  world_units_mesh_sink.cc
   mesh_writer.cc
   metacell_triangulator.cc
   obj_writer.cc

@@ -53,7 +53,7 @@ Result<std::unique_ptr<ObjWriter>> ObjWriter::ToFile(FileSystem* fs, const std::
 }
 
 Status ObjWriter::Assemble() {
-  static constexpr char kComment[] = "# voxstore isosurface in voxel space\n";
+  static constexpr char kComment[] = "# voxstore isosurface\n";
   VOXSTORE_RETURN_IF_ERROR(Write(kComment, sizeof kComment - 1));
   std::string text;
   // A batch of `v` (offset 0) or `vn` (offset 12) lines from the vertex records.

@@ -24,7 +24,7 @@ Result<std::unique_ptr<PlyWriter>> PlyWriter::ToStream(FileSystem* fs, const std
 
 Status PlyWriter::Assemble() {
   std::string header =
-      "ply\nformat binary_little_endian 1.0\ncomment voxstore isosurface in voxel space\nelement vertex " +
+      "ply\nformat binary_little_endian 1.0\ncomment voxstore isosurface\nelement vertex " +
       std::to_string(vertices()) + "\nproperty float x\nproperty float y\nproperty float z\n";
   if (normals()) header += "property float nx\nproperty float ny\nproperty float nz\n";
   header += "element face " + std::to_string(triangles()) + "\nproperty list uchar int vertex_indices\nend_header\n";

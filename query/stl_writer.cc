@@ -69,7 +69,7 @@ Status StlWriter::Assemble() {
   if (triangles() > kMaxTriangles) {
     return Status::Unsupported("more than " + std::to_string(kMaxTriangles) + " triangles; STL cannot count them");
   }
-  static constexpr char kTitle[] = "binary STL: voxstore isosurface in voxel space";
+  static constexpr char kTitle[] = "binary STL: voxstore isosurface";
   char header[84] = {};
   std::memcpy(header, kTitle, sizeof kTitle - 1);
   StoreLE<uint32_t>(header + 80, static_cast<uint32_t>(triangles()));

@@ -87,6 +87,25 @@ std::string JoinNumbers(const std::vector<uint64_t>& values) {
   return out;
 }
 
+// What the ingest kept of the source beyond the grid: where it placed the voxels, and the rescale.
+void PrintSourceMetadata(const VolumeInfo& volume, std::ostream& out) {
+  if (volume.world) {
+    const auto& a = volume.world->voxel_to_world;
+    out << "world" << (volume.world->space.empty() ? "" : " (" + volume.world->space + ")")
+        << ": voxel (i, j, k) at";
+    for (int row = 0; row < 3; ++row) {
+      out << (row == 0 ? " (" : ", ");
+      const double* m = &a[static_cast<size_t>(row * 4)];
+      out << m[0] << "i + " << m[1] << "j + " << m[2] << "k + " << m[3];
+    }
+    out << ")\n";
+  }
+  if (volume.rescale) {
+    out << "rescaled at ingest: sample = " << volume.rescale->slope << " * stored + " << volume.rescale->intercept
+        << "\n";
+  }
+}
+
 }  // namespace
 
 int RunInfo(const std::vector<std::string>& args, CommandContext& ctx) {
@@ -136,6 +155,10 @@ int RunInfo(const std::vector<std::string>& args, CommandContext& ctx) {
                         {"all_index_bytes", info->index_bytes},
                         {"store_bytes", info->store_bytes},
                         {"timesteps", nlohmann::json::array()}};
+    if (d.volume.world) {
+      j["world"] = {{"voxel_to_world", d.volume.world->voxel_to_world}, {"space", d.volume.world->space}};
+    }
+    if (d.volume.rescale) j["rescale"] = {{"slope", d.volume.rescale->slope}, {"intercept", d.volume.rescale->intercept}};
     if (verify) j["verified"] = true;
     if (partitioned) j["partition_dirs"] = info->partition_paths;
     for (size_t i = 0; i < info->steps.size(); ++i) {
@@ -153,6 +176,7 @@ int RunInfo(const std::vector<std::string>& args, CommandContext& ctx) {
           << ", spacing " << d.volume.spacing[0] << " " << d.volume.spacing[1] << " " << d.volume.spacing[2]
           << ", metacells of " << d.metacell_size << "^3 cells, compression " << CompressionName(d.compression) << ", "
           << steps->size() << " time step(s) (" << DescribeTimesteps(*steps) << ")\n";
+  PrintSourceMetadata(d.volume, ctx.out);
   ctx.out << "catalog " << FormatBytes(info->catalog_bytes) << " + indexes of all steps " << FormatBytes(info->index_bytes)
           << "; the whole store " << FormatBytes(info->store_bytes) << " on disk\n";
   if (partitioned) {

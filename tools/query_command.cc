@@ -11,8 +11,10 @@
 // its mesh goes to.
 #include <sched.h>
 
+#include <array>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <ostream>
 #include <thread>
 
@@ -48,6 +50,7 @@ struct QueryPlan {
   FileOptions file_options;
   QueryOptions query_options;
   const QueryImage* image = nullptr;  // --image: rasterized on the way to the sink
+  std::optional<std::array<double, 12>> voxel_to_world;  // --units world: meshes through it
   bool several() const { return steps.size() * isos.size() > 1; }
 };
 
@@ -141,11 +144,18 @@ Status RunOneQuery(const QueryPlan& plan, Communicator& comm, CommandContext& ct
   const std::string mesh = MeshPath(plan.out, plan.several(), figures->timestep, figures->iso);
   auto sink = MakeRankSink(plan, ctx, comm.rank(), mesh);
   VOXSTORE_RETURN_IF_ERROR(AgreeOnStatus(comm, kTagPiecesIndex, sink.status()));
-  std::unique_ptr<RasterizingMeshSink> raster = plan.image ? plan.image->MakeSink(sink->get()) : nullptr;
+  std::unique_ptr<MeshSink> world;  // --units world, inside the image's sink: the image stays in voxel space
+  if (plan.voxel_to_world && !plan.count_only) {
+    auto opened = NewWorldUnitsMeshSink(sink->get(), *plan.voxel_to_world);
+    if (!opened.ok()) return opened.status();
+    world = std::move(*opened);
+  }
+  MeshSink* mesh_sink = world ? world.get() : sink->get();
+  std::unique_ptr<RasterizingMeshSink> raster = plan.image ? plan.image->MakeSink(mesh_sink) : nullptr;
   if (plan.drop_cache) step.bricks->DropCache();
   const std::string piece = RankPiecePath(plan, mesh, comm.rank());
   Status s = query::RunDistributedQuery(comm, step, figures->iso, plan.query_options,
-                                        raster ? raster.get() : sink->get(), &figures->result);
+                                        raster ? raster.get() : mesh_sink, &figures->result);
   if (s.ok() && raster) {
     render::CompositeStats composite;
     s = plan.image->Write(ctx.fs, raster.get(), &comm, &composite);
@@ -230,7 +240,7 @@ Status RunRanksInProcess(const QueryPlan& plan, int ranks, CommandContext& ctx) 
 
 int RunQuery(const std::vector<std::string>& args, CommandContext& ctx) {
   po::options_description options("query options");
-  std::string timesteps, isos, io, budget;
+  std::string timesteps, isos, io, budget, units;
   QueryPlan plan;
   options.add_options()
       ("store", po::value(&plan.store)->required(), "store directory")
@@ -243,6 +253,8 @@ int RunQuery(const std::vector<std::string>& args, CommandContext& ctx) {
       ("gather", po::bool_switch(&plan.gather), "partitioned store: gather the ranks' pieces into the one mesh OUT")
       ("count-only", po::bool_switch(&plan.count_only), "count triangles, write nothing (the default without --out)")
       ("normals", po::bool_switch(&plan.query_options.normals), "write per-vertex normals from the gradient")
+      ("units", po::value(&units)->default_value("voxel"), "mesh coordinates: voxel (grid indices) or world (the "
+                                                           "source's spacing, origin and orientation; `info` shows them)")
       ("io", po::value(&io)->default_value("direct"), "brick reads: direct, mmap or buffered")
       ("drop-cache", po::bool_switch(&plan.drop_cache), "drop the brick file's cached pages before each query (cold cache)")
       ("threads", po::value(&plan.query_options.threads)->default_value(0), "triangulation threads per rank (0 = all cores; ranks on one machine share them, and a rank bound to cores uses only those)")
@@ -282,6 +294,11 @@ int RunQuery(const std::vector<std::string>& args, CommandContext& ctx) {
   auto description = (*store)->Describe();
   if (!description.ok()) return ReportError("query", description.status(), ctx);
   const ScalarType type = description->volume.type;
+  if (units == "world") {
+    plan.voxel_to_world = VoxelToWorld(description->volume);
+  } else if (units != "voxel") {
+    return ReportError("query", Status::InvalidArgument("--units '" + units + "': expected voxel or world"), ctx);
+  }
   for (double iso : plan.isos) {
     if (Status s = ValidateIsovalue(iso, type); !s.ok()) return ReportError("query", s, ctx);
   }

@@ -14,6 +14,7 @@
 // Thread safety: any number of queries may run at once on one Step, each with its own sink.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -95,6 +96,13 @@ class MemoryMeshSink final : public MeshSink {
 // files beside `path` (a mesh may exceed memory) and publishes `path` atomically in Finish(); a
 // sink destroyed without Finish() removes everything it wrote. `fs` must outlive the sink.
 Result<std::unique_ptr<MeshSink>> OpenMeshFile(const std::string& path, bool normals, FileSystem* fs = nullptr);
+
+// A sink that forwards to `inner` (not owned; it must outlive this one) a mesh in world units:
+// each vertex p becomes A · (p, 1) for the 3 × 4 row-major affine `voxel_to_world`
+// (VoxelToWorld(step.info()), voxstore/volume_info.h), each normal n the normalised A⁻ᵀ n, and
+// where A mirrors (det < 0) each triangle's winding is reversed so the faces keep their side.
+// kInvalidArgument when A is singular.
+Result<std::unique_ptr<MeshSink>> NewWorldUnitsMeshSink(MeshSink* inner, const std::array<double, 12>& voxel_to_world);
 
 struct QueryOptions {
   bool normals = false;                  // per-vertex normals from the gradient

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import voxstore
-from conftest import cli, read_ply, sphere, write_raw
+from conftest import cli, cli_json, read_ply, sphere, write_raw
 
 
 @pytest.fixture
@@ -181,3 +181,28 @@ def test_mesh_counts_equal_vtk_flying_edges(tmp):
         mesh = store.query(0, iso)
         assert mesh.triangle_count > 0
         assert (mesh.triangle_count, mesh.vertex_count) == (fe["triangles"], fe["vertices"]), iso
+
+
+def test_world_units_equal_the_cli_and_info_shows_the_sources_frame(tmp):
+    nib = pytest.importorskip("nibabel", reason="python3-nibabel is not installed")
+    volume = np.asarray(voxstore.synth("marschner-lobb", (26, 22, 20), "uint8"))  # [z, y, x]
+    affine = np.array([[0, -1.5, 0, 30], [0.9, 0, 0, -12], [0, 0, 2.0, 4], [0, 0, 0, 1]])
+    path = os.path.join(tmp, "ml.nii")
+    nib.save(nib.Nifti1Image(volume.transpose(), affine), path)  # nibabel indexes [x, y, z]
+    store = voxstore.Store.create(os.path.join(tmp, "world.vox"))
+    store.ingest(path, timestep=0)
+    info = store.info()
+    assert info["world"]["space"] == "RAS"
+    np.testing.assert_allclose(np.reshape(info["world"]["voxel_to_world"], (3, 4)), affine[:3])
+    assert info["world"] == cli_json("info", "--store", store.path, "--json")["world"]
+    ply = os.path.join(tmp, "world.ply")
+    cli("query", "--store", store.path, "--iso", 100, "--units", "world", "--normals", "--out", ply)
+    vertices, faces, normals = read_ply(ply)
+    mesh = store.query(0, 100, normals=True, units="world")
+    np.testing.assert_array_equal(mesh.vertices, vertices)
+    np.testing.assert_array_equal(mesh.faces, faces)
+    np.testing.assert_array_equal(mesh.normals, normals)
+    voxel = store.query(0, 100)
+    np.testing.assert_allclose(mesh.vertices, voxel.vertices @ affine[:3, :3].T + affine[:3, 3], atol=1e-4)
+    with pytest.raises(voxstore.InvalidArgumentError, match="units 'feet'"):
+        store.query(0, 100, units="feet")

@@ -6,6 +6,12 @@
 
 namespace voxstore {
 
+std::array<double, 12> VoxelToWorld(const VolumeInfo& info) {
+  if (info.world) return info.world->voxel_to_world;
+  const auto& s = info.spacing;
+  return {s[0], 0, 0, 0, 0, s[1], 0, 0, 0, 0, s[2], 0};
+}
+
 std::string DimsToString(const Dims& d) {
   return std::to_string(d.x) + "x" + std::to_string(d.y) + "x" + std::to_string(d.z);
 }

@@ -72,7 +72,27 @@ class GdcmMessages {
 struct Slice {
   std::string file;
   double position = 0;  // along the slice normal
+  std::array<double, 3> patient_position{};  // ImagePositionPatient: the centre of its first pixel
 };
+
+// Patient coordinates (LPS) of voxel (i, j, k): the first slice's ImagePositionPatient plus i
+// columns along the row direction, j rows along the column direction (ImageOrientationPatient,
+// PixelSpacing) and k slices along the step from the first sorted slice to the last.
+WorldFrame PatientFrame(const std::vector<double>& orientation, const std::array<double, 3>& spacing,
+                        const std::vector<Slice>& slices) {
+  const std::array<double, 3>& first = slices.front().patient_position;
+  const std::array<double, 3>& last = slices.back().patient_position;
+  const double steps = static_cast<double>(slices.size() - 1);
+  WorldFrame frame{.space = "LPS"};
+  for (size_t row = 0; row < 3; ++row) {
+    double* m = &frame.voxel_to_world[row * 4];
+    m[0] = orientation[row] * spacing[0];
+    m[1] = orientation[3 + row] * spacing[1];
+    m[2] = (last[row] - first[row]) / steps;
+    m[3] = first[row];
+  }
+  return frame;
+}
 
 class DicomSeriesSource final : public VolumeSource {
  public:
@@ -222,7 +242,8 @@ Result<std::unique_ptr<VolumeSource>> OpenDicomSeriesSource(const std::string& d
     }
     const std::vector<double> position = Numbers(value(file, kPosition));
     if (position.size() != 3) return Status::Corruption(file + ": ImagePositionPatient: expected 3 numbers");
-    slices.push_back({file, position[0] * normal[0] + position[1] * normal[1] + position[2] * normal[2]});
+    slices.push_back({file, position[0] * normal[0] + position[1] * normal[1] + position[2] * normal[2],
+                      {position[0], position[1], position[2]}});
   }
   std::sort(slices.begin(), slices.end(),
             [](const Slice& a, const Slice& b) { return a.position < b.position; });
@@ -238,6 +259,7 @@ Result<std::unique_ptr<VolumeSource>> OpenDicomSeriesSource(const std::string& d
     }
   }
   info.spacing[2] = mean_gap;
+  info.world = PatientFrame(orientation, info.spacing, slices);
   const std::string uid = by_series.size() > 1 || !series.empty() ? " series " + series : "";
   std::string description = "dicom " + directory + uid + " (" + std::to_string(slices.size()) + " slices)";
   auto source = std::make_unique<DicomSeriesSource>(std::move(slices), info, description);

@@ -89,6 +89,18 @@ Status CheckRank(FileSystem* fs, const std::string& header) {
   return valid(rank) ? Status::Ok() : bad("NIfTI-2", rank);
 }
 
+// The affine nibabel calls the image's: the sform where its code is set, else the qform; none
+// (no world) when neither is.
+std::optional<WorldFrame> WorldOf(const nifti_image& nim) {
+  const nifti_dmat44* m = nim.sform_code > 0 ? &nim.sto_xyz : nim.qform_code > 0 ? &nim.qto_xyz : nullptr;
+  if (m == nullptr) return std::nullopt;
+  WorldFrame frame{.space = "RAS"};
+  for (int row = 0; row < 3; ++row) {
+    for (int col = 0; col < 4; ++col) frame.voxel_to_world[static_cast<size_t>(row * 4 + col)] = m->m[row][col];
+  }
+  return frame;
+}
+
 }  // namespace
 
 Result<std::unique_ptr<VolumeSource>> OpenNiftiSource(FileSystem* fs, const std::string& path,
@@ -123,6 +135,7 @@ Result<std::unique_ptr<VolumeSource>> OpenNiftiSource(FileSystem* fs, const std:
   info.dims = Dims{nim->nx, nim->ny, nim->nz};
   VOXSTORE_RETURN_IF_ERROR(ValidateDims(info.dims, path + ": dim[1..3]"));
   info.spacing = {Spacing(nim->pixdim[1]), Spacing(nim->pixdim[2]), Spacing(nim->pixdim[3])};
+  info.world = WorldOf(*nim);
 
   DataLayout data;
   data.path = nim->iname;

@@ -80,6 +80,7 @@ class RescaledSource final : public VolumeSource {
         intercept_(intercept),
         description_(std::move(description)) {
     info_.type = RescaledType(stored_->info().type, slope, intercept, stored_bits);
+    info_.rescale = ValueRescale{slope_, intercept_};
   }
 
   const VolumeInfo& info() const override { return info_; }

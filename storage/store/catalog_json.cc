@@ -36,13 +36,17 @@ class FieldReader {
     if (!v->is_string()) return Error(prefix + key, "must be a string");
     return v->get<std::string>();
   }
-  // An array of exactly three numbers.
-  Result<std::array<double, 3>> Triple(const Json& obj, const std::string& key) const {
-    VOXSTORE_ASSIGN_OR_RETURN(const Json* v, Get(obj, key, key));
-    const bool ok = v->is_array() && v->size() == 3 &&
-                    std::all_of(v->begin(), v->end(), [](const Json& e) { return e.is_number(); });
-    if (!ok) return Error(key, "must be an array of 3 numbers");
-    return std::array<double, 3>{(*v)[0].get<double>(), (*v)[1].get<double>(), (*v)[2].get<double>()};
+  // An array of exactly N finite numbers.
+  template <size_t N>
+  Result<std::array<double, N>> Numbers(const Json& obj, const std::string& key, const std::string& prefix = "") const {
+    VOXSTORE_ASSIGN_OR_RETURN(const Json* v, Get(obj, key, prefix + key));
+    const bool ok = v->is_array() && v->size() == N && std::all_of(v->begin(), v->end(), [](const Json& e) {
+      return e.is_number() && std::isfinite(e.get<double>());
+    });
+    if (!ok) return Error(prefix + key, "must be an array of " + std::to_string(N) + " finite numbers");
+    std::array<double, N> numbers;
+    for (size_t i = 0; i < N; ++i) numbers[i] = (*v)[i].get<double>();
+    return numbers;
   }
 
  private:
@@ -63,7 +67,7 @@ Result<StoreDescription> ParseDescription(const Json& j, const FieldReader& r) {
   if (!scalar) return r.Error("type", "must be one of uint8, uint16, int16, float32 (got '" + type + "')");
   d.volume.type = *scalar;
 
-  VOXSTORE_ASSIGN_OR_RETURN(d.volume.spacing, r.Triple(j, "spacing"));
+  VOXSTORE_ASSIGN_OR_RETURN(d.volume.spacing, r.Numbers<3>(j, "spacing"));
   for (double s : d.volume.spacing) {
     if (!(std::isfinite(s) && s > 0)) return r.Error("spacing", "must hold 3 positive numbers");
   }
@@ -82,6 +86,18 @@ Result<StoreDescription> ParseDescription(const Json& j, const FieldReader& r) {
   const auto c = ParseCompression(compression);
   if (!c) return r.Error("compression", "must be none or zstd (got '" + compression + "')");
   d.compression = *c;
+  // Source metadata (optional: a store of a raw volume has none).
+  if (auto world = j.find("world"); world != j.end()) {
+    if (!world->is_object()) return r.Error("world", "must be an object");
+    WorldFrame frame;
+    VOXSTORE_ASSIGN_OR_RETURN(frame.voxel_to_world, r.Numbers<12>(*world, "voxel_to_world", "world."));
+    VOXSTORE_ASSIGN_OR_RETURN(frame.space, r.String(*world, "space", "world."));
+    d.volume.world = std::move(frame);
+  }
+  if (auto rescale = j.find("rescale"); rescale != j.end()) {
+    VOXSTORE_ASSIGN_OR_RETURN(const auto pair, r.Numbers<2>(j, "rescale"));
+    d.volume.rescale = ValueRescale{pair[0], pair[1]};
+  }
   return d;
 }
 
@@ -129,6 +145,8 @@ std::string CatalogToJson(const CatalogContents& contents) {
   j["dims"] = {d.volume.dims.x, d.volume.dims.y, d.volume.dims.z};
   j["type"] = std::string(ScalarTypeName(d.volume.type));
   j["spacing"] = {d.volume.spacing[0], d.volume.spacing[1], d.volume.spacing[2]};
+  if (d.volume.world) j["world"] = {{"voxel_to_world", d.volume.world->voxel_to_world}, {"space", d.volume.world->space}};
+  if (d.volume.rescale) j["rescale"] = {d.volume.rescale->slope, d.volume.rescale->intercept};
   j["metacell_size"] = d.metacell_size;
   j["partitions"] = d.partitions;
   j["compression"] = std::string(CompressionName(d.compression));

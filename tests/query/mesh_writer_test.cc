@@ -93,11 +93,11 @@ TEST(MeshWriterTest, StlLooksUpVerticesBeyondItsPageCache) {
 TEST(MeshWriterTest, ObjListsVerticesThenOneBasedFaces) {
   auto fs = NewMemoryFileSystem();
   EXPECT_EQ(Write(fs.get(), "m.obj", false),
-            "# voxstore isosurface in voxel space\n"
+            "# voxstore isosurface\n"
             "v 0 0 2\nv 1 0 2\nv 1 1 2\nv 0 1 2\n"
             "f 1 2 3\nf 1 3 4\n");
   EXPECT_EQ(Write(fs.get(), "n.obj", true),
-            "# voxstore isosurface in voxel space\n"
+            "# voxstore isosurface\n"
             "v 0 0 2\nv 1 0 2\nv 1 1 2\nv 0 1 2\n"
             "vn 0 0 1\nvn 0 0 1\nvn 0 0 1\nvn 0 0 1\n"
             "f 1//1 2//2 3//3\nf 1//1 3//3 4//4\n");
@@ -137,7 +137,7 @@ TEST(MeshWriterTest, AnEmptyMeshIsAValidFileOfEveryFormat) {
     ASSERT_TRUE((*writer)->Finish().ok()) << path;
   }
   EXPECT_EQ(ReadFileToString(fs.get(), "e.stl").value().size(), 84u);
-  EXPECT_EQ(ReadFileToString(fs.get(), "e.obj").value(), "# voxstore isosurface in voxel space\n");
+  EXPECT_EQ(ReadFileToString(fs.get(), "e.obj").value(), "# voxstore isosurface\n");
   const std::string glb = ReadFileToString(fs.get(), "e.glb").value();
   EXPECT_EQ(Load<uint32_t>(glb, 8), glb.size());
   EXPECT_EQ(glb.size(), 20 + Load<uint32_t>(glb, 12));  // no BIN chunk

@@ -128,7 +128,7 @@ TEST(PlyWriterTest, WritesTheDesignHeader) {
   ASSERT_TRUE(WriteMesh(RandomMesh(5, 2, true, 2), writer->get()).ok());
   const std::string bytes = ReadFileToString(fs.get(), "m.ply").value();
   const std::string header =
-      "ply\nformat binary_little_endian 1.0\ncomment voxstore isosurface in voxel space\nelement vertex 5\n"
+      "ply\nformat binary_little_endian 1.0\ncomment voxstore isosurface\nelement vertex 5\n"
       "property float x\nproperty float y\nproperty float z\nproperty float nx\nproperty float ny\n"
       "property float nz\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n";
   ASSERT_EQ(bytes.substr(0, header.size()), header);

@@ -36,4 +36,10 @@ add_test(NAME nifti_tiff_ingest_test
          COMMAND ${VOXSTORE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/nifti_tiff_ingest_test.py $<TARGET_FILE:voxstore>
                  ${CMAKE_CURRENT_BINARY_DIR}/nifti_tiff_ingest_test.work)
 set_tests_properties(nifti_tiff_ingest_test PROPERTIES LABELS "tools;slow" SKIP_RETURN_CODE 77)
+# `info`'s world frame and rescale and `query --units world`, against nibabel's affine and the
+# patient coordinates of a pydicom-written series (Python; exit code 77 = a module is missing).
+add_test(NAME world_units_test
+         COMMAND ${VOXSTORE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/world_units_test.py $<TARGET_FILE:voxstore>
+                 ${CMAKE_CURRENT_BINARY_DIR}/world_units_test.work ${PROJECT_SOURCE_DIR}/tests/storage/sources)
+set_tests_properties(world_units_test PROPERTIES LABELS tools SKIP_RETURN_CODE 77)
 voxstore_test(info_command_test info_command_test.cc voxstore_tools nlohmann_json::nlohmann_json)

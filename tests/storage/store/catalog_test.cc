@@ -159,6 +159,50 @@ TEST_F(CatalogTest, ADirectoryThatIsNotAStoreIsNamed) {
             "/data/none: not a voxstore store (no such directory)");
 }
 
+TEST_F(CatalogTest, KeepsTheSourcesWorldFrameAndRescale) {
+  StoreDescription d = Description();
+  d.volume.world = WorldFrame{{-0.8, 0.1, 0, 12.5, 0, 1.1, 0.3, -40, 0, 0, 2.5, 7.25}, "RAS"};
+  d.volume.rescale = ValueRescale{0.5, -1024};
+  ASSERT_TRUE(Catalog::Create(fs_.get(), dir_, d).ok());
+  auto opened = Catalog::Open(fs_.get(), dir_);
+  ASSERT_TRUE(opened.ok()) << opened.status().message();
+  EXPECT_EQ(opened->description().volume.world, d.volume.world);
+  EXPECT_EQ(opened->description().volume.rescale, d.volume.rescale);
+  EXPECT_EQ(VoxelToWorld(opened->description().volume), d.volume.world->voxel_to_world);
+
+  const std::string path = JoinPath(dir_, "catalog.json");
+  auto text = ReadFileToString(fs_.get(), path);
+  ASSERT_TRUE(text.ok());
+  const std::pair<std::string, std::string> cases[] = {
+      {"\"voxel_to_world\": [", "\"voxel_to_world\": [\"x\", "},
+      {"\"space\": \"RAS\"", "\"space\": 3"},
+      {"\"rescale\": [", "\"rescale\": [1, "},
+  };
+  const std::string wants[] = {path + ": field 'world.voxel_to_world' must be an array of 12 finite numbers",
+                               path + ": field 'world.space' must be a string",
+                               path + ": field 'rescale' must be an array of 2 finite numbers"};
+  for (size_t i = 0; i < std::size(cases); ++i) {
+    std::string t = *text;
+    const size_t at = t.find(cases[i].first);
+    ASSERT_NE(at, std::string::npos) << cases[i].first << " in " << t;
+    t.replace(at, cases[i].first.size(), cases[i].second);
+    ASSERT_TRUE(WriteFileAtomically(fs_.get(), path, t).ok());
+    auto r = Catalog::Open(fs_.get(), dir_);
+    ASSERT_FALSE(r.ok()) << wants[i];
+    EXPECT_EQ(r.status().message(), wants[i]);
+  }
+}
+
+TEST_F(CatalogTest, AStoreWithoutSourceMetadataHasVoxelTimesSpacingAsItsWorld) {
+  ASSERT_TRUE(Catalog::Create(fs_.get(), dir_, Description()).ok());
+  auto opened = Catalog::Open(fs_.get(), dir_);
+  ASSERT_TRUE(opened.ok());
+  EXPECT_FALSE(opened->description().volume.world.has_value());
+  EXPECT_FALSE(opened->description().volume.rescale.has_value());
+  EXPECT_EQ(VoxelToWorld(opened->description().volume),
+            (std::array<double, 12>{1.0, 0, 0, 0, 0, 0.5, 0, 0, 0, 0, 2.25, 0}));
+}
+
 TEST_F(CatalogTest, BadCatalogJsonNamesTheFileAndTheField) {
   auto catalog = Catalog::Create(fs_.get(), dir_, Description());
   ASSERT_TRUE(catalog.ok());
