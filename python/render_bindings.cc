@@ -61,8 +61,8 @@ PyFrame WrapFrame(Frame frame) {
   return out;
 }
 
-// tf: a dict (the JSON object), "preset:NAME", or the path of a JSON file.
-TransferFunction ToTransferFunction(const py::object& tf) {
+// tf: a dict (the JSON object), "preset:NAME" (for samples of `type`), or the path of a JSON file.
+TransferFunction ToTransferFunction(const py::object& tf, ScalarType type) {
   if (py::isinstance<py::dict>(tf)) {
     const std::string json = py::str(py::module_::import("json").attr("dumps")(tf));
     return ValueOrThrow(TransferFunction::FromJson(json, "tf"));
@@ -70,7 +70,7 @@ TransferFunction ToTransferFunction(const py::object& tf) {
   if (!py::isinstance<py::str>(tf)) ThrowStatus(Status::InvalidArgument("tf: expected a dict, 'preset:NAME' or a path"));
   const std::string text = py::str(tf);
   constexpr std::string_view kPreset = "preset:";
-  if (text.rfind(kPreset, 0) == 0) return ValueOrThrow(TransferFunction::Preset(std::string_view(text).substr(kPreset.size())));
+  if (text.rfind(kPreset, 0) == 0) return ValueOrThrow(TransferFunction::Preset(std::string_view(text).substr(kPreset.size()), type));
   const std::string json = ValueOrThrow(ReadFileToString(DefaultFileSystem(), text));
   return ValueOrThrow(TransferFunction::FromJson(json, text));
 }
@@ -130,7 +130,7 @@ class PyRenderer {
           cancel));
     } else {
       if (tf.is_none()) ThrowStatus(Status::InvalidArgument("tf: required with mode='dvr'"));
-      const TransferFunction function = ToTransferFunction(tf);
+      const TransferFunction function = ToTransferFunction(tf, renderer_->info().type);
       const DvrOptions options{step, ert, epsilon, k.value_or(55), block, preintegrate, shading, threads};
       ThrowIfError(CallInBackground(
           [&] {

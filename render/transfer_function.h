@@ -149,9 +149,9 @@ class StepAlphaTable {
 // field, e.g. "tf.json: widgets[2].center: expected 2 numbers".
 Result<TransferFunction> ParseTransferFunctionJson(std::string_view json, const std::string& what);
 
-// Built-in presets (render/README.md): "ct-bone", "ct-skin" (CT as value = HU + 1024, uint16) and
-// "rmi" (the uint8 Richtmyer–Meshkov mixing field).
+// Built-in presets (render/README.md): "ct-bone", "ct-skin" (defined in HU, their values moved by
+// `hounsfield_offset`, the sample value of 0 HU) and "rmi" (the uint8 Richtmyer–Meshkov mixing field).
 std::vector<std::string> TransferFunctionPresetNames();
-Result<TransferFunction> PresetTransferFunction(std::string_view name);
+Result<TransferFunction> PresetTransferFunction(std::string_view name, double hounsfield_offset);
 
 }  // namespace voxstore::render

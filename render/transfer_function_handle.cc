@@ -14,9 +14,14 @@ Result<TransferFunction> TransferFunction::FromJson(std::string_view json, const
   return TransferFunction(std::make_shared<const render::TransferFunction>(std::move(parsed)));
 }
 
-Result<TransferFunction> TransferFunction::Preset(std::string_view name) {
-  VOXSTORE_ASSIGN_OR_RETURN(render::TransferFunction preset, render::PresetTransferFunction(name));
+Result<TransferFunction> TransferFunction::Preset(std::string_view name, ScalarType type) {
+  VOXSTORE_ASSIGN_OR_RETURN(render::TransferFunction preset,
+                            render::PresetTransferFunction(name, HounsfieldOffset(type)));
   return TransferFunction(std::make_shared<const render::TransferFunction>(std::move(preset)));
+}
+
+double HounsfieldOffset(ScalarType type) {
+  return type == ScalarType::kUint8 || type == ScalarType::kUint16 ? 1024 : 0;
 }
 
 std::vector<std::string> TransferFunction::PresetNames() { return render::TransferFunctionPresetNames(); }

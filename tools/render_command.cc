@@ -171,11 +171,11 @@ int WriteAndReport(const RenderArgs& a, const std::vector<Frame>& frames, Comman
   return 0;
 }
 
-// --tf FILE or --tf preset:NAME.
-Result<TransferFunction> LoadTransferFunction(const std::string& tf, CommandContext& ctx) {
+// --tf FILE or --tf preset:NAME (for samples of `type`).
+Result<TransferFunction> LoadTransferFunction(const std::string& tf, ScalarType type, CommandContext& ctx) {
   if (tf.empty()) return Status::InvalidArgument("--tf: required with --mode dvr (a JSON file or preset:NAME)");
   constexpr std::string_view kPreset = "preset:";
-  if (tf.rfind(kPreset, 0) == 0) return TransferFunction::Preset(std::string_view(tf).substr(kPreset.size()));
+  if (tf.rfind(kPreset, 0) == 0) return TransferFunction::Preset(std::string_view(tf).substr(kPreset.size()), type);
   VOXSTORE_ASSIGN_OR_RETURN(std::string text, ReadFileToString(ctx.fs, tf));
   return TransferFunction::FromJson(text, tf);
 }
@@ -194,7 +194,7 @@ Result<std::vector<Frame>> RenderFrames(const RenderArgs& a, const std::function
 Result<std::vector<Frame>> RenderRequested(const RenderArgs& a, Renderer& renderer, const Camera& camera, int block,
                                            CommandContext& ctx) {
   if (a.mode == "dvr") {
-    VOXSTORE_ASSIGN_OR_RETURN(TransferFunction tf, LoadTransferFunction(a.tf, ctx));
+    VOXSTORE_ASSIGN_OR_RETURN(TransferFunction tf, LoadTransferFunction(a.tf, renderer.info().type, ctx));
     const DvrOptions options{a.step, a.ert, a.epsilon, a.k, block, a.preintegrate, a.shading, a.threads};
     return RenderFrames(a, [&] { return renderer.RenderDvr(camera, tf, options); });
   }

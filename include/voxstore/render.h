@@ -26,6 +26,7 @@
 #include "voxstore/camera.h"
 #include "voxstore/image.h"
 #include "voxstore/progress.h"
+#include "voxstore/scalar_type.h"
 #include "voxstore/status.h"
 #include "voxstore/store.h"
 #include "voxstore/volume_info.h"
@@ -43,8 +44,10 @@ class TransferFunction {
  public:
   // Parses the JSON text; errors name `what` (a file name) and the field.
   static Result<TransferFunction> FromJson(std::string_view json, const std::string& what);
-  // A built-in preset by name (PresetNames()); kInvalidArgument listing them otherwise.
-  static Result<TransferFunction> Preset(std::string_view name);
+  // A built-in preset by name (PresetNames()) for samples of `type`: the CT presets (ct-bone,
+  // ct-skin) are defined in Hounsfield units and moved to HounsfieldOffset(type). kNotFound listing
+  // the names otherwise.
+  static Result<TransferFunction> Preset(std::string_view name, ScalarType type);
   static std::vector<std::string> PresetNames();
 
   // Whether it depends on the gradient magnitude (2D): the renderer then pages gradient blocks too.
@@ -56,6 +59,11 @@ class TransferFunction {
   explicit TransferFunction(std::shared_ptr<const render::TransferFunction> function);
   std::shared_ptr<const render::TransferFunction> function_;
 };
+
+// The sample value of 0 HU that the CT presets assume for samples of `type`: 1024 for unsigned
+// ones (uint8, uint16: air, −1000 HU, cannot be stored, so CT is kept as HU + 1024, as in the
+// Visible Human CT volumes), 0 for signed ones (int16, float32: DICOM and NIfTI rescaled to HU).
+double HounsfieldOffset(ScalarType type);
 
 // Block size 0 = auto: isosurfaces pick 4 for close views and 8 otherwise (§5.3.2), DVR always 8.
 struct IsosurfaceOptions {

@@ -173,11 +173,11 @@ TEST(DvrTransferFunctionTest, MalformedFilesNameTheField) {
 
 TEST(DvrTransferFunctionTest, PresetsParse) {
   for (const std::string& name : TransferFunctionPresetNames()) {
-    auto tf = PresetTransferFunction(name);
+    auto tf = PresetTransferFunction(name, 1024);
     EXPECT_TRUE(tf.ok()) << name << ": " << tf.status().message();
   }
   EXPECT_EQ(TransferFunctionPresetNames().size(), 3u);
-  auto unknown = PresetTransferFunction("nope");
+  auto unknown = PresetTransferFunction("nope", 0);
   ASSERT_FALSE(unknown.ok());
   EXPECT_NE(unknown.status().message().find("ct-bone"), std::string::npos);
 }

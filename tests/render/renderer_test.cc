@@ -145,13 +145,13 @@ TEST_F(RendererTest, AProgressStopsTheFrame) {
   // The renderer stays usable.
   EXPECT_TRUE(renderer->RenderIsosurface(View(ViewKind::kFar), {.iso = 131.5}).ok());
   CancelAfter never(~uint64_t{0});
-  EXPECT_TRUE(renderer->RenderDvr(View(ViewKind::kFar), TransferFunction::Preset("rmi").value(), {}, &never).ok());
+  EXPECT_TRUE(renderer->RenderDvr(View(ViewKind::kFar), TransferFunction::Preset("rmi", ScalarType::kUint8).value(), {}, &never).ok());
   EXPECT_GT(never.total(), 0u);
 }
 
 TEST_F(RendererTest, FramesFromSeveralThreadsEqualOneAtATime) {
   auto renderer = Open();
-  const auto tf = TransferFunction::Preset("rmi").value();
+  const auto tf = TransferFunction::Preset("rmi", ScalarType::kUint8).value();
   const Camera far = View(ViewKind::kFar), close = View(ViewKind::kClose, 60, 10);
   const Image iso_far = renderer->RenderIsosurface(far, {.iso = 131.5}).value().image;
   const Image dvr_close = renderer->RenderDvr(close, tf, {}).value().image;
@@ -191,7 +191,7 @@ TEST_F(RendererTest, BadArgumentsAreOneLineErrors) {
   const auto tf = TransferFunction::FromJson(kWidgets, "widgets").value();
   EXPECT_FALSE(renderer->RenderDvr(camera, tf, {.preintegrate = true}).ok());
   EXPECT_FALSE(TransferFunction::FromJson("{", "tf.json").ok());
-  EXPECT_EQ(TransferFunction::Preset("nope").status().code(), Status::Code::kNotFound);
+  EXPECT_EQ(TransferFunction::Preset("nope", ScalarType::kUint8).status().code(), Status::Code::kNotFound);
   EXPECT_FALSE(Renderer::Open(nullptr).ok());
 }
 
