@@ -1,7 +1,9 @@
 #include "storage/sources/nrrd_source.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <numeric>
 #include <optional>
 #include <string_view>
 #include <utility>
@@ -20,7 +22,9 @@ struct NrrdFields {
   HeaderField<Codec> encoding;
   HeaderField<Endian> endian;
   HeaderField<std::vector<double>> spacings;
-  HeaderField<std::vector<double>> direction_norms;  // NaN for a "none" axis
+  HeaderField<std::vector<std::vector<double>>> directions;  // per axis; empty for a "none" axis
+  HeaderField<std::vector<double>> space_origin;
+  HeaderField<std::string> space;
   HeaderField<int64_t> byte_skip;
   HeaderField<std::string> data_file;
 };
@@ -51,14 +55,15 @@ std::optional<ScalarType> ParseNrrdType(std::string_view name) {
 }
 
 // "(1,0,0) (0,1,0) none" → the vectors' norms, NaN for "none"; nullopt when malformed.
-std::optional<std::vector<double>> ParseDirectionNorms(std::string_view text) {
-  std::vector<double> norms;
+// "(1,0,0) none (0,2,0)": one vector per axis, empty for "none".
+std::optional<std::vector<std::vector<double>>> ParseVectors(std::string_view text) {
+  std::vector<std::vector<double>> vectors;
   size_t i = 0;
   while (true) {
     while (i < text.size() && text[i] == ' ') ++i;
-    if (i == text.size()) return norms;
+    if (i == text.size()) return vectors;
     if (text.substr(i, 4) == "none") {
-      norms.push_back(std::nan(""));
+      vectors.emplace_back();
       i += 4;
       continue;
     }
@@ -67,13 +72,22 @@ std::optional<std::vector<double>> ParseDirectionNorms(std::string_view text) {
     if (close == std::string_view::npos) return std::nullopt;
     std::string inner(text.substr(i + 1, close - i - 1));
     for (char& c : inner) c = c == ',' ? ' ' : c;
-    const std::optional<std::vector<double>> v = ParseDoubleList(inner);
+    std::optional<std::vector<double>> v = ParseDoubleList(inner);
     if (!v || v->empty()) return std::nullopt;
-    double sum = 0;
-    for (double c : *v) sum += c * c;
-    norms.push_back(std::sqrt(sum));
+    vectors.push_back(std::move(*v));
     i = close + 1;
   }
+}
+
+// The NRRD space's name as the three-letter axes voxstore reports ("RAS", "LPS", ...); other
+// spaces (scanner-xyz, 3D-right-handed) keep their name.
+std::string SpaceName(std::string_view space) {
+  static constexpr std::pair<std::string_view, std::string_view> kAnatomical[] = {
+      {"right-anterior-superior", "RAS"}, {"left-anterior-superior", "LAS"}, {"left-posterior-superior", "LPS"}};
+  for (const auto& [name, axes] : kAnatomical) {
+    if (space == name || space == axes) return std::string(axes);
+  }
+  return std::string(space);
 }
 
 Status ParseField(const std::string& path, int line, std::string_view name, std::string_view value,
@@ -110,9 +124,16 @@ Status ParseField(const std::string& path, int line, std::string_view name, std:
     if (!f->spacings.value)
       return FieldError(path, line, name, "expected numbers, got '" + std::string(value) + "'");
   } else if (name == "space directions") {
-    f->direction_norms = {ParseDirectionNorms(value), line};
-    if (!f->direction_norms.value)
-      return FieldError(path, line, name, "expected vectors like (1,0,0) or none");
+    f->directions = {ParseVectors(value), line};
+    if (!f->directions.value) return FieldError(path, line, name, "expected vectors like (1,0,0) or none");
+  } else if (name == "space origin") {
+    const auto origin = ParseVectors(value);
+    if (!origin || origin->size() != 1 || origin->front().size() != 3) {
+      return FieldError(path, line, name, "expected one vector of 3 numbers like (0,0,0)");
+    }
+    f->space_origin = {origin->front(), line};
+  } else if (name == "space") {
+    f->space = {SpaceName(value), line};
   } else if (name == "line skip") {
     if (ParseOneInt(value) != 0)
       return UnsupportedAt(path, line, "field 'line skip' other than 0 is not supported");
@@ -139,6 +160,25 @@ Status SpatialSpacing(const std::string& path, const HeaderField<std::vector<dou
     (*spacing)[static_cast<size_t>(i)] = s;
   }
   return Status::Ok();
+}
+
+// The spatial axes' directions (the last three axes; each a 3-vector that includes the spacing)
+// and the origin as the voxel-to-world affine.
+Result<WorldFrame> SpaceFrame(const std::string& path, const NrrdFields& f, int64_t dimension) {
+  const auto& directions = *f.directions.value;
+  WorldFrame frame;
+  for (int axis = 0; axis < 3; ++axis) {
+    const std::vector<double>& d = directions[static_cast<size_t>(dimension - 3 + axis)];
+    if (d.size() != 3 || !std::all_of(d.begin(), d.end(), [](double c) { return std::isfinite(c); })) {
+      return FieldError(path, f.directions.line, "space directions", "expected 3 finite numbers per spatial axis");
+    }
+    for (size_t row = 0; row < 3; ++row) frame.voxel_to_world[row * 4 + static_cast<size_t>(axis)] = d[row];
+  }
+  if (f.space_origin.value) {
+    for (size_t row = 0; row < 3; ++row) frame.voxel_to_world[row * 4 + 3] = (*f.space_origin.value)[row];
+  }
+  frame.space = f.space.value.value_or("");
+  return frame;
 }
 
 Result<std::unique_ptr<VolumeSource>> BuildSource(FileSystem* fs, const std::string& path,
@@ -168,9 +208,13 @@ Result<std::unique_ptr<VolumeSource>> BuildSource(FileSystem* fs, const std::str
   info.dims = Dims{sizes[dimension - 3], sizes[dimension - 2], sizes[dimension - 1]};
   VOXSTORE_RETURN_IF_ERROR(
       ValidateDims(info.dims, path + ":" + std::to_string(f.sizes.line) + ": field 'sizes'"));
-  if (f.direction_norms.value) {
-    VOXSTORE_RETURN_IF_ERROR(
-        SpatialSpacing(path, f.direction_norms, "space directions", dimension, &info.spacing));
+  if (f.directions.value) {
+    HeaderField<std::vector<double>> norms{std::vector<double>{}, f.directions.line};
+    for (const std::vector<double>& d : *f.directions.value) {
+      norms.value->push_back(d.empty() ? std::nan("") : std::sqrt(std::inner_product(d.begin(), d.end(), d.begin(), 0.0)));
+    }
+    VOXSTORE_RETURN_IF_ERROR(SpatialSpacing(path, norms, "space directions", dimension, &info.spacing));
+    VOXSTORE_ASSIGN_OR_RETURN(info.world, SpaceFrame(path, f, dimension));
   } else if (f.spacings.value) {
     VOXSTORE_RETURN_IF_ERROR(SpatialSpacing(path, f.spacings, "spacings", dimension, &info.spacing));
   }

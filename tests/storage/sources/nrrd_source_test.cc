@@ -141,6 +141,31 @@ TEST(NrrdSourceTest, FourDimensionalWithLeadingUnitAxisAndSpaceDirections) {
   EXPECT_TRUE(ReadsVolume(source->get(), native));
 }
 
+TEST(NrrdSourceTest, SpaceOriginAndDirectionsAreTheWorldFrame) {
+  auto fs = NewMemoryFileSystem();
+  const std::string native = testing::MakeSamples(ScalarType::kUint8, kDims);
+  testing::WriteFile(fs.get(), "w.nrrd",
+                     "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 6 5 9\nencoding: raw\n"
+                     "space: left-posterior-superior\nspace directions: (0.6,0.8,0) (-1.6,1.2,0) (0,0,-2.5)\n"
+                     "space origin: (10.5,-3,44)\n\n" + native);
+  auto source = Open(fs.get(), "w.nrrd");
+  ASSERT_TRUE(source.ok()) << source.status().message();
+  const VolumeInfo& info = (*source)->info();
+  EXPECT_EQ(info.spacing, (std::array<double, 3>{1.0, 2.0, 2.5}));
+  ASSERT_TRUE(info.world.has_value());
+  EXPECT_EQ(info.world->space, "LPS");
+  // Column a of the affine is axis a's direction; the last column the origin.
+  EXPECT_EQ(info.world->voxel_to_world,
+            (std::array<double, 12>{0.6, -1.6, 0, 10.5, 0.8, 1.2, 0, -3, 0, 0, -2.5, 44}));
+  EXPECT_TRUE(ReadsVolume(source->get(), native));
+
+  testing::WriteFile(fs.get(), "s.nrrd", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 6 5 9\nencoding: raw\n"
+                                         "spacings: 1 2 3\n\n" + native);
+  auto spaced = Open(fs.get(), "s.nrrd");
+  ASSERT_TRUE(spaced.ok()) << spaced.status().message();
+  EXPECT_FALSE((*spaced)->info().world.has_value()) << "spacings alone place nothing";
+}
+
 TEST(NrrdSourceTest, MalformedFieldsNameTheFieldAndLine) {
   auto fs = NewMemoryFileSystem();
   testing::WriteFile(fs.get(), "head.nhdr",
@@ -167,6 +192,10 @@ TEST(NrrdSourceTest, MalformedFieldsNameTheFieldAndLine) {
       {"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\nspace directions: (1,0,0) "
        "(0,1,0\n\n",
        {"x.nrrd:6:", "field 'space directions'"}},
+      {"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\nspace origin: (1,2)\n\n",
+       {"x.nrrd:6:", "field 'space origin'", "3 numbers"}},
+      {"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\nspace directions: (1,0) (0,1) (1,1)\n\n",
+       {"x.nrrd:6:", "field 'space directions'", "3 finite numbers"}},
       {"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: gzip\nbyte skip: -1\n\n",
        {"x.nrrd:6:", "field 'byte skip'", "raw"}},
       {"NRRD0004\ntype: uchar\nno colon here\n", {"x.nrrd:3:", "field: value"}},
