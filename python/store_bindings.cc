@@ -241,6 +241,27 @@ PyMesh Query(const PyStore& self, int64_t timestep, double iso, bool normals, in
   return out;
 }
 
+// The step's value histogram recorded at ingest, with the keys of `info --histogram --json`;
+// counts as a uint64 array.
+py::dict Histogram(const PyStore& self, int64_t timestep) {
+  const std::shared_ptr<Store> store = self.Get();
+  Result<StepHistogram> histogram = Status::Unsupported("not read");
+  {
+    py::gil_scoped_release release;
+    auto step = store->OpenStep(timestep);
+    histogram = step.ok() ? (*step)->Histogram() : Result<StepHistogram>(step.status());
+  }
+  const StepHistogram h = ValueOrThrow(std::move(histogram));
+  py::dict d;
+  d["min"] = h.min;
+  d["max"] = h.max;
+  d["bin_lo"] = h.bin_lo;
+  d["bin_width"] = h.bin_width;
+  d["bins"] = h.counts.size();
+  d["counts"] = py::array_t<uint64_t>(static_cast<py::ssize_t>(h.counts.size()), h.counts.data());
+  return d;
+}
+
 py::list Count(const PyStore& self, int64_t timestep, const py::object& isos, int threads, const std::string& io) {
   // One number, or any iterable of numbers (numpy arrays and scalars included).
   std::vector<double> values;
@@ -326,6 +347,10 @@ void BindStore(py::module_& m) {
            py::arg("io") = "direct",
            "Counts the isosurface of each isovalue without keeping it: a list of dicts with the keys of "
            "`voxstore query --count-only --json`.")
+      .def("histogram", &Histogram, py::arg("timestep"),
+           "The step's value histogram, recorded at ingest (every voxel counted once; no pass over the data): "
+           "a dict with the keys of `voxstore info --histogram --json`, counts a uint64 array. NotFoundError for a "
+           "step written before histograms were recorded.")
       .def("close", &PyStore::Close, "Closes the store; later calls raise InvalidArgumentError. Meshes stay valid.")
       .def("__enter__", [](const py::object& self) { return self; })
       .def("__exit__", [](PyStore& self, const py::args&) { self.Close(); })

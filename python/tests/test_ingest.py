@@ -152,3 +152,22 @@ def test_spacing_is_recorded_and_checked(tmp):
         store.ingest(sphere((6, 5, 4), np.uint8), spacing=(1, 2))
     with pytest.raises(TypeError, match="spacing: expected numbers"):
         store.ingest(sphere((6, 5, 4), np.uint8), spacing=("a", 1, 1))
+
+
+@pytest.mark.parametrize("dtype", ["uint8", "int16", "float32"])
+def test_the_histogram_recorded_at_ingest_counts_every_voxel_as_numpy_does(tmp, dtype):
+    volume = np.asarray(voxstore.synth("marschner-lobb", (20, 18, 17), dtype))
+    store = voxstore.Store.create(os.path.join(tmp, "h.vox"))
+    store.ingest(volume, timestep=3)
+    h = store.histogram(3)
+    assert h["counts"].dtype == np.uint64 and h["bins"] == len(h["counts"])
+    assert h["min"] == volume.min() and h["max"] == volume.max()
+    # Bin i holds min(bins - 1, floor((v - bin_lo) / bin_width)) (voxstore/store.h), by numpy.
+    v = volume.astype(np.float64).ravel()
+    bins = np.zeros_like(v, dtype=np.int64) if h["bin_width"] == 0 else np.minimum(
+        h["bins"] - 1, np.floor((v - h["bin_lo"]) / h["bin_width"]).astype(np.int64))
+    np.testing.assert_array_equal(h["counts"], np.bincount(bins, minlength=h["bins"]))
+    cli_h = cli_json("info", "--store", store.path, "--histogram", "--json")["timesteps"][0]["histogram"]
+    assert cli_h["counts"] == h["counts"].tolist() and cli_h["bin_width"] == h["bin_width"]
+    with pytest.raises(voxstore.NotFoundError):
+        store.histogram(4)
