@@ -25,8 +25,10 @@ enum class ScalarType : uint8_t {  // stored on disk; never renumber
 // Byte order of the samples in a file (raw files, slice stacks); voxstore writes little-endian.
 enum class Endian { kLittle, kBig };
 
-// Size in bytes of one sample.
-size_t ScalarSize(ScalarType type);
+// Size in bytes of one sample (inline: per-sample loops call it).
+constexpr size_t ScalarSize(ScalarType type) {
+  return type == ScalarType::kUint8 ? 1 : type == ScalarType::kFloat32 ? 4 : 2;
+}
 // "uint8", "uint16", "int16", "float32".
 std::string_view ScalarTypeName(ScalarType type);
 // Parses the names above; nullopt for anything else.

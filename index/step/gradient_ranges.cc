@@ -173,7 +173,9 @@ Status GradientRangeBuilder::FinishLayer(const char* next) {
         const AxisStencil sx(m * a, n[0], m, p.stride(0)), sy(m * b, n[1], m, p.stride(1)),
             sz(m * c, n[2], m, p.stride(2));
         const float* v = p.data();
-        ValueRange range;
+        // The range of the squared magnitudes, then their roots: sqrt and the cast to float are
+        // monotonic, so this is the range of GradientMagnitude() with one root per metacell.
+        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
         for (int z = 0; z <= cells[2]; ++z)
           for (int y = 0; y <= cells[1]; ++y) {
             const float* row = v + p.Index(0, y, z);
@@ -182,10 +184,12 @@ Status GradientRangeBuilder::FinishLayer(const char* next) {
               const double dx = (double{q[sx.plus[x]]} - double{q[sx.minus[x]]}) * sx.inverse_span[x];
               const double dy = (double{q[sy.plus[y]]} - double{q[sy.minus[y]]}) * sy.inverse_span[y];
               const double dz = (double{q[sz.plus[z]]} - double{q[sz.minus[z]]}) * sz.inverse_span[z];
-              range.Extend(GradientMagnitude(dx, dy, dz));
+              const double squared = dx * dx + dy * dy + dz * dz;
+              lo = std::min(lo, squared);
+              hi = std::max(hi, squared);
             }
           }
-        ranges_[id] = range;
+        ranges_[id] = ValueRange{MagnitudeOfSquare(lo), MagnitudeOfSquare(hi)};
       }
     });
     return Status::Ok();

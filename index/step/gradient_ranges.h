@@ -38,9 +38,8 @@ inline double CentralDifference(double minus, double plus, int span) {
   return span > 0 ? (plus - minus) / static_cast<double>(span) : 0.0;
 }
 // |∇f| from the three differences, rounded to float as the gradient blocks hold it.
-inline float GradientMagnitude(double dx, double dy, double dz) {
-  return static_cast<float>(std::sqrt(dx * dx + dy * dy + dz * dz));
-}
+inline float MagnitudeOfSquare(double squared) { return static_cast<float>(std::sqrt(squared)); }
+inline float GradientMagnitude(double dx, double dy, double dz) { return MagnitudeOfSquare(dx * dx + dy * dy + dz * dz); }
 
 class GradientRangeBuilder {
  public:

@@ -6,10 +6,6 @@
 
 namespace voxstore {
 
-size_t ScalarSize(ScalarType type) {
-  return VisitScalarType(type, []<typename T>() { return sizeof(T); });
-}
-
 std::string_view ScalarTypeName(ScalarType type) {
   switch (type) {
     case ScalarType::kUint8: return "uint8";
