@@ -28,7 +28,14 @@ Result<BlockCache::Entry> BlockCache::Load(uint32_t id) const {
 }
 
 Result<BlockCache::Entry> BlockCache::MakeEntry(uint32_t id, std::vector<float> values) const {
-  auto block = std::make_shared<CachedBlock>();
+  const size_t bytes = BlockBytes();
+  const size_t now = live_->now.fetch_add(bytes) + bytes;
+  for (size_t peak = live_->peak.load(); peak < now && !live_->peak.compare_exchange_weak(peak, now);) {
+  }
+  std::shared_ptr<CachedBlock> block(new CachedBlock, [live = live_, bytes](CachedBlock* b) {
+    live->now.fetch_sub(bytes);
+    delete b;
+  });
   block->id = id;
   block->origin = source_->grid().Origin(id);
   block->cells = source_->grid().CellExtent(id);
@@ -53,7 +60,7 @@ BlockCache::Entry BlockCache::InsertLocked(Entry entry) {
 }
 
 void BlockCache::EvictLocked(size_t keep) {
-  while (lru_.size() > keep && lru_.size() * BlockBytes() > budget_) {
+  while (lru_.size() > keep && (lru_.size() + prefetch_reading_) * BlockBytes() > budget_) {
     map_.erase(lru_.back()->id);
     lru_.pop_back();
     ++stats_.evictions;
@@ -112,7 +119,8 @@ void BlockCache::PrefetchLoop() {
     if (stop_) return;
     // The next blocks not yet cached, as many as the budget still takes (prefetching more would
     // evict what it loaded), read together so the source can order and coalesce its reads.
-    const size_t room = budget_ / BlockBytes() > lru_.size() ? budget_ / BlockBytes() - lru_.size() : 0;
+    const size_t blocks = budget_ / BlockBytes();
+    const size_t room = blocks > lru_.size() ? blocks - lru_.size() : 0;
     batch.clear();
     while (prefetch_pos_ < prefetch_ids_.size() && batch.size() < std::min(room, kPrefetchBatch)) {
       const uint32_t id = prefetch_ids_[prefetch_pos_++];
@@ -121,6 +129,7 @@ void BlockCache::PrefetchLoop() {
     if (room == 0) prefetch_pos_ = prefetch_ids_.size();
     if (batch.empty()) continue;
     prefetch_busy_ = true;
+    prefetch_reading_ = batch.size();
     lock.unlock();
     std::vector<Entry> loaded;
     // A failed read is reported by the Get() that needs the block.
@@ -133,6 +142,7 @@ void BlockCache::PrefetchLoop() {
     (void)read;
     lock.lock();
     prefetch_busy_ = false;
+    prefetch_reading_ = 0;
     for (Entry& entry : loaded) {
       ++stats_.prefetched;
       stats_.bytes_read += source_->StoredBlockBytes();
@@ -145,6 +155,12 @@ BlockCacheStats BlockCache::stats() const {
   std::lock_guard<std::mutex> lock(mu_);
   return stats_;
 }
+
+size_t BlockCache::live_bytes() const { return live_->now.load(); }
+
+size_t BlockCache::peak_live_bytes() const { return live_->peak.load(); }
+
+void BlockCache::ResetPeakLiveBytes() { live_->peak.store(live_->now.load()); }
 
 size_t BlockCache::resident_bytes() const {
   std::lock_guard<std::mutex> lock(mu_);

@@ -3,7 +3,9 @@
 // block file's stored spatial index when the cache has one, else built from the block's samples.
 //
 // Get() returns a shared pointer, so a block stays valid for its user even after eviction; the
-// budget bounds what the cache itself keeps (blocks in use, such as those a BlockMemo holds, come on top).
+// budget bounds what the cache itself keeps, its resident blocks and the prefetch batch being read
+// (blocks in use, such as those a BlockMemo holds, are the caller's: render_budget.h plans both).
+// live_bytes() counts every block of this cache still alive, wherever it is held.
 // Prefetch() pages a list of blocks in on a background thread, in order, batches of them at a time
 // (BlockSource::ReadBlocks, which may reorder a batch for its reads), until the budget is reached;
 // it replaces any earlier prefetch request. The cache owns neither the source nor the
@@ -12,6 +14,7 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <condition_variable>
 #include <cstddef>
 #include <cstdint>
@@ -64,9 +67,17 @@ class BlockCache {
   void SetBudget(size_t budget_bytes);
   // Memory one cached block takes.
   size_t BlockBytes() const;
+  // Bytes of this cache's blocks alive now (cached, or held by callers), and the most since
+  // ResetPeakLiveBytes() (or construction).
+  size_t live_bytes() const;
+  size_t peak_live_bytes() const;
+  void ResetPeakLiveBytes();
 
  private:
   using Entry = std::shared_ptr<const CachedBlock>;
+  struct LiveBytes {
+    std::atomic<size_t> now{0}, peak{0};
+  };
   // Blocks the prefetcher reads in one ReadBlocks() call.
   static constexpr size_t kPrefetchBatch = 1024;
 
@@ -74,12 +85,15 @@ class BlockCache {
   Result<Entry> MakeEntry(uint32_t id, std::vector<float> values) const;
   // REQUIRES: mu_ held. Inserts (or finds) `entry`, evicting least recently used blocks.
   Entry InsertLocked(Entry entry);
-  // REQUIRES: mu_ held. Evicts least recently used blocks while more than `keep` blocks and over budget.
+  // REQUIRES: mu_ held. Evicts least recently used blocks while more than `keep` blocks are
+  // cached and they and the prefetch batch being read are over budget.
   void EvictLocked(size_t keep);
   void PrefetchLoop();
 
   const BlockSource* source_;
   const index::SpatialIndexFile* octrees_;
+  // Shared with the blocks' deleters: a block may outlive its cache.
+  const std::shared_ptr<LiveBytes> live_ = std::make_shared<LiveBytes>();
   mutable std::mutex mu_;
   size_t budget_;  // guarded by mu_
   std::list<Entry> lru_;  // front: most recently used
@@ -90,6 +104,7 @@ class BlockCache {
   std::vector<uint32_t> prefetch_ids_;
   size_t prefetch_pos_ = 0;
   bool prefetch_busy_ = false;
+  size_t prefetch_reading_ = 0;  // blocks of the batch being read, counted against the budget
   bool stop_ = false;
   std::thread prefetcher_;
 };

@@ -6,11 +6,13 @@
 //
 // Each slot carries a `Payload` that the caller derives from the block when it enters the memo
 // (the DVR caster: the gradient block and the visible-leaf mask); Get() fills it on a miss.
-// The memo keeps up to kSlots blocks alive beyond the cache's budget (BlockCache::Get's shared
-// pointers): at most 16,384 × 2.9 KB = 46 MiB per thread for 8³ blocks (6.3 MiB for 4³). 16,384
-// slots, not 4,096, because a far view of a large volume visits a few thousand blocks per tile
-// along its rays: rmi 512×512×480 at 512² made 1.42 M memo misses per DVR frame with 4,096 slots,
-// 0.57 M with 16,384, and ran 1.4× faster (bench/RESULTS.md, "render (dvr)"). Not thread-safe: one memo per thread; it must not outlive the cache's blocks' users.
+// The memo keeps up to slots() blocks alive (BlockCache::Get's shared pointers, plus what the
+// payloads hold), so its slots are part of the memory budget: the Renderer sizes them with
+// PlanRenderMemory (render_budget.h), at most 2^kMaxMemoSlotBits. 16,384 slots, not 4,096, because a far
+// view of a large volume visits a few thousand blocks per tile along its rays: rmi 512×512×480 at
+// 512² made 1.42 M memo misses per DVR frame with 4,096 slots, 0.57 M with 16,384, and ran 1.4×
+// faster (bench/RESULTS.md, "render (dvr)"). Not thread-safe: one memo per thread; it must not
+// outlive the cache's blocks' users.
 #pragma once
 
 #include <cstddef>
@@ -24,11 +26,11 @@
 
 namespace voxstore::render {
 
+inline constexpr int kMaxMemoSlotBits = 14;
+
 template <typename Payload>
 class BlockMemo {
  public:
-  static constexpr int kSlotBits = 14;
-  static constexpr size_t kSlots = size_t{1} << kSlotBits;
 
   struct Slot {
     uint32_t id = std::numeric_limits<uint32_t>::max();  // max: empty
@@ -36,13 +38,17 @@ class BlockMemo {
     Payload payload{};
   };
 
-  BlockMemo() : slots_(kSlots) {}
+  // 2^slot_bits slots, slot_bits in [0, kMaxMemoSlotBits].
+  explicit BlockMemo(int slot_bits = kMaxMemoSlotBits) : slots_(size_t{1} << slot_bits), shift_(32 - slot_bits) {}
+
+  size_t slots() const { return slots_.size(); }
 
   // Block `id` and its payload; on a miss reads the block through `cache` and then calls
   // `Status fill(const CachedBlock& block, Payload* payload)`. Errors leave the slot empty.
   template <typename Fill>
   Result<const Slot*> Get(BlockCache& cache, uint32_t id, Fill&& fill) {
-    Slot& slot = slots_[(id * uint32_t{2654435769u}) >> (32 - kSlotBits)];
+    // A 64-bit shift, so that one slot (shift_ 32) takes every id.
+    Slot& slot = slots_[uint64_t{id * uint32_t{2654435769u}} >> shift_];
     if (slot.id == id) return &slot;
     slot.id = std::numeric_limits<uint32_t>::max();
     VOXSTORE_ASSIGN_OR_RETURN(slot.block, cache.Get(id));
@@ -54,6 +60,7 @@ class BlockMemo {
 
  private:
   std::vector<Slot> slots_;
+  int shift_;
 };
 
 }  // namespace voxstore::render

@@ -39,6 +39,7 @@ Status CheckOptions(const DvrVolume& volume, const TransferFunction& tf, const D
 class DvrRenderer {
   // One thread's memo and counters, on cache lines of its own (no false sharing per ray).
   struct alignas(64) ThreadState {
+    explicit ThreadState(int memo_slot_bits) : memo(memo_slot_bits) {}
     DvrBlockMemo memo;
     int64_t visible = 0, resumed = 0, terminated = 0, beyond = 0;
   };
@@ -75,7 +76,9 @@ class DvrRenderer {
       if (tf_.uses_gradient()) spec.prefetch.push_back(&volume_.gradient->cache());
       spec.prefetch.push_back(&volume_.values->cache());
     }
-    threads_state_ = std::vector<ThreadState>(static_cast<size_t>(threads_));
+    threads_state_.clear();
+    threads_state_.reserve(static_cast<size_t>(threads_));
+    for (int t = 0; t < threads_; ++t) threads_state_.emplace_back(options_.memo_slot_bits);
     VOXSTORE_RETURN_IF_ERROR(
         RunFrame(spec, &stats_, [this](int t, int i, int j, const BlockLists* lists, DvrThreadWork* w) {
           ThreadState* thread = &threads_state_[static_cast<size_t>(t)];

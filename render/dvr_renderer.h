@@ -16,6 +16,7 @@
 
 #include <cstdint>
 
+#include "render/block_memo.h"
 #include "render/camera.h"
 #include "render/frame_stats.h"
 #include "render/image.h"
@@ -37,6 +38,7 @@ struct DvrRenderOptions {
   Progress* progress = nullptr;  // told the tiles; may cancel the frame (frame_driver.h)
   int value_bins = 256;       // discrimination table size (value × gradient magnitude)
   int gradient_bins = 64;
+  int memo_slot_bits = kMaxMemoSlotBits;  // each thread's BlockMemo: 2^bits slots (render_budget.h)
 };
 
 // The volumes a frame reads: the values, and (for 2D transfer functions) the gradient

@@ -23,7 +23,8 @@ std::string FrameStatsToJson(const FrameStats& s) {
   }
   nlohmann::json cache = {{"hits", s.cache.hits},           {"misses", s.cache.misses},
                           {"prefetched", s.cache.prefetched}, {"evictions", s.cache.evictions},
-                          {"bytes_read", s.cache.bytes_read}, {"resident_bytes", s.cache.resident_bytes}};
+                          {"bytes_read", s.cache.bytes_read}, {"resident_bytes", s.cache.resident_bytes},
+                          {"peak_bytes", s.cache.peak_bytes}};
   if (s.cache.file_bytes_read) cache["file_bytes_read"] = *s.cache.file_bytes_read;
   nlohmann::json j = {{"mode", s.mode},
                       {"width", s.width},

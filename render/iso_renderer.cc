@@ -22,6 +22,7 @@ void StoreHit(const Ray& ray, const IsoHit& hit, int i, int j, Image* image) {
 class Renderer {
   // One thread's memo and counters, on cache lines of its own (no false sharing per ray).
   struct alignas(64) ThreadState {
+    explicit ThreadState(int memo_slot_bits) : memo(memo_slot_bits) {}
     IsoBlockMemo memo;
     int64_t hits = 0, resumed = 0;
   };
@@ -37,7 +38,9 @@ class Renderer {
                    volume_->grid().total(), {}};
     spec.progress = options_.progress;
     if (options_.prefetch) spec.prefetch.push_back(&volume_->cache());
-    threads_state_ = std::vector<ThreadState>(static_cast<size_t>(threads_));
+    threads_state_.clear();
+    threads_state_.reserve(static_cast<size_t>(threads_));
+    for (int t = 0; t < threads_; ++t) threads_state_.emplace_back(options_.memo_slot_bits);
     VOXSTORE_RETURN_IF_ERROR(
         RunFrame(spec, &stats_, [this](int t, int i, int j, const BlockLists* lists, RenderThreadWork* w) {
           return CastPixel(&threads_state_[static_cast<size_t>(t)], i, j, lists, w);

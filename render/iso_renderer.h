@@ -14,6 +14,7 @@
 
 #include <cstdint>
 
+#include "render/block_memo.h"
 #include "render/camera.h"
 #include "render/frame_stats.h"
 #include "render/image.h"
@@ -28,6 +29,7 @@ struct IsoRenderOptions {
   int threads = 0;       // 0 = all hardware threads
   bool prefetch = true;  // page the listed blocks in ahead of Phase II
   Progress* progress = nullptr;  // told the tiles; may cancel the frame (frame_driver.h)
+  int memo_slot_bits = kMaxMemoSlotBits;  // each thread's BlockMemo: 2^bits slots (render_budget.h)
 };
 
 struct RenderThreadWork : FrameThreadWork {

@@ -1,5 +1,6 @@
 // The public Renderer (voxstore/render.h): a Step's paged volumes, opened on first use and kept
 // between frames, around the two ray casters.
+#include <algorithm>
 #include <array>
 #include <mutex>
 #include <utility>
@@ -8,6 +9,7 @@
 #include "render/gradient.h"
 #include "render/iso_renderer.h"
 #include "render/paged_volume.h"
+#include "render/render_budget.h"
 #include "render/transfer_function.h"
 #include "storage/base/parallel.h"
 #include "voxstore/render.h"
@@ -96,9 +98,11 @@ class StepRenderer final : public Renderer {
     VOXSTORE_RETURN_IF_ERROR(CheckThreads(options.threads));
     const int b = IsosurfaceBlockSize(camera, options), threads = ResolveThreads(options.threads);
     std::lock_guard<std::mutex> lock(mu_);
+    ResetPeaks();
     VOXSTORE_ASSIGN_OR_RETURN(PagedVolume * volume, Values(b));
     const CacheCounters before = ReadCounters(*volume);
     render::IsoRenderOptions iso{options.iso, options.k, threads, /*prefetch=*/true, progress};
+    iso.memo_slot_bits = PlanMemory(threads, volume->cache().BlockBytes());
     VOXSTORE_ASSIGN_OR_RETURN(render::IsoRenderResult result, render::RenderIsosurface(volume, camera, iso));
     Frame frame{std::move(result.image), Describe("iso", camera, options.k, b, threads, *volume)};
     CopyFrameStats(result.stats, &frame.stats);
@@ -108,6 +112,7 @@ class StepRenderer final : public Renderer {
     }
     AddCacheDelta(*volume, before, &frame.stats.cache);
     frame.stats.cache.resident_bytes = ResidentBytes();
+    frame.stats.cache.peak_bytes = PeakBytes();
     return frame;
   }
 
@@ -120,10 +125,14 @@ class StepRenderer final : public Renderer {
     const int b = options.block_size != 0 ? options.block_size : render::kDvrBlockSize;
     const int threads = ResolveThreads(options.threads);
     std::lock_guard<std::mutex> lock(mu_);
+    ResetPeaks();
     VOXSTORE_ASSIGN_OR_RETURN(PagedVolume * values, Values(b));
     PagedVolume* gradient = nullptr;
+    size_t slot_bytes = values->cache().BlockBytes();  // a DVR memo slot pins its gradient block too
     if (tf.uses_gradient()) {
+      PlanMemory(threads, slot_bytes);  // for the pass over the blocks that opening may make
       VOXSTORE_ASSIGN_OR_RETURN(gradient, Gradient(b, threads));
+      slot_bytes += gradient->cache().BlockBytes();
     }
     const CacheCounters values_before = ReadCounters(*values);
     const CacheCounters gradient_before = gradient ? ReadCounters(*gradient) : CacheCounters{};
@@ -136,6 +145,7 @@ class StepRenderer final : public Renderer {
     dvr.preintegrate = options.preintegrate;
     dvr.shading = options.shading;
     dvr.progress = progress;
+    dvr.memo_slot_bits = PlanMemory(threads, slot_bytes);
     VOXSTORE_ASSIGN_OR_RETURN(render::DvrRenderResult result,
                               render::RenderVolumeDvr({values, gradient}, camera, tf.internal(), dvr));
     Frame frame{std::move(result.image), Describe("dvr", camera, options.k, b, threads, *values)};
@@ -150,6 +160,7 @@ class StepRenderer final : public Renderer {
     AddCacheDelta(*values, values_before, &frame.stats.cache);
     if (gradient) AddCacheDelta(*gradient, gradient_before, &frame.stats.cache);
     frame.stats.cache.resident_bytes = ResidentBytes();
+    frame.stats.cache.peak_bytes = PeakBytes();
     return frame;
   }
 
@@ -175,7 +186,6 @@ class StepRenderer final : public Renderer {
     std::unique_ptr<PagedVolume>& volume = values_[Slot(b)];
     if (!volume) {
       VOXSTORE_ASSIGN_OR_RETURN(volume, render::OpenStepPagedVolume(*step_, b, 0));
-      ShareBudget();
     }
     return volume.get();
   }
@@ -187,7 +197,6 @@ class StepRenderer final : public Renderer {
     if (!volume) {
       VOXSTORE_ASSIGN_OR_RETURN(PagedVolume * values, Values(b));
       VOXSTORE_ASSIGN_OR_RETURN(volume, render::OpenGradientVolume(values, 0, threads));
-      ShareBudget();
     }
     return volume.get();
   }
@@ -203,10 +212,28 @@ class StepRenderer final : public Renderer {
     return open;
   }
 
-  // REQUIRES: mu_ held. Gives every open cache an even share of the budget.
-  void ShareBudget() {
+  // REQUIRES: mu_ held. Sets every open cache's budget for a frame of `threads` threads whose memo
+  // slots pin `slot_bytes` each (render_budget.h); returns the memos' slot bits.
+  int PlanMemory(int threads, size_t slot_bytes) {
     const std::vector<PagedVolume*> open = OpenVolumes();
-    for (PagedVolume* v : open) v->cache().SetBudget(options_.memory_budget / open.size());
+    size_t block_bytes = 0;
+    for (PagedVolume* v : open) block_bytes = std::max(block_bytes, v->cache().BlockBytes());
+    const render::RenderMemoryPlan plan =
+        render::PlanRenderMemory(options_.memory_budget, threads, slot_bytes, block_bytes, open.size());
+    for (PagedVolume* v : open) v->cache().SetBudget(plan.cache_bytes);
+    return plan.memo_slot_bits;
+  }
+
+  // REQUIRES: mu_ held. A frame's peak starts from what the caches hold.
+  void ResetPeaks() {
+    for (PagedVolume* v : OpenVolumes()) v->cache().ResetPeakLiveBytes();
+  }
+
+  // REQUIRES: mu_ held. The sum of the caches' peaks (at least their peak together).
+  uint64_t PeakBytes() const {
+    uint64_t bytes = 0;
+    for (PagedVolume* v : OpenVolumes()) bytes += v->cache().peak_live_bytes();
+    return bytes;
   }
 
   // REQUIRES: mu_ held.

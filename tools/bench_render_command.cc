@@ -149,7 +149,7 @@ int RunBenchRender(const std::vector<std::string>& args, CommandContext& ctx) {
       ("ks", po::value(&ks_text), "k sweep (Figure 5.4) at the last thread count, e.g. 4,22,64")
       ("views", po::value(&views_text)->default_value("far,close"), "view kinds: far, close or both")
       ("repeats", po::value(&repeats)->default_value(3), "timed warm frames per view (the median counts)")
-      ("cache-budget", po::value(&budget_text)->default_value("8G"), "block cache budget")
+      ("cache-budget", po::value(&budget_text)->default_value("8G"), "memory for the blocks (caches, memos and blocks in use)")
       ("json", po::bool_switch(&json), "print JSON pairs");
   po::variables_map vm;
   bool help = false;

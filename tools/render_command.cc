@@ -233,7 +233,7 @@ int RunRender(const std::vector<std::string>& args, CommandContext& ctx) {
       ("k", po::value(&a.k), "block list bound per 2x2 pixels (default 22 iso, 55 dvr); 0 = octree ray caster")
       ("block", po::value(&a.block)->default_value("auto"), "block size: auto (iso: by view, dvr: 8) | 4 | 8")
       ("threads", po::value(&a.threads)->default_value(0), "threads (0 = all cores)")
-      ("cache-budget", po::value(&a.cache_budget)->default_value("1G"), "memory for the cached blocks (values and gradients together), e.g. 512M")
+      ("cache-budget", po::value(&a.cache_budget)->default_value("1G"), "memory for the blocks in use, the threads' block memos and the caches (values and gradients together), e.g. 512M")
       ("repeat", po::value(&a.repeat)->default_value(1), "render the frame N times (warm cache after the first); "
                                                           "the statistics are the last frame's, the cache counts summed over the frames")
       ("stats", po::bool_switch(&a.stats), "print the renderer's statistics")

@@ -77,9 +77,12 @@ struct DvrOptions {
 };
 
 struct RendererOptions {
-  // Bytes of blocks the renderer keeps cached, shared evenly by the caches in use (one per block
-  // size of values rendered so far, and the gradient magnitudes once a 2D transfer function is).
-  // Each thread's memo of recently used blocks comes on top (render/block_memo.h).
+  // Bytes of blocks the renderer keeps alive at once: each frame thread's memo of recently used
+  // blocks (at most half of it), the blocks the threads have in use, and the caches (one per block
+  // size of values rendered so far, and the gradient magnitudes once a 2D transfer function is),
+  // which share the rest evenly. A budget below the working minimum (about ten blocks per thread)
+  // keeps only that; frames stay the same at any budget (FrameStats::Cache::peak_bytes says what a
+  // frame held).
   size_t memory_budget = size_t{1} << 30;
 };
 
@@ -114,6 +117,8 @@ struct FrameStats {
     uint64_t bytes_read = 0;                    // block bytes paged in
     std::optional<uint64_t> file_bytes_read;    // bytes read from the store's files, where known
     uint64_t resident_bytes = 0;  // what all the renderer's caches hold after the frame (<= the budget)
+    uint64_t peak_bytes = 0;      // the most bytes of blocks alive during the frame (cached, memoised or
+                                  // in use; the sum of each cache's peak)
   } cache;
   std::vector<FrameThreadStats> per_thread;
 };

@@ -17,3 +17,4 @@ voxstore_test(renderer_test renderer_test.cc voxstore_render nlohmann_json::nloh
 add_subdirectory(raster)
 add_subdirectory(composite)
 voxstore_test(recorded_gradient_test recorded_gradient_test.cc voxstore_render)
+voxstore_test(render_budget_test render_budget_test.cc voxstore_render)
