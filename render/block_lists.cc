@@ -110,8 +110,18 @@ BlockLists::BlockLists(int width, int height, int k)
     : groups_x_((width + kGroupSize - 1) / kGroupSize),
       groups_y_((height + kGroupSize - 1) / kGroupSize),
       k_(k),
-      ids_(std::make_unique_for_overwrite<uint32_t[]>(static_cast<size_t>(groups_x_) * groups_y_ * k)),
+      offset_(static_cast<size_t>(groups_x_) * groups_y_, 0),
       count_(static_cast<size_t>(groups_x_) * groups_y_, 0) {}
+
+void BlockLists::Allocate() {
+  size_t total = 0;
+  for (size_t g = 0; g < count_.size(); ++g) {
+    offset_[g] = total;
+    total += count_[g];
+    count_[g] = 0;
+  }
+  ids_.resize(std::max<size_t>(total, 1));  // non-empty: the second pass stores
+}
 
 std::vector<Phase1ThreadWork> GenerateBlockLists(const PagedVolume& volume, const CameraRays& rays, double iso,
                                                  int threads, BlockLists* lists) {
@@ -123,17 +133,25 @@ std::vector<Phase1ThreadWork> GenerateBlockLists(const PagedVolume& volume, cons
 std::vector<Phase1ThreadWork> GenerateBlockLists(const PagedVolume& volume, const CameraRays& rays,
                                                  const BonoNodeFilter& contributes, int threads, BlockLists* lists) {
   std::vector<Phase1ThreadWork> work(static_cast<size_t>(threads));
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t) {
-    pool.emplace_back([&, t] {
-      const auto start = std::chrono::steady_clock::now();
-      const int y0 = static_cast<int>(int64_t{lists->groups_y()} * t / threads);
-      const int y1 = static_cast<int>(int64_t{lists->groups_y()} * (t + 1) / threads);
-      if (y0 < y1) Phase1Walker(volume, rays, contributes, y0, y1, lists).Walk(0, {0, 0, 0}, &work[t]);
-      work[t].seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    });
-  }
-  for (auto& th : pool) th.join();
+  // Each thread walks for its band of group rows; the count pass's figures are not kept (the fill
+  // pass repeats them).
+  auto pass = [&](bool fill) {
+    std::vector<std::thread> pool;
+    for (int t = 0; t < threads; ++t) {
+      pool.emplace_back([&, t, fill] {
+        const auto start = std::chrono::steady_clock::now();
+        const int y0 = static_cast<int>(int64_t{lists->groups_y()} * t / threads);
+        const int y1 = static_cast<int>(int64_t{lists->groups_y()} * (t + 1) / threads);
+        Phase1ThreadWork counted;
+        if (y0 < y1) Phase1Walker(volume, rays, contributes, y0, y1, lists).Walk(0, {0, 0, 0}, fill ? &work[t] : &counted);
+        work[t].seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      });
+    }
+    for (auto& th : pool) th.join();
+  };
+  pass(false);
+  lists->Allocate();
+  pass(true);
   return work;
 }
 

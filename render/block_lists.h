@@ -14,7 +14,7 @@
 
 #include <cstdint>
 #include <functional>
-#include <memory>
+#include <cstddef>
 #include <span>
 #include <vector>
 
@@ -33,15 +33,22 @@ class BlockLists {
   int groups_y() const { return groups_y_; }
   int k() const { return k_; }
   int Group(int px, int py) const { return px / kGroupSize + groups_x_ * (py / kGroupSize); }
-  std::span<const uint32_t> List(int group) const {
-    return {ids_.get() + static_cast<size_t>(group) * k_, count_[group]};
-  }
+  std::span<const uint32_t> List(int group) const { return {ids_.data() + offset_[group], count_[group]}; }
   bool Full(int group) const { return count_[group] >= static_cast<uint32_t>(k_); }
-  void Add(int group, uint32_t id) { ids_[static_cast<size_t>(group) * k_ + count_[group]++] = id; }
+  // Phase I fills the lists in two passes that add the same blocks in the same order: the first
+  // only counts them (no storage yet), Allocate() then packs the lists at their counts and empties
+  // them, and the second stores the ids. Packed lists take the blocks listed, not k per group (at
+  // 1024² and k = 200, 210 MB whose first touch and scattered writes cost more than the walk).
+  void Add(int group, uint32_t id) {
+    if (!ids_.empty()) ids_[offset_[group] + count_[group]] = id;
+    ++count_[group];
+  }
+  void Allocate();
 
  private:
   int groups_x_, groups_y_, k_;
-  std::unique_ptr<uint32_t[]> ids_;  // k per group; not zeroed (a list's first count_ entries are set)
+  std::vector<uint32_t> ids_;     // list g: [offset_[g], offset_[g] + count_[g]); empty until Allocate()
+  std::vector<size_t> offset_;
   std::vector<uint32_t> count_;
 };
 
