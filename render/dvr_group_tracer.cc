@@ -12,6 +12,7 @@
 namespace voxstore::render {
 
 using dvr_internal::BlockSamples;
+using dvr_internal::CornerValues;
 using dvr_internal::FirstSampleAtOrAfter;
 using dvr_internal::GatherCorners;
 using dvr_internal::Headlight;
@@ -97,11 +98,11 @@ void DvrTracer::CompositeGroupSamples(const DvrBlockMemo::Slot& slot, const Vec3
     if (active == 0) continue;
     const Int4 base = c[0] + side * (c[1] + side * c[2]);
     Float4 cv[8], cg[8];
-    GatherCorners(block.values, base, block.corner, cv);
+    GatherCorners(block.values, base, block.dy, block.dz, cv);
     const Float4 values = Trilinear(cv, w);
     Float4 gradients = zero;
     if (block.gradients) {
-      GatherCorners(block.gradients, base, block.corner, cg);
+      GatherCorners(block.gradients, base, block.dy, block.dz, cg);
       gradients = Trilinear(cg, w);
     }
     for (unsigned pending = static_cast<unsigned>(active); pending != 0; pending &= pending - 1) {
@@ -109,9 +110,9 @@ void DvrTracer::CompositeGroupSamples(const DvrBlockMemo::Slot& slot, const Vec3
       RayAccumulator& sum = *sums[r];
       const int64_t n = i0 + i;
       const Float4 rgba = classify(values[r], gradients[r], sum.Follows(n), sum.last_value);
-      const auto light = [&] {
+      const auto light = [&] {  // gathers lane r's corners again, so that cv stays in registers
         float corners[8];
-        for (int k = 0; k < 8; ++k) corners[k] = cv[k][r];
+        CornerValues(block.values + base[r], block.dy, block.dz, corners);
         return Headlight(corners, w[0][r], w[1][r], w[2][r], group->rays[r]->dir);
       };
       if (sum.Add(n, values[r], rgba, light)) lanes &= ~(1 << r);

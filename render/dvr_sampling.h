@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 
@@ -24,18 +25,25 @@ inline Vec3 ToVec(const std::array<int64_t, 3>& a) {
 }
 
 // What the sampling loops read of a memoised block: its values and gradient magnitudes (null for
-// 1D transfer functions), its visible-leaf mask and the offset of each cell corner (corner k: bits
-// x, y, z) from the cell's first vertex, in a block of `side` vertices per axis.
+// 1D transfer functions), its visible-leaf mask and the strides of a block of `side` vertices per
+// axis (pointer-sized, so that a corner's load is one addressing mode off the cell's first vertex).
 struct BlockSamples {
   BlockSamples(const DvrBlockMemo::Slot& slot, int side)
       : visible(slot.payload.visible_leaves), values(slot.block->values.data()),
-        gradients(slot.payload.gradient ? slot.payload.gradient->values.data() : nullptr),
-        corner{0, 1, side, side + 1, side * side, side * side + 1, side * side + side, side * side + side + 1} {}
+        gradients(slot.payload.gradient ? slot.payload.gradient->values.data() : nullptr), dy(side),
+        dz(std::ptrdiff_t{side} * side) {}
   uint64_t visible;
   const float* values;
   const float* gradients;
-  int corner[8];
+  std::ptrdiff_t dy, dz;
 };
+
+// The eight corner values of the cell whose first vertex is p (corner k: bits x, y, z).
+[[gnu::always_inline]] inline void CornerValues(const float* p, std::ptrdiff_t dy, std::ptrdiff_t dz, float c[8]) {
+  const std::ptrdiff_t dyz = dy + dz;
+  c[0] = p[0], c[1] = p[1], c[2] = p[dy], c[3] = p[dy + 1];
+  c[4] = p[dz], c[5] = p[dz + 1], c[6] = p[dyz], c[7] = p[dyz + 1];
+}
 
 // The trilinear interpolant of the cell with corner values c (corner k: bits x, y, z) at weights
 // w (lanes x, y, z): seven lerps in float (exact at the corners).
@@ -46,13 +54,14 @@ struct BlockSamples {
   return lerp(y0, y1, w[2]);
 }
 
-// corners[k] lane r = values[base[r] + corner[k]]: the eight corner values of four cells.
-[[gnu::always_inline]] inline void GatherCorners(const float* values, Int4 base, const int corner[8],
+// corners[k] lane r: corner k of the cell whose first vertex is values[base[r]] (as CornerValues).
+[[gnu::always_inline]] inline void GatherCorners(const float* values, Int4 base, std::ptrdiff_t dy, std::ptrdiff_t dz,
                                                  Float4 corners[8]) {
-  for (int k = 0; k < 8; ++k) {
-    corners[k] = Float4{values[base[0] + corner[k]], values[base[1] + corner[k]], values[base[2] + corner[k]],
-                        values[base[3] + corner[k]]};
-  }
+  const float* p[4] = {values + base[0], values + base[1], values + base[2], values + base[3]};
+  const auto gather = [&p](std::ptrdiff_t off) { return Float4{p[0][off], p[1][off], p[2][off], p[3][off]}; };
+  const std::ptrdiff_t dyz = dy + dz;
+  corners[0] = gather(0), corners[1] = gather(1), corners[2] = gather(dy), corners[3] = gather(dy + 1);
+  corners[4] = gather(dz), corners[5] = gather(dz + 1), corners[6] = gather(dyz), corners[7] = gather(dyz + 1);
 }
 
 // The trilinear interpolants of four cells with corner values c (corner k: bits x, y, z) at

@@ -9,6 +9,7 @@
 namespace voxstore::render {
 
 using dvr_internal::BlockSamples;
+using dvr_internal::CornerValues;
 using dvr_internal::FirstSampleAtOrAfter;
 using dvr_internal::Headlight;
 using dvr_internal::RayAccumulator;
@@ -130,9 +131,8 @@ void DvrTracer::CompositeSamples(const Ray& ray, const DvrBlockMemo::Slot& slot,
     // mispredicted too often to pay (half the samples change cells at Δt = 0.5).
     const Float4 w = local - __builtin_convertvector(c, Float4);
     const int base = c[0] + side * (c[1] + side * c[2]);
-    for (int k = 0; k < 8; ++k) cv[k] = block.values[base + block.corner[k]];
-    if (block.gradients)
-      for (int k = 0; k < 8; ++k) cg[k] = block.gradients[base + block.corner[k]];
+    CornerValues(block.values + base, block.dy, block.dz, cv);
+    if (block.gradients) CornerValues(block.gradients + base, block.dy, block.dz, cg);
     const float v = Trilinear(cv, w);
     const Float4 rgba = classify(v, block.gradients ? Trilinear(cg, w) : 0.f, ray_sum.Follows(i), ray_sum.last_value);
     if (ray_sum.Add(i, v, rgba, [&] { return Headlight(cv, w[0], w[1], w[2], ray.dir); })) break;
