@@ -51,6 +51,10 @@ void DvrTracer::CompositeGroupSamples(const DvrBlockMemo::Slot& slot, const Vec3
   const double step = frame_.step;
   const int side = side_, leaves = leaves_;
   const BlockSamples block(slot, side);
+  // Where every leaf is visible (blocks inside a semi-transparent region), no lane looks its leaf up.
+  const int leaf_count = leaves * leaves * leaves;
+  const uint64_t every_leaf = leaf_count >= 64 ? ~uint64_t{0} : (uint64_t{1} << leaf_count) - 1;
+  const bool every_leaf_visible = (block.visible & every_leaf) == every_leaf;
   // Sample indices from the earliest first to the latest end of the rays; lane r takes part in
   // [first[r], end[r]). Lane r's position at index i0, relative to the block's first vertex, is
   // exact; later ones step by Δt·dir_r in float, as in CompositeSamples.
@@ -89,10 +93,14 @@ void DvrTracer::CompositeGroupSamples(const DvrBlockMemo::Slot& slot, const Vec3
       pos[a] += delta[a];
     }
     const Int4 in_span = (i >= from) & (i < to);
-    const Int4 leaf = (c[0] >> 1) + leaves * ((c[1] >> 1) + leaves * (c[2] >> 1));
     int active = 0;
-    for (int r = 0; r < 4; ++r) {
-      active |= static_cast<int>(in_span[r] & 1 & static_cast<int>(block.visible >> leaf[r])) << r;
+    if (every_leaf_visible) {
+      for (int r = 0; r < 4; ++r) active |= (in_span[r] & 1) << r;
+    } else {
+      const Int4 leaf = (c[0] >> 1) + leaves * ((c[1] >> 1) + leaves * (c[2] >> 1));
+      for (int r = 0; r < 4; ++r) {
+        active |= static_cast<int>(in_span[r] & 1 & static_cast<int>(block.visible >> leaf[r])) << r;
+      }
     }
     active &= lanes;
     if (active == 0) continue;
