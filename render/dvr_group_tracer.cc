@@ -66,7 +66,7 @@ void DvrTracer::CompositeGroupSamples(const DvrBlockMemo::Slot& slot, const Vec3
   }
   Float4 pos[3], delta[3];  // per axis, lane r: ray r
   Int4 from{}, to{};        // lane r: [first[r], end[r]) − i0 (empty for other lanes)
-  std::array<std::optional<RayAccumulator>, 4> sums;
+  std::array<std::optional<RayAccumulator<Classify::kSegments>>, 4> sums;
   for (int r = 0; r < 4; ++r) {
     const Ray& ray = *group->rays[r];
     const Vec3 p = ray.origin + ray.dir * (static_cast<double>(i0) * step) - o;
@@ -115,7 +115,7 @@ void DvrTracer::CompositeGroupSamples(const DvrBlockMemo::Slot& slot, const Vec3
     }
     for (unsigned pending = static_cast<unsigned>(active); pending != 0; pending &= pending - 1) {
       const int r = std::countr_zero(pending);  // the next active lane
-      RayAccumulator& sum = *sums[r];
+      auto& sum = *sums[r];
       const int64_t n = i0 + i;
       const Float4 rgba = classify(values[r], gradients[r], sum.Follows(n), sum.last_value);
       const auto light = [&] {  // gathers lane r's corners again, so that cv stays in registers

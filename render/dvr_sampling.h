@@ -86,6 +86,8 @@ inline float Headlight(const float c[8], float wx, float wy, float wz, const Vec
 // A ray's DvrRayState in locals while a block's samples are composited (no stores through a
 // pointer per sample). It keeps the transmittance T = 1 − A, so that the chain carried from sample
 // to sample is one multiply, T·(1 − α); A >= ert ⟺ T <= 1 − ert. Lane 3 of rgb is unused.
+// kSegments: the last composited sample's index and value are tracked (pre-integration reads them).
+template <bool kSegments>
 struct RayAccumulator {
   RayAccumulator(const DvrRayState& s, const DvrFrame& frame)
       : rgb{s.rgb[0], s.rgb[1], s.rgb[2], 0}, transmittance(1 - s.alpha), stop(1 - static_cast<float>(frame.ert)),
@@ -98,8 +100,10 @@ struct RayAccumulator {
   // true when the ray reached ert.
   template <typename Light>
   bool Add(int64_t n, float v, Float4 rgba, Light&& light) {
-    last_index = n;
-    last_value = v;
+    if constexpr (kSegments) {
+      last_index = n;
+      last_value = v;
+    }
     ++composited;
     const float alpha = rgba[3];
     if (!(alpha > 0)) return false;
@@ -137,28 +141,43 @@ inline int64_t FirstSampleAtOrAfter(double t, double step, double inv_step) {
   return i;
 }
 
+// A sample's colour and α from (value, gradient magnitude, whether it follows the last composited
+// sample, that sample's value); kSegments: it reads the last two (so the loops track them).
+template <bool Segments, typename Fn>
+struct Classifier {
+  static constexpr bool kSegments = Segments;
+  Float4 operator()(float v, float g, bool follows, float previous) const { return fn(v, g, follows, previous); }
+  Fn fn;
+};
+
+template <bool kSegments, typename Fn>
+Classifier<kSegments, Fn> MakeClassifier(Fn fn) {
+  return {fn};
+}
+
 }  // namespace dvr_internal
 
 template <typename Run>
 void DvrTracer::WithClassifier(Run&& run) const {
+  using dvr_internal::MakeClassifier;
   if (const PreintegratedTransferFunction* preintegrated = frame_.preintegrated) {
     const double step = frame_.step;
-    run([preintegrated, step](float v, float, bool follows, float previous) {
+    run(MakeClassifier<true>([preintegrated, step](float v, float, bool follows, float previous) {
       float rgb[3];
       double alpha;
       preintegrated->Segment(follows ? previous : v, v, step, rgb, &alpha);
       return Float4{rgb[0], rgb[1], rgb[2], static_cast<float>(alpha)};
-    });
+    }));
   } else if (samples_) {
     const StepSampleTable& table = *samples_;
-    run([&table](float v, float, bool, float) { return table(v); });
+    run(MakeClassifier<false>([&table](float v, float, bool, float) { return table(v); }));
   } else {
     const TransferFunction& tf = *frame_.tf;
     const StepAlphaTable& alpha = alpha_;
-    run([&tf, &alpha](float v, float g, bool, float) {
+    run(MakeClassifier<false>([&tf, &alpha](float v, float g, bool, float) {
       const TfSample s = tf.Evaluate(v, g);
       return Float4{s.r, s.g, s.b, alpha(s.opacity)};
-    });
+    }));
   }
 }
 

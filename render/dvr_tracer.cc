@@ -110,7 +110,7 @@ void DvrTracer::CompositeSamples(const Ray& ray, const DvrBlockMemo::Slot& slot,
   const double step = frame_.step;
   const int side = side_, leaves = leaves_;
   const BlockSamples block(slot, side);
-  RayAccumulator ray_sum(*state, frame_);
+  RayAccumulator<Classify::kSegments> ray_sum(*state, frame_);
   // Positions relative to the block's first vertex: the block-entry sample's is exact, later ones
   // step by Δt·dir in float (drift ~1e-5 voxel over a block, far below what moves a sample's value
   // by 1/255).
