@@ -55,6 +55,25 @@ TEST_F(BlockCacheTest, KeepsWithinItsBudgetAndCountsHitsAndMisses) {
   EXPECT_EQ(cache.stats().misses, 11);
 }
 
+TEST_F(BlockCacheTest, CountsTheBlocksAliveWhereverTheyAreHeld) {
+  BlockCache probe(source_.get(), 0);
+  const size_t one = probe.BlockBytes();
+  BlockCache cache(source_.get(), 2 * one);
+  std::vector<std::shared_ptr<const CachedBlock>> held;
+  for (uint32_t id = 0; id < 5; ++id) held.push_back(cache.Get(id).value());
+  // Two cached, all five alive: three are evicted but held here.
+  EXPECT_EQ(cache.resident_bytes(), 2 * one);
+  EXPECT_EQ(cache.live_bytes(), 5 * one);
+  held.clear();
+  EXPECT_EQ(cache.live_bytes(), 2 * one);
+  EXPECT_EQ(cache.peak_live_bytes(), 5 * one);
+  cache.ResetPeakLiveBytes();
+  EXPECT_EQ(cache.peak_live_bytes(), 2 * one);
+  ASSERT_TRUE(cache.Get(7).ok());  // loaded, then one older block evicted and freed
+  EXPECT_EQ(cache.live_bytes(), 2 * one);
+  EXPECT_EQ(cache.peak_live_bytes(), 3 * one);
+}
+
 TEST_F(BlockCacheTest, ServesManyThreadsAtOnce) {
   BlockCache probe(source_.get(), 0);
   BlockCache cache(source_.get(), 7 * probe.BlockBytes());
