@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <mutex>
 #include <thread>
+#include <utility>
 
 namespace voxstore::render {
 namespace {
@@ -120,7 +122,48 @@ void BlockLists::Allocate() {
     total += count_[g];
     count_[g] = 0;
   }
-  ids_.resize(std::max<size_t>(total, 1));  // non-empty: the second pass stores
+  ids_ = buffer_.Reserve(std::max<size_t>(total, 1));  // non-null: the second pass stores
+}
+
+namespace {
+
+struct SpareIds {
+  std::mutex mu;
+  std::unique_ptr<uint32_t[]> data;
+  size_t capacity = 0;
+};
+
+SpareIds& Spare() {
+  static SpareIds spare;
+  return spare;
+}
+
+}  // namespace
+
+uint32_t* BlockLists::IdBuffer::Reserve(size_t n) {
+  if (data_ && capacity_ >= n) return data_.get();
+  SpareIds& spare = Spare();
+  {
+    std::lock_guard<std::mutex> lock(spare.mu);
+    if (spare.capacity >= n) {
+      data_ = std::move(spare.data);
+      capacity_ = std::exchange(spare.capacity, 0);
+      return data_.get();
+    }
+  }
+  data_ = std::make_unique_for_overwrite<uint32_t[]>(n);
+  capacity_ = n;
+  return data_.get();
+}
+
+BlockLists::IdBuffer::~IdBuffer() {
+  if (!data_) return;
+  SpareIds& spare = Spare();
+  std::lock_guard<std::mutex> lock(spare.mu);
+  if (capacity_ > spare.capacity) {
+    spare.data = std::move(data_);
+    spare.capacity = capacity_;
+  }
 }
 
 std::vector<Phase1ThreadWork> GenerateBlockLists(const PagedVolume& volume, const CameraRays& rays, double iso,

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <functional>
 #include <cstddef>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -33,21 +34,40 @@ class BlockLists {
   int groups_y() const { return groups_y_; }
   int k() const { return k_; }
   int Group(int px, int py) const { return px / kGroupSize + groups_x_ * (py / kGroupSize); }
-  std::span<const uint32_t> List(int group) const { return {ids_.data() + offset_[group], count_[group]}; }
+  std::span<const uint32_t> List(int group) const { return {ids_ + offset_[group], count_[group]}; }
   bool Full(int group) const { return count_[group] >= static_cast<uint32_t>(k_); }
   // Phase I fills the lists in two passes that add the same blocks in the same order: the first
   // only counts them (no storage yet), Allocate() then packs the lists at their counts and empties
   // them, and the second stores the ids. Packed lists take the blocks listed, not k per group (at
   // 1024² and k = 200, 210 MB whose first touch and scattered writes cost more than the walk).
   void Add(int group, uint32_t id) {
-    if (!ids_.empty()) ids_[offset_[group] + count_[group]] = id;
+    if (ids_) ids_[offset_[group] + count_[group]] = id;
     ++count_[group];
   }
   void Allocate();
 
  private:
+  // The ids' memory, taken from a process-wide spare where that is large enough and given back to
+  // it when the lists go, so that a frame's lists reuse the last frame's pages rather than fault
+  // fresh ones in (at 1024², k = 200: 136 MB on the turbulent volume, 0.25 s of page faults on
+  // this VM). The spare keeps the largest such buffer of the process alive between frames.
+  class IdBuffer {
+   public:
+    IdBuffer() = default;
+    IdBuffer(IdBuffer&&) noexcept = default;
+    IdBuffer& operator=(IdBuffer&&) noexcept = default;
+    ~IdBuffer();
+    // At least n ids (contents unspecified).
+    uint32_t* Reserve(size_t n);
+
+   private:
+    std::unique_ptr<uint32_t[]> data_;
+    size_t capacity_ = 0;
+  };
+
   int groups_x_, groups_y_, k_;
-  std::vector<uint32_t> ids_;     // list g: [offset_[g], offset_[g] + count_[g]); empty until Allocate()
+  IdBuffer buffer_;
+  uint32_t* ids_ = nullptr;  // in buffer_; list g: [offset_[g], offset_[g] + count_[g]); null until Allocate()
   std::vector<size_t> offset_;
   std::vector<uint32_t> count_;
 };
