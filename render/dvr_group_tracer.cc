@@ -4,7 +4,6 @@
 #include <bit>
 #include <cmath>
 #include <limits>
-#include <optional>
 
 #include "render/cpu_dispatch.h"
 #include "render/dvr_sampling.h"
@@ -66,7 +65,11 @@ void DvrTracer::CompositeGroupSamples(const DvrBlockMemo::Slot& slot, const Vec3
   }
   Float4 pos[3], delta[3];  // per axis, lane r: ray r
   Int4 from{}, to{};        // lane r: [first[r], end[r]) − i0 (empty for other lanes)
-  std::array<std::optional<RayAccumulator<Classify::kSegments>>, 4> sums;
+  // Every lane's sums (no optional to clear per call); those of lanes that take part are stored.
+  using Sums = RayAccumulator<Classify::kSegments>;
+  std::array<Sums, 4> sums = {Sums(group->states[0], frame_), Sums(group->states[1], frame_),
+                              Sums(group->states[2], frame_), Sums(group->states[3], frame_)};
+  const int taking_part = lanes;
   for (int r = 0; r < 4; ++r) {
     const Ray& ray = *group->rays[r];
     const Vec3 p = ray.origin + ray.dir * (static_cast<double>(i0) * step) - o;
@@ -77,7 +80,6 @@ void DvrTracer::CompositeGroupSamples(const DvrBlockMemo::Slot& slot, const Vec3
     if (!((lanes >> r) & 1)) continue;
     from[r] = static_cast<int>(first[r] - i0);
     to[r] = static_cast<int>(end[r] - i0);
-    sums[r].emplace(group->states[r], frame_);
   }
   const Float4 zero{}, last_cell[3] = {zero + static_cast<float>(cells[0] - 1), zero + static_cast<float>(cells[1] - 1),
                                        zero + static_cast<float>(cells[2] - 1)};
@@ -115,7 +117,7 @@ void DvrTracer::CompositeGroupSamples(const DvrBlockMemo::Slot& slot, const Vec3
     }
     for (unsigned pending = static_cast<unsigned>(active); pending != 0; pending &= pending - 1) {
       const int r = std::countr_zero(pending);  // the next active lane
-      auto& sum = *sums[r];
+      Sums& sum = sums[r];
       const int64_t n = i0 + i;
       const Float4 rgba = classify(values[r], gradients[r], sum.Follows(n), sum.last_value);
       const auto light = [&] {  // gathers lane r's corners again, so that cv stays in registers
@@ -127,7 +129,7 @@ void DvrTracer::CompositeGroupSamples(const DvrBlockMemo::Slot& slot, const Vec3
     }
   }
   for (int r = 0; r < 4; ++r) {
-    if (sums[r]) sums[r]->Store(&group->states[r], &group->work[r]);
+    if ((taking_part >> r) & 1) sums[r].Store(&group->states[r], &group->work[r]);
   }
 }
 
