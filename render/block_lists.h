@@ -12,9 +12,9 @@
 // BlockLists is a movable value; GenerateBlockLists runs its own threads.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
-#include <cstddef>
 #include <memory>
 #include <span>
 #include <vector>
