@@ -4,7 +4,6 @@
 #include <bit>
 #include <cmath>
 #include <limits>
-#include <optional>
 
 #include "render/cpu_dispatch.h"
 #include "render/dvr_sampling.h"
@@ -12,6 +11,7 @@
 namespace voxstore::render {
 
 using dvr_internal::BlockSamples;
+using dvr_internal::CornerValues;
 using dvr_internal::FirstSampleAtOrAfter;
 using dvr_internal::GatherCorners;
 using dvr_internal::Headlight;
@@ -50,6 +50,10 @@ void DvrTracer::CompositeGroupSamples(const DvrBlockMemo::Slot& slot, const Vec3
   const double step = frame_.step;
   const int side = side_, leaves = leaves_;
   const BlockSamples block(slot, side);
+  // Where every leaf is visible (blocks inside a semi-transparent region), no lane looks its leaf up.
+  const int leaf_count = leaves * leaves * leaves;
+  const uint64_t every_leaf = leaf_count >= 64 ? ~uint64_t{0} : (uint64_t{1} << leaf_count) - 1;
+  const bool every_leaf_visible = (block.visible & every_leaf) == every_leaf;
   // Sample indices from the earliest first to the latest end of the rays; lane r takes part in
   // [first[r], end[r]). Lane r's position at index i0, relative to the block's first vertex, is
   // exact; later ones step by Δt·dir_r in float, as in CompositeSamples.
@@ -61,7 +65,11 @@ void DvrTracer::CompositeGroupSamples(const DvrBlockMemo::Slot& slot, const Vec3
   }
   Float4 pos[3], delta[3];  // per axis, lane r: ray r
   Int4 from{}, to{};        // lane r: [first[r], end[r]) − i0 (empty for other lanes)
-  std::array<std::optional<RayAccumulator>, 4> sums;
+  // Every lane's sums (no optional to clear per call); those of lanes that take part are stored.
+  using Sums = RayAccumulator<Classify::kSegments>;
+  std::array<Sums, 4> sums = {Sums(group->states[0], frame_), Sums(group->states[1], frame_),
+                              Sums(group->states[2], frame_), Sums(group->states[3], frame_)};
+  const int taking_part = lanes;
   for (int r = 0; r < 4; ++r) {
     const Ray& ray = *group->rays[r];
     const Vec3 p = ray.origin + ray.dir * (static_cast<double>(i0) * step) - o;
@@ -72,7 +80,6 @@ void DvrTracer::CompositeGroupSamples(const DvrBlockMemo::Slot& slot, const Vec3
     if (!((lanes >> r) & 1)) continue;
     from[r] = static_cast<int>(first[r] - i0);
     to[r] = static_cast<int>(end[r] - i0);
-    sums[r].emplace(group->states[r], frame_);
   }
   const Float4 zero{}, last_cell[3] = {zero + static_cast<float>(cells[0] - 1), zero + static_cast<float>(cells[1] - 1),
                                        zero + static_cast<float>(cells[2] - 1)};
@@ -88,37 +95,41 @@ void DvrTracer::CompositeGroupSamples(const DvrBlockMemo::Slot& slot, const Vec3
       pos[a] += delta[a];
     }
     const Int4 in_span = (i >= from) & (i < to);
-    const Int4 leaf = (c[0] >> 1) + leaves * ((c[1] >> 1) + leaves * (c[2] >> 1));
     int active = 0;
-    for (int r = 0; r < 4; ++r) {
-      active |= static_cast<int>(in_span[r] & 1 & static_cast<int>(block.visible >> leaf[r])) << r;
+    if (every_leaf_visible) {
+      for (int r = 0; r < 4; ++r) active |= (in_span[r] & 1) << r;
+    } else {
+      const Int4 leaf = (c[0] >> 1) + leaves * ((c[1] >> 1) + leaves * (c[2] >> 1));
+      for (int r = 0; r < 4; ++r) {
+        active |= static_cast<int>(in_span[r] & 1 & static_cast<int>(block.visible >> leaf[r])) << r;
+      }
     }
     active &= lanes;
     if (active == 0) continue;
     const Int4 base = c[0] + side * (c[1] + side * c[2]);
     Float4 cv[8], cg[8];
-    GatherCorners(block.values, base, block.corner, cv);
+    GatherCorners(block.values, base, block.dy, block.dz, cv);
     const Float4 values = Trilinear(cv, w);
     Float4 gradients = zero;
     if (block.gradients) {
-      GatherCorners(block.gradients, base, block.corner, cg);
+      GatherCorners(block.gradients, base, block.dy, block.dz, cg);
       gradients = Trilinear(cg, w);
     }
     for (unsigned pending = static_cast<unsigned>(active); pending != 0; pending &= pending - 1) {
       const int r = std::countr_zero(pending);  // the next active lane
-      RayAccumulator& sum = *sums[r];
+      Sums& sum = sums[r];
       const int64_t n = i0 + i;
       const Float4 rgba = classify(values[r], gradients[r], sum.Follows(n), sum.last_value);
-      const auto light = [&] {
+      const auto light = [&] {  // gathers lane r's corners again, so that cv stays in registers
         float corners[8];
-        for (int k = 0; k < 8; ++k) corners[k] = cv[k][r];
+        CornerValues(block.values + base[r], block.dy, block.dz, corners);
         return Headlight(corners, w[0][r], w[1][r], w[2][r], group->rays[r]->dir);
       };
       if (sum.Add(n, values[r], rgba, light)) lanes &= ~(1 << r);
     }
   }
   for (int r = 0; r < 4; ++r) {
-    if (sums[r]) sums[r]->Store(&group->states[r], &group->work[r]);
+    if ((taking_part >> r) & 1) sums[r].Store(&group->states[r], &group->work[r]);
   }
 }
 

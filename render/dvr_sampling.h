@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 
@@ -24,18 +25,25 @@ inline Vec3 ToVec(const std::array<int64_t, 3>& a) {
 }
 
 // What the sampling loops read of a memoised block: its values and gradient magnitudes (null for
-// 1D transfer functions), its visible-leaf mask and the offset of each cell corner (corner k: bits
-// x, y, z) from the cell's first vertex, in a block of `side` vertices per axis.
+// 1D transfer functions), its visible-leaf mask and the strides of a block of `side` vertices per
+// axis (pointer-sized, so that a corner's load is one addressing mode off the cell's first vertex).
 struct BlockSamples {
   BlockSamples(const DvrBlockMemo::Slot& slot, int side)
       : visible(slot.payload.visible_leaves), values(slot.block->values.data()),
-        gradients(slot.payload.gradient ? slot.payload.gradient->values.data() : nullptr),
-        corner{0, 1, side, side + 1, side * side, side * side + 1, side * side + side, side * side + side + 1} {}
+        gradients(slot.payload.gradient ? slot.payload.gradient->values.data() : nullptr), dy(side),
+        dz(std::ptrdiff_t{side} * side) {}
   uint64_t visible;
   const float* values;
   const float* gradients;
-  int corner[8];
+  std::ptrdiff_t dy, dz;
 };
+
+// The eight corner values of the cell whose first vertex is p (corner k: bits x, y, z).
+[[gnu::always_inline]] inline void CornerValues(const float* p, std::ptrdiff_t dy, std::ptrdiff_t dz, float c[8]) {
+  const std::ptrdiff_t dyz = dy + dz;
+  c[0] = p[0], c[1] = p[1], c[2] = p[dy], c[3] = p[dy + 1];
+  c[4] = p[dz], c[5] = p[dz + 1], c[6] = p[dyz], c[7] = p[dyz + 1];
+}
 
 // The trilinear interpolant of the cell with corner values c (corner k: bits x, y, z) at weights
 // w (lanes x, y, z): seven lerps in float (exact at the corners).
@@ -46,13 +54,14 @@ struct BlockSamples {
   return lerp(y0, y1, w[2]);
 }
 
-// corners[k] lane r = values[base[r] + corner[k]]: the eight corner values of four cells.
-[[gnu::always_inline]] inline void GatherCorners(const float* values, Int4 base, const int corner[8],
+// corners[k] lane r: corner k of the cell whose first vertex is values[base[r]] (as CornerValues).
+[[gnu::always_inline]] inline void GatherCorners(const float* values, Int4 base, std::ptrdiff_t dy, std::ptrdiff_t dz,
                                                  Float4 corners[8]) {
-  for (int k = 0; k < 8; ++k) {
-    corners[k] = Float4{values[base[0] + corner[k]], values[base[1] + corner[k]], values[base[2] + corner[k]],
-                        values[base[3] + corner[k]]};
-  }
+  const float* p[4] = {values + base[0], values + base[1], values + base[2], values + base[3]};
+  const auto gather = [&p](std::ptrdiff_t off) { return Float4{p[0][off], p[1][off], p[2][off], p[3][off]}; };
+  const std::ptrdiff_t dyz = dy + dz;
+  corners[0] = gather(0), corners[1] = gather(1), corners[2] = gather(dy), corners[3] = gather(dy + 1);
+  corners[4] = gather(dz), corners[5] = gather(dz + 1), corners[6] = gather(dyz), corners[7] = gather(dyz + 1);
 }
 
 // The trilinear interpolants of four cells with corner values c (corner k: bits x, y, z) at
@@ -77,6 +86,8 @@ inline float Headlight(const float c[8], float wx, float wy, float wz, const Vec
 // A ray's DvrRayState in locals while a block's samples are composited (no stores through a
 // pointer per sample). It keeps the transmittance T = 1 − A, so that the chain carried from sample
 // to sample is one multiply, T·(1 − α); A >= ert ⟺ T <= 1 − ert. Lane 3 of rgb is unused.
+// kSegments: the last composited sample's index and value are tracked (pre-integration reads them).
+template <bool kSegments>
 struct RayAccumulator {
   RayAccumulator(const DvrRayState& s, const DvrFrame& frame)
       : rgb{s.rgb[0], s.rgb[1], s.rgb[2], 0}, transmittance(1 - s.alpha), stop(1 - static_cast<float>(frame.ert)),
@@ -89,8 +100,10 @@ struct RayAccumulator {
   // true when the ray reached ert.
   template <typename Light>
   bool Add(int64_t n, float v, Float4 rgba, Light&& light) {
-    last_index = n;
-    last_value = v;
+    if constexpr (kSegments) {
+      last_index = n;
+      last_value = v;
+    }
     ++composited;
     const float alpha = rgba[3];
     if (!(alpha > 0)) return false;
@@ -128,28 +141,43 @@ inline int64_t FirstSampleAtOrAfter(double t, double step, double inv_step) {
   return i;
 }
 
+// A sample's colour and α from (value, gradient magnitude, whether it follows the last composited
+// sample, that sample's value); kSegments: it reads the last two (so the loops track them).
+template <bool Segments, typename Fn>
+struct Classifier {
+  static constexpr bool kSegments = Segments;
+  Float4 operator()(float v, float g, bool follows, float previous) const { return fn(v, g, follows, previous); }
+  Fn fn;
+};
+
+template <bool kSegments, typename Fn>
+Classifier<kSegments, Fn> MakeClassifier(Fn fn) {
+  return {fn};
+}
+
 }  // namespace dvr_internal
 
 template <typename Run>
 void DvrTracer::WithClassifier(Run&& run) const {
+  using dvr_internal::MakeClassifier;
   if (const PreintegratedTransferFunction* preintegrated = frame_.preintegrated) {
     const double step = frame_.step;
-    run([preintegrated, step](float v, float, bool follows, float previous) {
+    run(MakeClassifier<true>([preintegrated, step](float v, float, bool follows, float previous) {
       float rgb[3];
       double alpha;
       preintegrated->Segment(follows ? previous : v, v, step, rgb, &alpha);
       return Float4{rgb[0], rgb[1], rgb[2], static_cast<float>(alpha)};
-    });
+    }));
   } else if (samples_) {
     const StepSampleTable& table = *samples_;
-    run([&table](float v, float, bool, float) { return table(v); });
+    run(MakeClassifier<false>([&table](float v, float, bool, float) { return table(v); }));
   } else {
     const TransferFunction& tf = *frame_.tf;
     const StepAlphaTable& alpha = alpha_;
-    run([&tf, &alpha](float v, float g, bool, float) {
+    run(MakeClassifier<false>([&tf, &alpha](float v, float g, bool, float) {
       const TfSample s = tf.Evaluate(v, g);
       return Float4{s.r, s.g, s.b, alpha(s.opacity)};
-    });
+    }));
   }
 }
 
