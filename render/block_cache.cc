@@ -110,6 +110,14 @@ void BlockCache::WaitForPrefetch() {
   prefetch_cv_.wait(lock, [this] { return stop_ || (prefetch_pos_ >= prefetch_ids_.size() && !prefetch_busy_); });
 }
 
+void BlockCache::EndPrefetch() {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    prefetch_pos_ = prefetch_ids_.size();
+  }
+  WaitForPrefetch();
+}
+
 void BlockCache::PrefetchLoop() {
   std::unique_lock<std::mutex> lock(mu_);
   std::vector<uint32_t> batch;

@@ -59,6 +59,9 @@ class BlockCache {
   void Prefetch(std::vector<uint32_t> ids);
   // Waits until the current prefetch request is done (for tests and measurements).
   void WaitForPrefetch();
+  // Drops what is left of the current prefetch request and waits for the batch being read (a
+  // frame calls it when it is done: its blocks are all loaded by then).
+  void EndPrefetch();
 
   BlockCacheStats stats() const;
   size_t resident_bytes() const;

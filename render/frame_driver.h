@@ -143,6 +143,9 @@ Status RunHybrid(const FrameSpec& spec, FrameStats<ThreadWork>* stats, CastPixel
     return Status::Ok();
   });
   stats->phase2_seconds = SecondsSince(start);
+  // What the frame listed and did not need is not read, and the batch in flight lands in this
+  // frame's statistics rather than the next one's.
+  for (BlockCache* cache : spec.prefetch) cache->EndPrefetch();
   return s;
 }
 

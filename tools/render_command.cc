@@ -77,8 +77,9 @@ Result<Camera> MakeCamera(const RenderArgs& a, const Dims& dims, CommandContext&
 nlohmann::json StatsJson(const RenderArgs& a, const std::vector<Frame>& frames) {
   nlohmann::json j = nlohmann::json::parse(FrameStatsToJson(frames.back().stats));
   FrameStats::Cache cache;
-  nlohmann::json seconds = nlohmann::json::array();
+  nlohmann::json seconds = nlohmann::json::array(), misses = nlohmann::json::array();
   for (const Frame& f : frames) {
+    misses.push_back(f.stats.cache.misses);
     cache.hits += f.stats.cache.hits;
     cache.misses += f.stats.cache.misses;
     cache.prefetched += f.stats.cache.prefetched;
@@ -97,6 +98,7 @@ nlohmann::json StatsJson(const RenderArgs& a, const std::vector<Frame>& frames) 
     j["cache"]["file_bytes_read"] = file_bytes;
   }
   j["frame_seconds"] = seconds;
+  j["frame_cache_misses"] = misses;  // per frame (a warm frame has none)
   if (a.mode == "dvr") {
     j.update({{"tf", a.tf},
               {"step", a.step},

@@ -95,13 +95,15 @@ TEST_F(RenderCommandTest, RepeatRendersTheSameFrameOnAWarmCache) {
   EXPECT_EQ(once["frame_seconds"].size(), 1u);
   ASSERT_EQ(thrice["frame_seconds"].size(), 3u);
   EXPECT_EQ(thrice["frame_seconds"][2], thrice["seconds"]["total"]);
-  // The later frames find their blocks in the cache: three frames read about the blocks one frame
-  // reads, not three times as many (a block a ray asks for while the prefetcher reads it may be read twice).
-  auto loads = [](const nlohmann::json& j) {
-    return j["cache"]["misses"].get<int64_t>() + j["cache"]["prefetched"].get<int64_t>();
-  };
-  EXPECT_GT(loads(once), 0);
-  EXPECT_LT(loads(thrice), 2 * loads(once));
+  // The later frames find every block they need in the cache: only the first one misses. (The
+  // totals are the frames' sums; the prefetcher may still read listed blocks no ray reached.)
+  const auto& misses = thrice["frame_cache_misses"];
+  ASSERT_EQ(misses.size(), 3u);
+  EXPECT_GT(misses[0].get<int64_t>(), 0);
+  EXPECT_EQ(misses[1], 0) << thrice.dump();
+  EXPECT_EQ(misses[2], 0) << thrice.dump();
+  EXPECT_EQ(misses[0].get<int64_t>(), thrice["cache"]["misses"].get<int64_t>());
+  EXPECT_EQ(thrice["cache"]["evictions"], 0);
   EXPECT_EQ(thrice["traversal_steps"], once["traversal_steps"]);
   EXPECT_EQ(render::ReadExr(fs_.get(), "thrice.exr")->depth, render::ReadExr(fs_.get(), "once.exr")->depth);
 }
