@@ -11,6 +11,7 @@ voxstore_library(voxstore_tools
   demo_command.cc
   extract_command.cc
   format.cc
+  info_json.cc
   info_command.cc
   ingest_command.cc
   query_image.cc
@@ -27,6 +28,7 @@ voxstore_library(voxstore_tools
 target_link_libraries(voxstore_tools PUBLIC voxstore_query voxstore_render voxstore_index voxstore_storage Boost::program_options
   PRIVATE nlohmann_json::nlohmann_json)
 add_subdirectory(cluster)
+add_subdirectory(serve)
 # No VOXSTORE_WITH_MPI macro here: tools/ asks BuiltWithMpi() (tools/cluster/mpi_world.h), so
 # switching the option rebuilds tools/cluster/ and the tests that ask, not every subcommand.
 target_link_libraries(voxstore_tools PUBLIC voxstore_cluster)

@@ -10,6 +10,7 @@ int RunIngest(const std::vector<std::string>& args, CommandContext& ctx);
 int RunInfo(const std::vector<std::string>& args, CommandContext& ctx);
 int RunRender(const std::vector<std::string>& args, CommandContext& ctx);
 int RunQuery(const std::vector<std::string>& args, CommandContext& ctx);
+int RunServe(const std::vector<std::string>& args, CommandContext& ctx);
 int RunSynth(const std::vector<std::string>& args, CommandContext& ctx);
 
 const std::vector<Command>& Commands() {
@@ -21,6 +22,7 @@ const std::vector<Command>& Commands() {
       {"extract", "read a box of a time step back as raw voxels (+ NRRD header)", RunExtract},
       {"synth", "generate a synthetic volume (rmi, sphere, marschner-lobb, noise)", RunSynth},
       {"bench", "benchmarks against baselines in the same run: io, query, balance, render", RunBench},
+      {"serve", "explore stores in a web browser: an HTTP/WebSocket server and its page", RunServe},
       {"demo", "a tour of what voxstore does, on a generated time-varying volume", RunDemo},
   };
   return commands;

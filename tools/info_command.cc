@@ -10,6 +10,7 @@
 
 #include "tools/command.h"
 #include "tools/format.h"
+#include "tools/info_json.h"
 #include "voxstore/store.h"
 
 namespace voxstore::tools {
@@ -18,41 +19,15 @@ namespace po = boost::program_options;
 
 namespace {
 
-nlohmann::json StepJson(const TimeStepEntry& e) {
-  const TimeStepStats& s = e.stats;
-  nlohmann::json j = {{"timestep", e.timestep},
-                      {"directory", e.directory},
-                      {"metacells", s.metacells},
-                      {"distinct_intervals", s.distinct_intervals},
-                      {"distinct_endpoints", s.distinct_endpoints},
-                      {"index_bytes", s.index_bytes},
-                      {"standard_index_bytes", s.standard_index_bytes},
-                      {"data_bytes", s.data_bytes},
-                      {"raw_bytes", s.raw_bytes},
-                      {"record_bytes", s.record_bytes},
-                      {"compression_ratio", s.data_bytes ? static_cast<double>(s.raw_bytes) / s.data_bytes : 1.0}};
-  for (const auto& [k, v] : s.extra) {
-    // Counts and ingest tokens are integers: print them as such.
-    if (std::floor(v) == v && std::fabs(v) < 9007199254740992.0) {
-      j[k] = static_cast<int64_t>(v);
-    } else {
-      j[k] = v;
-    }
-  }
-  return j;
-}
-
 // The histogram of a step as --json shows it; null when the step has none recorded.
-Result<nlohmann::json> HistogramJson(const Store& store, int64_t timestep) {
+Result<nlohmann::json> RecordedHistogramJson(const Store& store, int64_t timestep) {
   VOXSTORE_ASSIGN_OR_RETURN(auto step, store.OpenStep(timestep));
   auto h = step->Histogram();
   if (!h.ok()) {
     if (h.status().code() == Status::Code::kNotFound) return nlohmann::json(nullptr);
     return h.status();
   }
-  return nlohmann::json{{"min", h->min},         {"max", h->max},
-                        {"bin_lo", h->bin_lo},   {"bin_width", h->bin_width},
-                        {"bins", h->counts.size()}, {"counts", h->counts}};
+  return HistogramJson(*h);
 }
 
 // The histogram in a few lines: its bins merged into at most kRows rows of [lo, hi) and a bar.
@@ -120,31 +95,18 @@ int RunInfo(const std::vector<std::string>& args, CommandContext& ctx) {
   std::vector<nlohmann::json> histograms;
   if (histogram) {
     for (const StepInfo& step : info->steps) {
-      auto h = HistogramJson(**opened, step.entry.timestep);
+      auto h = RecordedHistogramJson(**opened, step.entry.timestep);
       if (!h.ok()) return ReportError("info", h.status(), ctx);
       histograms.push_back(std::move(*h));
     }
   }
   if (json) {
-    nlohmann::json j = {{"dims", {d.volume.dims.x, d.volume.dims.y, d.volume.dims.z}},
-                        {"type", ScalarTypeName(d.volume.type)},
-                        {"spacing", d.volume.spacing},
-                        {"metacell_size", d.metacell_size},
-                        {"partitions", d.partitions},
-                        {"compression", CompressionName(d.compression)},
-                        {"catalog_bytes", info->catalog_bytes},
-                        {"all_index_bytes", info->index_bytes},
-                        {"store_bytes", info->store_bytes},
-                        {"timesteps", nlohmann::json::array()}};
+    nlohmann::json j = StoreInfoJson(*info);
     if (verify) j["verified"] = true;
-    if (partitioned) j["partition_dirs"] = info->partition_paths;
     for (size_t i = 0; i < info->steps.size(); ++i) {
       const StepInfo& step = info->steps[i];
-      j["timesteps"].push_back(StepJson(step.entry));
+      j["timesteps"].push_back(StepInfoJson(step, partitioned));
       if (histogram) j["timesteps"].back()["histogram"] = histograms[i];
-      j["timesteps"].back()["files"] = step.file_bytes;
-      j["timesteps"].back()["step_bytes"] = step.bytes;
-      if (partitioned) j["timesteps"].back()["partition_metacells"] = step.partition_metacells;
     }
     ctx.out << j.dump() << "\n";
     return 0;
