@@ -17,6 +17,7 @@ add_dependencies(voxstore_tools voxstore_serve_assets)
 set_source_files_properties("${assets_cc}" TARGET_DIRECTORY voxstore_tools PROPERTIES GENERATED TRUE)
 target_sources(voxstore_tools PRIVATE
   api_handlers.cc
+  http_request.cc
   image_encoding.cc
   render_pool.cc
   render_request.cc

@@ -7,10 +7,10 @@
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
-#include <functional>
 #include <memory>
 #include <optional>
 
+#include "tools/serve/http_request.h"
 #include "tools/serve/router.h"
 #include "tools/serve/websocket_session.h"
 
@@ -21,14 +21,6 @@ namespace http = beast::http;
 namespace net = boost::asio;
 
 namespace {
-
-// Frames of different clients sharing one connection key their own X-Voxstore-Client (hashed into
-// the upper half of the id space, apart from connection numbers).
-uint64_t ClientOf(const http::request<http::string_body>& req, uint64_t connection) {
-  auto it = req.find("X-Voxstore-Client");
-  if (it == req.end()) return connection;
-  return std::hash<std::string_view>{}(std::string_view(it->value().data(), it->value().size())) | (uint64_t{1} << 63);
-}
 
 class HttpSession : public std::enable_shared_from_this<HttpSession> {
  public:
@@ -42,8 +34,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
  private:
   void Read() {
     parser_.emplace();
-    parser_->header_limit(static_cast<uint32_t>(state_.options().header_limit));
-    parser_->body_limit(state_.options().body_limit);
+    BoundParser(*parser_, state_.options());
     stream_.expires_after(state_.options().idle_timeout);
     http::async_read(stream_, buffer_, *parser_, std::bind_front(&HttpSession::OnRead, shared_from_this()));
   }
@@ -56,14 +47,9 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     if (ec == http::error::header_limit) return WriteAndClose(JsonError(431, "request header larger than the server's bound"));
     if (ec == http::error::body_limit) return WriteAndClose(JsonError(413, "request body larger than the server's bound"));
     if (ec) return WriteAndClose(JsonError(400, "malformed HTTP request: " + ec.message()));
-    http::request<http::string_body> req = parser_->release();
+    HttpRequest req = parser_->release();
     keep_alive_ = req.keep_alive();
-    ApiRequest request{.method = std::string(req.method_string()),
-                       .target = std::string(req.target()),
-                       .authorization = std::string(req[http::field::authorization]),
-                       .cookie = std::string(req[http::field::cookie]),
-                       .body = std::move(req.body()),
-                       .client = ClientOf(req, client_)};
+    ApiRequest request = ToApiRequest(req, client_);
     if (beast::websocket::is_upgrade(req)) {
       if (!Authorized(request, state_)) return WriteAndClose(JsonError(401, "missing or wrong token"));
       if (request.target.rfind("/api/ws", 0) != 0) return WriteAndClose(JsonError(404, "WebSocket: only /api/ws"));
@@ -127,7 +113,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
 
   beast::tcp_stream stream_;
   beast::flat_buffer buffer_;
-  std::optional<http::request_parser<http::string_body>> parser_;
+  std::optional<HttpRequestParser> parser_;
   ServeState& state_;
   const uint64_t client_;
   bool keep_alive_ = true;
