@@ -8,13 +8,14 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config git
   libboost-iostreams-dev libboost-program-options-dev
-  libzstd-dev zlib1g-dev libpng-dev nlohmann-json3-dev libxxhash-dev
+  libzstd-dev zlib1g-dev libpng-dev libturbojpeg0-dev nlohmann-json3-dev libxxhash-dev
   libopenexr-dev libopenmpi-dev openmpi-bin
   libgtest-dev libgmock-dev libbenchmark-dev
   libnifti2-dev libhdf5-dev libtiff-dev libgdcm-dev
   python3 python3-dev pybind11-dev python3-pytest python3-vtk9 python3-numpy python3-zstandard python3-xxhash
   python3-nibabel python3-h5py python3-tifffile python3-pydicom
   xvfb valgrind
+  chromium chromium-driver python3-selenium
 )
 case "${1:-}" in
   "") ;;

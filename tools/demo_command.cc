@@ -188,7 +188,8 @@ int RunDemo(const std::vector<std::string>& args, CommandContext& ctx) {
     if (const int rc = Step(step, ctx); rc != 0) return rc;
   }
   if (const int rc = ClusterStep(dir, JoinPath(dir, step_name), steps - 1, store, mesh, ctx); rc != 0) return rc;
-  ctx.out << "\nvoxstore demo: done; everything above is in " << dir << "\n";
+  ctx.out << "\nvoxstore demo: done; everything above is in " << dir << "\n"
+          << "voxstore demo: explore the store in a web browser: voxstore serve --store " << store << "\n";
   return 0;
 }
 

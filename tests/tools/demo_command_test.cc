@@ -32,7 +32,8 @@ TEST(DemoCommandTest, RunsEveryStepAndTheClusterStepWhenMpirunIsThere) {
                                          &out);
   ASSERT_EQ(status, 0) << out;
   for (const char* step : {"$ voxstore synth", "$ voxstore ingest", "$ voxstore info", "$ voxstore query",
-                           "$ voxstore render", "voxstore demo: done"}) {
+                           "$ voxstore render", "voxstore demo: done",
+                           "voxstore demo: explore the store in a web browser: voxstore serve --store "}) {
     EXPECT_TRUE(Contains(out, step)) << step << "\n" << out;
   }
   const std::string single = dir.File("rmi_iso128.ply");

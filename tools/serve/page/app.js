@@ -223,7 +223,10 @@ async function loadSlice() {
   $('slice').hidden = !axis;
   if (!axis) return;
   const d = view.store.dims, a = 'xyz'.indexOf(axis);
-  $('slice-index').max = d[a] - 1;
+  if (Number($('slice-index').max) !== d[a] - 1) {  // a new axis: start in the middle
+    $('slice-index').max = d[a] - 1;
+    $('slice-index').value = (d[a] - 1) >> 1;
+  }
   try {
     const r = await api(`${stepPath()}/slice?axis=${axis}&index=${$('slice-index').value}`);
     sliceImage = await createImageBitmap(await r.blob());
