@@ -330,6 +330,27 @@ TEST_F(ServeTest, SilentClientIsDroppedWhileOthersAreServed) {
   ExpectServing();
 }
 
+TEST_F(ServeTest, ConnectionsPastTheBoundAreClosed) {
+  tools::serve::ServeOptions o;
+  o.stores = {"vol"};
+  o.fs = fs_;
+  o.port = 0;
+  o.max_connections = 3;
+  o.idle_timeout = std::chrono::milliseconds(1000);
+  auto server = tools::serve::Server::Start(o);
+  ASSERT_TRUE(server.ok());
+  const uint16_t p = (*server)->port();
+  net::io_context io;
+  std::vector<tcp::socket> idle;
+  for (int i = 0; i < 3; ++i) idle.push_back(Connect(p, io));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // accepted
+  EXPECT_EQ(Get(p, "/api/stores").status, 0u);  // closed unanswered
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // the idle ones time out
+  const Reply r = Get(p, "/api/stats");
+  ASSERT_EQ(r.status, 200u);
+  EXPECT_GE(json::parse(r.body)["refused_connections"].get<uint64_t>(), 1u);
+}
+
 TEST_F(ServeTest, TokenIsRequiredOnEveryRequest) {
   auto server = StartServer("s3cret-token");
   ASSERT_NE(server, nullptr);

@@ -82,6 +82,8 @@ ApiResponse Stats(ServeState& state) {
                                      {"renderer_capacity", state.renderers().capacity()},
                                      {"renderer_evictions", state.renderers().evictions()},
                                      {"requests", state.requests.load()},
+                                     {"connections", state.connections.load()},
+                                     {"refused_connections", state.refused_connections.load()},
                                      {"errors", state.errors.load()}}
                           .dump());
 }

@@ -34,6 +34,7 @@ struct ServeOptions {
   int io_threads = 2;
   int render_workers = 1;  // each frame uses every core already
   int max_queries = 2;     // meshes being extracted at once; more get 503
+  int max_connections = 256;  // open connections; more are closed at once
   FileSystem* fs = nullptr;  // where the stores are; null = DefaultFileSystem()
 };
 
@@ -57,7 +58,8 @@ class ServeState {
   // A fresh path in the spool directory.
   std::string SpoolPath(std::string_view extension);
 
-  std::atomic<uint64_t> requests{0}, errors{0}, dropped_frames{0};
+  std::atomic<uint64_t> requests{0}, errors{0}, dropped_frames{0}, refused_connections{0};
+  std::atomic<int> connections{0};
   std::atomic<int> queries_running{0};
 
  private:
@@ -68,6 +70,18 @@ class ServeState {
   RenderPool pool_;
   std::string spool_dir_;
   std::atomic<uint64_t> spooled_{0};
+};
+
+// Counts one open connection in ServeState::connections for as long as a session holds it.
+class ConnectionSlot {
+ public:
+  explicit ConnectionSlot(ServeState& state) : state_(state) { ++state_.connections; }
+  ~ConnectionSlot() { --state_.connections; }
+  ConnectionSlot(const ConnectionSlot&) = delete;
+  ConnectionSlot& operator=(const ConnectionSlot&) = delete;
+
+ private:
+  ServeState& state_;
 };
 
 }  // namespace voxstore::tools::serve

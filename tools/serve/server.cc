@@ -63,7 +63,13 @@ class AsioServer final : public Server {
   void Accept() {
     acceptor_.async_accept(net::make_strand(io_), [this](boost::system::error_code ec, tcp::socket socket) {
       if (ec == net::error::operation_aborted || !acceptor_.is_open()) return;
-      if (!ec) StartHttpSession(std::move(socket), *state_, ++connections_);
+      if (!ec && state_->connections.load() >= state_->options().max_connections) {
+        ++state_->refused_connections;
+        boost::system::error_code ignored;
+        socket.close(ignored);
+      } else if (!ec) {
+        StartHttpSession(std::move(socket), *state_, ++connections_);
+      }
       Accept();
     });
   }

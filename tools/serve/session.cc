@@ -25,7 +25,7 @@ namespace {
 class HttpSession : public std::enable_shared_from_this<HttpSession> {
  public:
   HttpSession(net::ip::tcp::socket socket, ServeState& state, uint64_t client)
-      : stream_(std::move(socket)), state_(state), client_(client) {}
+      : stream_(std::move(socket)), state_(state), slot_(state), client_(client) {}
 
   void Start() {
     net::dispatch(stream_.get_executor(), std::bind_front(&HttpSession::Read, shared_from_this()));
@@ -115,6 +115,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   beast::flat_buffer buffer_;
   std::optional<HttpRequestParser> parser_;
   ServeState& state_;
+  ConnectionSlot slot_;
   const uint64_t client_;
   bool keep_alive_ = true;
 };

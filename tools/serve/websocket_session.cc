@@ -22,7 +22,7 @@ namespace {
 class WebSocketSession : public std::enable_shared_from_this<WebSocketSession> {
  public:
   WebSocketSession(net::ip::tcp::socket socket, ServeState& state, uint64_t client)
-      : ws_(std::move(socket)), state_(state), client_(client) {}
+      : ws_(std::move(socket)), state_(state), slot_(state), client_(client) {}
 
   void Start(http::request<http::string_body> upgrade) {
     ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
@@ -105,6 +105,7 @@ class WebSocketSession : public std::enable_shared_from_this<WebSocketSession> {
   websocket::stream<beast::tcp_stream> ws_;
   beast::flat_buffer buffer_;
   ServeState& state_;
+  ConnectionSlot slot_;
   const uint64_t client_;
   bool writing_ = false;
   std::shared_ptr<std::string> next_;
