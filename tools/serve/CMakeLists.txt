@@ -38,3 +38,8 @@ if(TURBOJPEG_FOUND)
 endif()
 set_source_files_properties(image_encoding.cc TARGET_DIRECTORY voxstore_tools PROPERTIES
   COMPILE_DEFINITIONS "VOXSTORE_HAVE_TURBOJPEG=$<BOOL:${TURBOJPEG_FOUND}>")
+# GCC warns that ThreadSanitizer does not see Asio's atomic_thread_fence (std_fenced_block); Asio's
+# scheduler hands handlers between threads under a mutex too, which TSan does see.
+if(VOXSTORE_SANITIZE MATCHES "thread" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(voxstore_tools PRIVATE -Wno-tsan)
+endif()

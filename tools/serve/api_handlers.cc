@@ -205,13 +205,13 @@ void Query(const ServedStore& s, int64_t t, const Target& target, ServeState& st
       st = sink.status();
       if (st.ok()) st = QueryIsosurface(*step, iso, {.normals = normals}, sink->get());
     }
-    --state.queries_running;
-    if (!st.ok()) return reply(ErrorOf(st));
-    ApiResponse r;
-    r.content_type = "application/octet-stream";
-    r.file = path;
-    r.headers.emplace_back("Content-Disposition", "attachment; filename=\"" + name + "_t" + std::to_string(t) + ".ply\"");
+    ApiResponse r = ErrorOf(st);
+    if (st.ok()) {
+      r = ApiResponse{.content_type = "application/octet-stream", .file = path};
+      r.headers.emplace_back("Content-Disposition", "attachment; filename=\"" + name + "_t" + std::to_string(t) + ".ply\"");
+    }
     reply(std::move(r));
+    --state.queries_running;  // last: ~ServeState waits for it, and reply counts into state
   }).detach();
 }
 
