@@ -22,10 +22,13 @@ RenderPool::RenderPool(int workers) {
   for (int i = 0; i < std::max(1, workers); ++i) workers_.emplace_back([this] { Work(); });
 }
 
-RenderPool::~RenderPool() {
+RenderPool::~RenderPool() { Stop(); }
+
+void RenderPool::Stop() {
   std::vector<std::unique_ptr<Job>> dropped;
   {
     std::lock_guard lock(mutex_);
+    if (stopping_) return;
     stopping_ = true;
     for (auto& [id, client] : clients_) {
       if (client.waiting) dropped.push_back(std::move(client.waiting));
@@ -35,6 +38,7 @@ RenderPool::~RenderPool() {
   wake_.notify_all();
   for (auto& w : workers_) w.join();
   for (auto& job : dropped) job->superseded();
+  workers_.clear();
 }
 
 void RenderPool::Submit(uint64_t client_id, Job job) {

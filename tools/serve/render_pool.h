@@ -36,7 +36,9 @@ class RenderPool {
   };
 
   explicit RenderPool(int workers);
-  ~RenderPool();  // waits for the running jobs; waiting ones are told they were superseded
+  ~RenderPool();  // Stop()
+  // Cancels the running jobs and waits for them; waiting ones are told they were superseded. Idempotent.
+  void Stop();
   RenderPool(const RenderPool&) = delete;
   RenderPool& operator=(const RenderPool&) = delete;
 

@@ -49,9 +49,14 @@ Result<std::unique_ptr<ServeState>> ServeState::Open(const ServeOptions& options
   return state;
 }
 
-ServeState::~ServeState() {
+void ServeState::Shutdown() {
+  pool_.Stop();
   // Query threads hold references to this state: wait for them.
   while (queries_running.load() > 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+}
+
+ServeState::~ServeState() {
+  Shutdown();
   std::error_code ec;
   if (!spool_dir_.empty()) std::filesystem::remove_all(spool_dir_, ec);
 }

@@ -48,7 +48,9 @@ class ServeState {
   // Opens every store (one line naming the first that fails) and makes the spool directory of
   // the meshes being streamed.
   static Result<std::unique_ptr<ServeState>> Open(const ServeOptions& options);
-  ~ServeState();  // removes the spool directory
+  ~ServeState();  // Shutdown(), then removes the spool directory
+  // Stops the render pool and waits for the query threads: after it no reply is made. Idempotent.
+  void Shutdown();
 
   const ServeOptions& options() const { return options_; }
   const std::vector<ServedStore>& stores() const { return stores_; }

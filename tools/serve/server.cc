@@ -3,6 +3,7 @@
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/strand.hpp>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -24,7 +25,8 @@ namespace {
 
 class AsioServer final : public Server {
  public:
-  explicit AsioServer(std::unique_ptr<ServeState> state) : state_(std::move(state)), acceptor_(io_) {}
+  explicit AsioServer(std::unique_ptr<ServeState> state)
+      : state_(std::move(state)), io_(std::make_unique<net::io_context>()), acceptor_(std::in_place, *io_) {}
   ~AsioServer() override { Stop(); }
 
   Status Listen() {
@@ -34,13 +36,13 @@ class AsioServer final : public Server {
     if (ec) return Status::InvalidArgument("--host " + o.host + ": not an IP address");
     const tcp::endpoint endpoint(address, o.port);
     std::string where = o.host + ":" + std::to_string(o.port);
-    if (acceptor_.open(endpoint.protocol(), ec); ec) return Status::IOError(where + ": " + ec.message());
-    acceptor_.set_option(net::socket_base::reuse_address(true), ec);
-    if (acceptor_.bind(endpoint, ec); ec) return Status::IOError(where + ": " + ec.message());
-    if (acceptor_.listen(net::socket_base::max_listen_connections, ec); ec) return Status::IOError(where + ": " + ec.message());
-    port_ = acceptor_.local_endpoint().port();
+    if (acceptor_->open(endpoint.protocol(), ec); ec) return Status::IOError(where + ": " + ec.message());
+    acceptor_->set_option(net::socket_base::reuse_address(true), ec);
+    if (acceptor_->bind(endpoint, ec); ec) return Status::IOError(where + ": " + ec.message());
+    if (acceptor_->listen(net::socket_base::max_listen_connections, ec); ec) return Status::IOError(where + ": " + ec.message());
+    port_ = acceptor_->local_endpoint().port();
     Accept();
-    for (int i = 0; i < std::max(1, o.io_threads); ++i) threads_.emplace_back([this] { io_.run(); });
+    for (int i = 0; i < std::max(1, o.io_threads); ++i) threads_.emplace_back([this] { io_->run(); });
     return Status::Ok();
   }
 
@@ -50,19 +52,20 @@ class AsioServer final : public Server {
   void Stop() override {
     if (stopped_) return;
     stopped_ = true;
-    io_.stop();
+    io_->stop();
     for (auto& t : threads_) t.join();
-    boost::system::error_code ec;
-    acceptor_.close(ec);
-    // The render pool and the query threads end here; their replies queue on the stopped io_ and
-    // are dropped with it.
+    acceptor_.reset();
+    // No reply after this; those made so far wait on the stopped io_ with their sessions, which
+    // refer to the state: they go with io_, then the state.
+    state_->Shutdown();
+    io_.reset();
     state_.reset();
   }
 
  private:
   void Accept() {
-    acceptor_.async_accept(net::make_strand(io_), [this](boost::system::error_code ec, tcp::socket socket) {
-      if (ec == net::error::operation_aborted || !acceptor_.is_open()) return;
+    acceptor_->async_accept(net::make_strand(*io_), [this](boost::system::error_code ec, tcp::socket socket) {
+      if (ec == net::error::operation_aborted || !acceptor_->is_open()) return;
       if (!ec && state_->connections.load() >= state_->options().max_connections) {
         ++state_->refused_connections;
         boost::system::error_code ignored;
@@ -74,9 +77,9 @@ class AsioServer final : public Server {
     });
   }
 
-  net::io_context io_;
   std::unique_ptr<ServeState> state_;
-  tcp::acceptor acceptor_;
+  std::unique_ptr<net::io_context> io_;
+  std::optional<tcp::acceptor> acceptor_;
   std::vector<std::thread> threads_;
   uint16_t port_ = 0;
   uint64_t connections_ = 0;
