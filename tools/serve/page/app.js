@@ -6,7 +6,7 @@
 const $ = (id) => document.getElementById(id);
 const view = {
   stores: [], store: null, t: 0, phi: 60, theta: 30, distance: 1, center: [0, 0, 0],
-  mode: 'iso', iso: 128, tf: 'custom', points: [], size: 512, k: 22,
+  mode: 'iso', iso: 128, tf: 'custom', points: [], box: null, size: 512, k: 22,
   histogram: null, dragging: false, seq: 0, shown: 0, frameTimes: [],
 };
 let socket = null, sendScheduled = false, settleTimer = 0, playTimer = 0;
@@ -37,6 +37,11 @@ function camera(size) {
 }
 
 function transferFunction() {
+  if (view.tf === 'custom-2d') {
+    const b = view.box;
+    return { type: '2d', widgets: [{ kind: 'box', value: [...b.v].sort((x, y) => x - y),
+      gradient: [...b.g].sort((x, y) => x - y), color: b.color, opacity: b.opacity }] };
+  }
   if (view.tf !== 'custom') return view.tf;
   const points = [...view.points].sort((a, b) => a.v - b.v);
   return { type: '1d', points: points.map((p) => [p.v, ...p.color, p.a * kMaxOpacity]) };
@@ -127,6 +132,12 @@ function drawHistogram() {
     g.strokeStyle = '#fc4';
     const x = toX(view.iso);
     g.beginPath(); g.moveTo(x, 0); g.lineTo(x, canvas.height); g.stroke();
+  } else if (view.tf === 'custom-2d') {
+    const b = view.box, x = b.v.map(toX), y = b.g.map(toGradientY);
+    g.strokeStyle = '#fff';
+    g.fillStyle = `rgba(${b.color.map((c) => 255 * c).join(',')},0.35)`;
+    g.fillRect(Math.min(...x), Math.min(...y), Math.abs(x[1] - x[0]), Math.abs(y[1] - y[0]));
+    g.strokeRect(Math.min(...x), Math.min(...y), Math.abs(x[1] - x[0]), Math.abs(y[1] - y[0]));
   } else if (view.tf === 'custom') {
     const points = [...view.points].sort((a, b) => a.v - b.v);
     g.strokeStyle = '#fff';
@@ -143,6 +154,10 @@ const range = () => [view.histogram.min, view.histogram.max];
 function toX(v) { const [lo, hi] = range(); return (v - lo) / Math.max(1e-12, hi - lo) * $('histogram').width; }
 function toY(a) { return (1 - a) * ($('histogram').height - 8) + 4; }
 function fromX(x) { const [lo, hi] = range(); return lo + Math.min(1, Math.max(0, x / $('histogram').width)) * (hi - lo); }
+// The 2D box's y axis: gradient magnitude from 0 (bottom) to half the value range (top).
+const gradientMax = () => Math.max(1e-12, (range()[1] - range()[0]) / 2);
+function toGradientY(gm) { return (1 - gm / gradientMax()) * $('histogram').height; }
+function fromGradientY(y) { return Math.min(1, Math.max(0, 1 - y / $('histogram').height)) * gradientMax(); }
 function fromY(y) { return Math.min(1, Math.max(0, 1 - (y - 4) / ($('histogram').height - 8))); }
 
 // A ramp from blue through orange to white over the step's range.
@@ -177,12 +192,14 @@ function setupHistogramEditing() {
   canvas.addEventListener('mousedown', (e) => {
     const [x, y] = at(e);
     if (view.mode === 'iso') { setIso(fromX(x)); dragged = 'iso'; return; }
+    if (view.tf === 'custom-2d') { view.box.v = [fromX(x), fromX(x)]; view.box.g = [fromGradientY(y), fromGradientY(y)]; dragged = 'box'; return; }
     if (view.tf === 'custom') dragged = near(x, y) || null;
   });
   window.addEventListener('mousemove', (e) => {
     if (!dragged) return;
     const [x, y] = at(e);
     if (dragged === 'iso') { setIso(fromX(x)); return; }
+    if (dragged === 'box') { view.box.v[1] = fromX(x); view.box.g[1] = fromGradientY(y); changed(); return; }
     dragged.v = fromX(x); dragged.a = fromY(y);
     changed();
   });
@@ -212,6 +229,10 @@ async function loadStep() {
   if (view.histogram) {
     $('iso').min = view.histogram.min; $('iso').max = view.histogram.max;
     if (!view.points.length) view.points = defaultPoints();
+    if (!view.box) {
+      const [lo, hi] = range();
+      view.box = { v: [lo + 0.4 * (hi - lo), lo + 0.8 * (hi - lo)], g: [0, gradientMax()], color: [1, 0.6, 0.2], opacity: 0.05 };
+    }
   }
   await loadSlice();
   changed();
@@ -240,6 +261,7 @@ function drawSlice() {
   canvas.width = sliceImage.width; canvas.height = sliceImage.height;
   const g = canvas.getContext('2d');
   g.drawImage(sliceImage, 0, 0);
+  canvas.style.width = '256px';
   if (view.mode !== 'dvr' || view.tf !== 'custom') return;
   const pixels = g.getImageData(0, 0, canvas.width, canvas.height), [lo, hi] = range();
   for (let i = 0; i < pixels.data.length; i += 4) {
@@ -247,7 +269,6 @@ function drawSlice() {
     for (let k = 0; k < 3; ++k) pixels.data[i + k] = 255 * c[k] * alpha;
   }
   g.putImageData(pixels, 0, 0);
-  canvas.style.width = '256px';
 }
 
 function setupMouse() {
@@ -295,6 +316,7 @@ function selectStore(name) {
   const d = view.store.dims;
   view.center = d.map((n) => (n - 1) / 2);
   view.points = [];
+  view.box = null;
   $('timestep').max = view.store.timesteps.length - 1;
   $('timestep').value = 0;
   view.t = view.store.timesteps[0];
@@ -303,7 +325,16 @@ function selectStore(name) {
 }
 
 function setupControls(presets) {
-  for (const name of ['custom', ...presets]) $('tf').add(new Option(name === 'custom' ? 'custom 1D (edit above)' : name, name));
+  $('tf').add(new Option('custom 1D (edit above)', 'custom'));
+  $('tf').add(new Option('custom 2D box (drag: value × gradient)', 'custom-2d'));
+  for (const name of presets) $('tf').add(new Option(name, name));
+  const showBox = () => { $('box-row').hidden = view.mode !== 'dvr' || view.tf !== 'custom-2d'; };
+  $('box-color').oninput = (e) => {
+    const hex = e.target.value;
+    view.box.color = [1, 3, 5].map((i) => parseInt(hex.substr(i, 2), 16) / 255);
+    changed();
+  };
+  $('box-opacity').oninput = (e) => { view.box.opacity = Number(e.target.value); changed(); };
   $('store').onchange = (e) => selectStore(e.target.value);
   $('timestep').oninput = (e) => {
     view.t = view.store.timesteps[Number(e.target.value)];
@@ -326,11 +357,13 @@ function setupControls(presets) {
       $('k').value = view.k = view.mode === 'iso' ? 22 : 55;
       $('iso-row').hidden = view.mode !== 'iso';
       $('tf-row').hidden = view.mode !== 'dvr';
+      showBox();
       changed();
     };
   }
   $('tf-row').hidden = true;
-  $('tf').onchange = (e) => { view.tf = e.target.value; changed(); };
+  showBox();
+  $('tf').onchange = (e) => { view.tf = e.target.value; showBox(); changed(); };
   $('size').onchange = (e) => {
     view.size = Number(e.target.value);
     $('frame').width = $('frame').height = view.size;
