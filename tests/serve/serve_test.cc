@@ -285,6 +285,8 @@ TEST_F(ServeTest, BadRequestsGetOneLineErrors) {
   ExpectError(Get(port(), "/api/stores/vol/steps/7/histogram"), 404);
   ExpectError(Post(port(), "/api/stores/vol/steps/7/render", R"({"iso": 120})"), 404);
   ExpectError(Get(port(), "/api/stores/vol/steps/x"), 400);
+  ExpectError(Get(port(), "/api/stores/vol/steps/0\xfb"), 400);  // quoted back, but not as bad UTF-8
+  ExpectError(Get(port(), "/api/stores/n\xc3\x28/steps/0"), 404);
   ExpectError(Get(port(), "/api/stores/vol/steps/0/query"), 400);
   ExpectError(Get(port(), "/api/stores/vol/steps/0/query?iso=nan"), 400);
   ExpectError(Get(port(), "/api/stores/vol/steps/0/query?iso=1e9"), 400);

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -31,7 +32,10 @@ struct ApiResponse {
 // Called exactly once per request, from any thread.
 using Reply = std::function<void(ApiResponse)>;
 
-// `status` with {"error": "message"} (DESIGN.md, "Server conventions").
+// {"error": "message"} (DESIGN.md, "Server conventions"), with "seq" when given (WebSocket);
+// bytes of `message` that are not UTF-8 become U+FFFD.
+std::string ErrorJson(std::string_view message, std::optional<int64_t> seq = std::nullopt);
+// `status` with ErrorJson(message).
 ApiResponse JsonError(unsigned status, std::string_view message);
 ApiResponse JsonResponse(std::string json);
 

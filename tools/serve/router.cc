@@ -8,10 +8,17 @@
 
 namespace voxstore::tools::serve {
 
+std::string ErrorJson(std::string_view message, std::optional<int64_t> seq) {
+  nlohmann::json j = {{"error", message}};
+  if (seq) j["seq"] = *seq;
+  // Messages quote what the client sent, which need not be UTF-8: replace, never throw.
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
 ApiResponse JsonError(unsigned status, std::string_view message) {
   ApiResponse r;
   r.status = status;
-  r.body = nlohmann::json{{"error", message}}.dump();
+  r.body = ErrorJson(message);
   return r;
 }
 

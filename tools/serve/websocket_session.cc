@@ -51,7 +51,7 @@ class WebSocketSession : public std::enable_shared_from_this<WebSocketSession> {
     int64_t seq = 0;
     if (!j.is_discarded() && j.is_object() && j.contains("seq") && j["seq"].is_number_integer()) seq = j["seq"].get<int64_t>();
     auto fail = [&](const std::string& message) {
-      Send(std::make_shared<std::string>(nlohmann::json{{"error", message}, {"seq", seq}}.dump()), true);
+      Send(std::make_shared<std::string>(ErrorJson(message, seq)), true);
     };
     if (j.is_discarded() || !j.is_object()) return fail("message: expected a JSON object");
     if (!j.contains("store") || !j["store"].is_string()) return fail("store: expected a store's name");
@@ -68,7 +68,7 @@ class WebSocketSession : public std::enable_shared_from_this<WebSocketSession> {
       std::shared_ptr<std::string> message;
       bool text = false;
       if (!frame.ok()) {
-        message = std::make_shared<std::string>(nlohmann::json{{"error", frame.status().message()}, {"seq", seq}}.dump());
+        message = std::make_shared<std::string>(ErrorJson(frame.status().message(), seq));
         text = true;
       } else {
         const std::string header = nlohmann::json{{"seq", seq},
