@@ -15,6 +15,7 @@
 
 #include "tests/serve/serve_client.h"
 #include "tools/command.h"
+#include "tools/serve/image_encoding.h"
 #include "tools/serve/server.h"
 #include "voxstore/image.h"
 #include "voxstore/store.h"
@@ -165,15 +166,22 @@ TEST_F(ServeTest, DvrFrameWithCameraEqualsVoxstoreRender) {
 
 TEST_F(ServeTest, JpegAndExrFormats) {
   const std::string request = R"({"iso": 120, "width": 200, "height": 150)";
-  const Reply jpeg = Post(port(), "/api/stores/vol/steps/0/render", request + R"(, "format": "jpeg"})");
-  ASSERT_EQ(jpeg.status, 200u) << jpeg.body;
-  EXPECT_EQ(jpeg.header("Content-Type"), "image/jpeg");
-  EXPECT_EQ(jpeg.body.substr(0, 2), "\xff\xd8");
-  const Reply automatic = Post(port(), "/api/stores/vol/steps/0/render", request + "}");
-  EXPECT_EQ(automatic.header("Content-Type"), "image/jpeg");  // more than 128² pixels
   const Reply exr = Post(port(), "/api/stores/vol/steps/0/render", request + R"(, "format": "exr"})");
   ASSERT_EQ(exr.status, 200u) << exr.body;
   EXPECT_EQ(exr.body.substr(0, 4), std::string("\x76\x2f\x31\x01", 4));
+  const Reply jpeg = Post(port(), "/api/stores/vol/steps/0/render", request + R"(, "format": "jpeg"})");
+  const Reply automatic = Post(port(), "/api/stores/vol/steps/0/render", request + "}");
+  if (!tools::serve::HaveJpeg()) {  // built without libjpeg-turbo
+    ExpectError(jpeg, 400);
+    EXPECT_EQ(automatic.header("Content-Type"), "image/png");
+    return;
+  }
+  ASSERT_EQ(jpeg.status, 200u) << jpeg.body;
+  EXPECT_EQ(jpeg.header("Content-Type"), "image/jpeg");
+  EXPECT_EQ(jpeg.body.substr(0, 2), "\xff\xd8");
+  EXPECT_EQ(automatic.header("Content-Type"), "image/jpeg");  // more than 128² pixels
+  const Reply small = Post(port(), "/api/stores/vol/steps/0/render", R"({"iso": 120, "width": 100, "height": 100})");
+  EXPECT_EQ(small.header("Content-Type"), "image/png");
 }
 
 TEST_F(ServeTest, QueryStreamsTheBytesOfVoxstoreQuery) {

@@ -27,7 +27,8 @@ int RunServe(const std::vector<std::string>& args, CommandContext& ctx) {
       ("cache-budget", po::value(&renderer_budget)->default_value("256M"), "block cache of each warm renderer (one per store and time step)")
       ("memory-budget", po::value(&memory_budget)->default_value("1G"), "all warm renderers' caches together: the least recently used go beyond it")
       ("max-size", po::value(&o.max_image_side)->default_value(4096), "largest image side a request may ask for")
-      ("render-workers", po::value(&o.render_workers)->default_value(1), "frames rendered at once (each uses every core)");
+      ("render-workers", po::value(&o.render_workers)->default_value(1), "frames rendered at once (each uses every core)")
+      ("max-connections", po::value(&o.max_connections)->default_value(256), "open connections; past it new ones are closed at once");
   po::variables_map vm;
   bool help = false;
   if (!ParseCommandLine("serve", options, args, ctx, &vm, &help)) return 2;
@@ -37,6 +38,7 @@ int RunServe(const std::vector<std::string>& args, CommandContext& ctx) {
   o.port = static_cast<uint16_t>(port);
   if (o.max_image_side < 1 || o.max_image_side > 16384) return fail(Status::InvalidArgument("--max-size: expected 1..16384"));
   if (o.render_workers < 1 || o.render_workers > 64) return fail(Status::InvalidArgument("--render-workers: expected 1..64"));
+  if (o.max_connections < 1) return fail(Status::InvalidArgument("--max-connections: expected >= 1"));
   auto per = ParseByteSize("--cache-budget", renderer_budget);
   if (!per.ok()) return fail(per.status());
   auto all = ParseByteSize("--memory-budget", memory_budget);
