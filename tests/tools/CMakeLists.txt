@@ -42,4 +42,10 @@ add_test(NAME world_units_test
          COMMAND ${VOXSTORE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/world_units_test.py $<TARGET_FILE:voxstore>
                  ${CMAKE_CURRENT_BINARY_DIR}/world_units_test.work ${PROJECT_SOURCE_DIR}/tests/storage/sources)
 set_tests_properties(world_units_test PROPERTIES LABELS tools SKIP_RETURN_CODE 77)
+# Each reader streams: a 131 MB volume in every format ingested under a 32 MiB budget with the raw
+# file's peak RSS (Python; ~50 s, slow; 77 = skipped: a module is missing or a sanitized build).
+add_test(NAME reader_memory_test
+         COMMAND ${VOXSTORE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/reader_memory_test.py $<TARGET_FILE:voxstore>
+                 ${CMAKE_CURRENT_BINARY_DIR}/reader_memory_test.work ${PROJECT_SOURCE_DIR}/tests/storage/sources)
+set_tests_properties(reader_memory_test PROPERTIES LABELS "tools;slow" SKIP_RETURN_CODE 77)
 voxstore_test(info_command_test info_command_test.cc voxstore_tools nlohmann_json::nlohmann_json)
