@@ -4,6 +4,7 @@
 #include <cstring>
 #include <iostream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "render/composite/binary_swap.h"
@@ -90,8 +91,15 @@ int Run(const std::vector<std::string>& args) {
   } else if (mode == "composite" && args.size() == 3) {
     status = Composite(*comm, std::stoi(args[1]), std::stoi(args[2]));
   } else if (mode == "silent-peer") {
-    // Rank 1 never sends; rank 0's wait must end.
-    if (comm->rank() == 0) status = comm->Receive(1, 5).status();
+    // Rank 1 never sends, and outlives rank 0's wait (were it to wait for rank 0's status with the
+    // same 300 ms, whichever timed out first would end the job): rank 0's wait must end in one line.
+    if (comm->rank() != 0) {
+      std::this_thread::sleep_for(2s);
+      return 0;
+    }
+    status = comm->Receive(1, 5).status();
+    std::cout << (status.ok() ? "ok" : status.message()) << std::endl;
+    return status.ok() ? 0 : 1;
   } else if (mode == "unreceived-send") {
     // Rank 0 sends a message too large to be buffered that nobody receives; both must exit.
     if (comm->rank() == 0) status = comm->Send(1, 5, std::vector<std::byte>(8 << 20));
