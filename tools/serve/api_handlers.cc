@@ -197,7 +197,7 @@ void Query(const ServedStore& s, int64_t t, const Target& target, ServeState& st
     --state.queries_running;
     return reply(JsonError(503, "too many meshes being extracted; try again"));
   }
-  std::thread([&state, name = s.name, t, step = *step, iso = *iso, normals, reply] {
+  std::thread([&state, name = s.name, t, step = *step, iso = *iso, normals, reply = Reply(reply)]() mutable {
     const std::string path = state.SpoolPath(".ply");
     Status st;
     {
@@ -211,6 +211,10 @@ void Query(const ServedStore& s, int64_t t, const Target& target, ServeState& st
       r.headers.emplace_back("Content-Disposition", "attachment; filename=\"" + name + "_t" + std::to_string(t) + ".ply\"");
     }
     reply(std::move(r));
+    // The step (its files) and the reply (the connection) are let go before the count: once it is
+    // 0, ~ServeState and whoever owns the file system may go on.
+    step.reset();
+    reply = nullptr;
     --state.queries_running;  // last: ~ServeState waits for it, and reply counts into state
   }).detach();
 }
