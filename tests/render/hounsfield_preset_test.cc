@@ -6,6 +6,7 @@
 #include <cmath>
 #include <optional>
 
+#include "tests/render/public_renderer_support.h"
 #include "tests/render/test_volumes.h"
 #include "voxstore/render.h"
 
@@ -27,10 +28,7 @@ std::shared_ptr<const Step> CtStep(FileSystem* fs, const std::string& path, doub
   testing::ArrayVolumeSource<T> source(kDims, testing::SampleField<T>(kDims, [&](double x, double y, double z) {
     return std::lround(Hounsfield(x, y, z) + offset);
   }));
-  auto store = Store::Create(path, fs);
-  EXPECT_TRUE(store.ok()) << store.status().message();
-  EXPECT_TRUE((*store)->Ingest(0, &source, IngestOptions{}).ok());
-  return (*store)->OpenStep(0).value();
+  return testing::IngestedStep(fs, path, &source);
 }
 
 // The preset for samples of `type` (the step's own unless told otherwise).

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "render/render_budget.h"
+#include "tests/render/public_renderer_support.h"
 #include "tests/render/test_volumes.h"
 #include "voxstore/render.h"
 
@@ -12,19 +13,14 @@ namespace voxstore {
 namespace {
 
 constexpr size_t kBudget = size_t{2} << 20;
-constexpr char kWidgets[] = R"({"type":"2d","widgets":[
-    {"kind":"gaussian","center":[170,20],"width":[12,15],"color":[1,0.5,0.2],"opacity":0.6},
-    {"kind":"box","value":[60,90],"gradient":[0,1e9],"color":[0.2,0.4,1],"opacity":0.05}]})";
 
 class RenderBudgetTest : public ::testing::Test {
  protected:
   void SetUp() override {
     // 128³: 4,096 blocks of 8³ (12 MiB as cached floats, as much again for the gradients).
     testing::ArrayVolumeSource<uint8_t> source(dims_, testing::WavyField(dims_));
-    auto store = Store::Create("store", fs_.get());
-    ASSERT_TRUE(store.ok());
-    ASSERT_TRUE((*store)->Ingest(0, &source, IngestOptions{}).ok());
-    step_ = (*store)->OpenStep(0).value();
+    step_ = testing::IngestedStep(fs_.get(), "store", &source);
+    ASSERT_NE(step_, nullptr);
   }
   Camera View(ViewKind kind, double phi) const { return MakeViewCamera(kind, phi, 20, dims_, 64, 64); }
 
@@ -32,11 +28,6 @@ class RenderBudgetTest : public ::testing::Test {
   std::unique_ptr<FileSystem> fs_ = NewMemoryFileSystem();
   std::shared_ptr<const Step> step_;
 };
-
-void ExpectSameImage(const Image& a, const Image& b) {
-  EXPECT_EQ(a.rgba, b.rgba);
-  EXPECT_EQ(a.depth, b.depth);
-}
 
 void ExpectWithinBudget(const FrameStats& s) {
   EXPECT_GT(s.cache.evictions, 0);  // the budget binds
@@ -48,7 +39,7 @@ void ExpectWithinBudget(const FrameStats& s) {
 TEST_F(RenderBudgetTest, ThePeakOfCachesMemosAndBlocksInUseStaysWithinTheBudget) {
   auto roomy = Renderer::Open(step_).value();
   auto tight = Renderer::Open(step_, {.memory_budget = kBudget}).value();
-  const auto tf = TransferFunction::FromJson(kWidgets, "widgets").value();
+  const auto tf = TransferFunction::FromJson(testing::kWidgetsTransferFunction, "widgets").value();
   for (double phi : {30.0, 120.0}) {
     SCOPED_TRACE(phi);
     const Camera far = View(ViewKind::kFar, phi);
@@ -56,14 +47,14 @@ TEST_F(RenderBudgetTest, ThePeakOfCachesMemosAndBlocksInUseStaysWithinTheBudget)
     auto dvr_ref = roomy->RenderDvr(far, tf, {.threads = 4});
     ASSERT_TRUE(dvr.ok() && dvr_ref.ok());
     ExpectWithinBudget(dvr->stats);
-    ExpectSameImage(dvr->image, dvr_ref->image);
+    testing::ExpectSameImage(dvr->image, dvr_ref->image);
     // A close isosurface view opens a third cache (blocks of 4³); the three share the budget.
     const Camera close = View(ViewKind::kClose, phi);
     auto iso = tight->RenderIsosurface(close, {.iso = 131.5, .block_size = 4, .threads = 4});
     auto iso_ref = roomy->RenderIsosurface(close, {.iso = 131.5, .block_size = 4, .threads = 4});
     ASSERT_TRUE(iso.ok() && iso_ref.ok());
     ExpectWithinBudget(iso->stats);
-    ExpectSameImage(iso->image, iso_ref->image);
+    testing::ExpectSameImage(iso->image, iso_ref->image);
   }
 }
 

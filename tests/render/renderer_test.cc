@@ -13,15 +13,13 @@
 #include "render/iso_renderer.h"
 #include "render/paged_volume.h"
 #include "render/transfer_function.h"
+#include "tests/render/public_renderer_support.h"
 #include "tests/render/test_volumes.h"
 
 namespace voxstore {
 namespace {
 
 constexpr size_t kUnlimited = size_t{1} << 40;
-constexpr char kWidgets[] = R"({"type":"2d","widgets":[
-    {"kind":"gaussian","center":[170,20],"width":[12,15],"color":[1,0.5,0.2],"opacity":0.6},
-    {"kind":"box","value":[60,90],"gradient":[0,1e9],"color":[0.2,0.4,1],"opacity":0.05}]})";
 
 // Cancels once it has been told of `after` finished tiles.
 class CancelAfter final : public Progress {
@@ -41,10 +39,8 @@ class RendererTest : public ::testing::Test {
  protected:
   void SetUp() override {
     testing::ArrayVolumeSource<uint8_t> source(dims_, testing::WavyField(dims_, 6));
-    auto store = Store::Create("store", fs_.get());
-    ASSERT_TRUE(store.ok());
-    ASSERT_TRUE((*store)->Ingest(0, &source, IngestOptions{}).ok());
-    step_ = (*store)->OpenStep(0).value();
+    step_ = testing::IngestedStep(fs_.get(), "store", &source);
+    ASSERT_NE(step_, nullptr);
   }
   std::unique_ptr<Renderer> Open(size_t budget = kUnlimited) {
     return Renderer::Open(step_, {.memory_budget = budget}).value();
@@ -71,26 +67,19 @@ class RendererTest : public ::testing::Test {
   std::shared_ptr<const Step> step_;
 };
 
-void ExpectSameImage(const Image& a, const Image& b) {
-  ASSERT_EQ(a.width, b.width);
-  ASSERT_EQ(a.height, b.height);
-  EXPECT_EQ(a.rgba, b.rgba);
-  EXPECT_EQ(a.depth, b.depth);
-}
-
 TEST_F(RendererTest, FramesEqualTheCastersForEveryViewAndMode) {
   auto renderer = Open();
-  const auto tf = TransferFunction::FromJson(kWidgets, "widgets").value();
+  const auto tf = TransferFunction::FromJson(testing::kWidgetsTransferFunction, "widgets").value();
   for (ViewKind kind : {ViewKind::kFar, ViewKind::kClose}) {
     const Camera camera = View(kind);
     auto iso = renderer->RenderIsosurface(camera, {.iso = 131.5, .threads = 2});
     ASSERT_TRUE(iso.ok()) << iso.status().message();
     const int b = renderer->IsosurfaceBlockSize(camera, {});
     EXPECT_EQ(iso->stats.block_size, b);
-    ExpectSameImage(iso->image, ReferenceIso(camera, 131.5, b));
+    testing::ExpectSameImage(iso->image, ReferenceIso(camera, 131.5, b));
     auto dvr = renderer->RenderDvr(camera, tf, {.threads = 2});
     ASSERT_TRUE(dvr.ok()) << dvr.status().message();
-    ExpectSameImage(dvr->image, ReferenceDvr(camera, tf.internal()));
+    testing::ExpectSameImage(dvr->image, ReferenceDvr(camera, tf.internal()));
     EXPECT_EQ(dvr->stats.mode, "dvr");
     EXPECT_GT(dvr->stats.composition_steps, 0);
   }
@@ -107,11 +96,11 @@ TEST_F(RendererTest, TheSecondFrameOfAViewFindsItsBlocksCached) {
   // still be finishing a batch (counted as prefetched in the second frame).
   EXPECT_EQ(second->stats.cache.misses, 0);
   EXPECT_GT(second->stats.cache.hits, 0);
-  ExpectSameImage(first->image, second->image);
+  testing::ExpectSameImage(first->image, second->image);
 }
 
 TEST_F(RendererTest, ABudgetOfAFewBlocksChangesTheReadsNotTheImage) {
-  const auto tf = TransferFunction::FromJson(kWidgets, "widgets").value();
+  const auto tf = TransferFunction::FromJson(testing::kWidgetsTransferFunction, "widgets").value();
   constexpr size_t kBudget = 16 * 9 * 9 * 9 * sizeof(float);  // 16 blocks of 8³, for every cache together
   auto roomy = Open();
   auto tight = Open(kBudget);
@@ -120,7 +109,7 @@ TEST_F(RendererTest, ABudgetOfAFewBlocksChangesTheReadsNotTheImage) {
     auto a = roomy->RenderDvr(camera, tf, {});
     auto b = tight->RenderDvr(camera, tf, {});
     ASSERT_TRUE(a.ok() && b.ok());
-    ExpectSameImage(a->image, b->image);
+    testing::ExpectSameImage(a->image, b->image);
     EXPECT_GT(b->stats.cache.evictions, 0);
     EXPECT_LE(b->stats.cache.resident_bytes, kBudget);
     // An isosurface of a close view adds a cache of 4³ blocks; the three share the budget.
@@ -129,7 +118,7 @@ TEST_F(RendererTest, ABudgetOfAFewBlocksChangesTheReadsNotTheImage) {
     auto iso_tight = tight->RenderIsosurface(close, {.iso = 131.5});
     ASSERT_TRUE(iso_roomy.ok() && iso_tight.ok());
     ASSERT_EQ(iso_tight->stats.block_size, 4);
-    ExpectSameImage(iso_roomy->image, iso_tight->image);
+    testing::ExpectSameImage(iso_roomy->image, iso_tight->image);
     EXPECT_LE(iso_tight->stats.cache.resident_bytes, kBudget);
     EXPECT_GT(iso_roomy->stats.cache.resident_bytes, kBudget);
   }
@@ -188,7 +177,7 @@ TEST_F(RendererTest, BadArgumentsAreOneLineErrors) {
   Camera blind = camera;
   blind.center = blind.eye;
   expect_invalid(renderer->RenderIsosurface(blind, {.iso = 100}), "camera: eye and center must differ");
-  const auto tf = TransferFunction::FromJson(kWidgets, "widgets").value();
+  const auto tf = TransferFunction::FromJson(testing::kWidgetsTransferFunction, "widgets").value();
   EXPECT_FALSE(renderer->RenderDvr(camera, tf, {.preintegrate = true}).ok());
   EXPECT_FALSE(TransferFunction::FromJson("{", "tf.json").ok());
   EXPECT_EQ(TransferFunction::Preset("nope", ScalarType::kUint8).status().code(), Status::Code::kNotFound);
