@@ -1,5 +1,7 @@
 #include "storage/sources/metaimage_source.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <optional>
 #include <vector>
@@ -19,6 +21,8 @@ struct MetaFields {
   HeaderField<bool> compressed;
   HeaderField<int64_t> header_size;
   HeaderField<std::string> data_file;
+  HeaderField<std::vector<double>> offset;     // Offset, Position or Origin: voxel 0 in the world
+  HeaderField<std::vector<double>> direction;  // TransformMatrix, Rotation or Orientation
 };
 
 std::optional<ScalarType> ParseElementType(std::string_view name) {
@@ -52,6 +56,14 @@ Status ParseField(const std::string& path, int line, std::string_view name, std:
   if (name == "HeaderSize") return ParseIntField(path, line, name, value, &f->header_size);
   if (name == "BinaryDataByteOrderMSB" || name == "ElementByteOrderMSB") return boolean(&f->big_endian);
   if (name == "CompressedData") return boolean(&f->compressed);
+  auto finite_list = [&](size_t count, HeaderField<std::vector<double>>* out) {
+    *out = {ParseDoubleList(value), line};
+    const bool ok = out->value && out->value->size() == count &&
+                    std::all_of(out->value->begin(), out->value->end(), [](double v) { return std::isfinite(v); });
+    return ok ? Status::Ok() : FieldError(path, line, name, "expected " + std::to_string(count) + " finite numbers");
+  };
+  if (name == "Offset" || name == "Position" || name == "Origin") return finite_list(3, &f->offset);
+  if (name == "TransformMatrix" || name == "Rotation" || name == "Orientation") return finite_list(9, &f->direction);
   if (name == "DimSize") {
     f->dim_size = {ParseIntList(value), line};
     if (!f->dim_size.value || f->dim_size.value->size() != 3)
@@ -91,6 +103,25 @@ Status ParseField(const std::string& path, int line, std::string_view name, std:
   return Status::Ok();
 }
 
+// MetaIO's placement, as ITK reads it: the k-th triple of TransformMatrix is axis k's direction in
+// ITK's physical space (LPS), scaled by axis k's spacing; Offset is voxel 0's position. A header
+// with neither places nothing.
+std::optional<WorldFrame> MetaWorldFrame(const MetaFields& f, const std::array<double, 3>& spacing) {
+  if (!f.offset.value && !f.direction.value) return std::nullopt;
+  WorldFrame frame;
+  frame.space = "LPS";
+  for (size_t axis = 0; axis < 3; ++axis) {
+    for (size_t row = 0; row < 3; ++row) {
+      const double d = f.direction.value ? (*f.direction.value)[axis * 3 + row] : (axis == row ? 1.0 : 0.0);
+      frame.voxel_to_world[row * 4 + axis] = d * spacing[axis];
+    }
+  }
+  if (f.offset.value) {
+    for (size_t row = 0; row < 3; ++row) frame.voxel_to_world[row * 4 + 3] = (*f.offset.value)[row];
+  }
+  return frame;
+}
+
 Result<std::unique_ptr<VolumeSource>> BuildSource(FileSystem* fs, const std::string& path,
                                                   const MetaFields& f, int end_line, uint64_t header_end) {
   if (!f.data_file.value) return MissingField(path, end_line, "ElementDataFile");
@@ -104,6 +135,7 @@ Result<std::unique_ptr<VolumeSource>> BuildSource(FileSystem* fs, const std::str
       ValidateDims(info.dims, path + ":" + std::to_string(f.dim_size.line) + ": field 'DimSize'"));
   info.type = *f.type.value;
   if (f.spacing.value) info.spacing = {(*f.spacing.value)[0], (*f.spacing.value)[1], (*f.spacing.value)[2]};
+  info.world = MetaWorldFrame(f, info.spacing);
 
   DataLayout data;
   const bool local = *f.data_file.value == "LOCAL";

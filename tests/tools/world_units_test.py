@@ -2,7 +2,9 @@
 an oblique, mirroring sform written by nibabel (world = nibabel's `affine` applied to the voxel
 indices), one with only a qform, and a DICOM series written by pydicom with oblique
 ImageOrientationPatient and a rescale (world = patient coordinates computed here from the files'
-ImagePositionPatient, ImageOrientationPatient and PixelSpacing, read back with pydicom). Every
+ImagePositionPatient, ImageOrientationPatient and PixelSpacing, read back with pydicom), and a
+MetaImage written by VTK's vtkMetaImageWriter (world = origin + index × spacing as VTK's
+vtkMetaImageReader reads the file back, in ITK's LPS). Every
 vertex of the world mesh must be the writer's mapping of the same vertex of the voxel mesh, the
 normals its normal transform, and triangles keep facing the normals' side.
 
@@ -155,12 +157,47 @@ def dicom_case():
     check_mesh("dicom", store, -1024 + 100, patient, linear)
 
 
+def metaimage_case():
+    try:
+        import vtk
+        from vtk.util import numpy_support
+    except ImportError:
+        print("metaimage: skipped, python3-vtk9 is not installed")
+        return
+    shape, spacing, origin = (16, 14, 12), (0.7, 1.3, 2.1), (-35.0, 12.5, 80.0)
+    image = vtk.vtkImageData()
+    image.SetDimensions(*shape)
+    image.SetSpacing(*spacing)
+    image.SetOrigin(*origin)
+    samples = blob(shape).astype(np.uint8).transpose(2, 1, 0).ravel()  # VTK's point order: x fastest
+    image.GetPointData().SetScalars(numpy_support.numpy_to_vtk(samples))
+    writer = vtk.vtkMetaImageWriter()
+    path = os.path.join(WORK, "vtk.mhd")
+    writer.SetFileName(path)
+    writer.SetRAWFileName(os.path.join(WORK, "vtk.raw"))
+    writer.SetInputData(image)
+    writer.Write()
+    reader = vtk.vtkMetaImageReader()  # the geometry as VTK reads its file back (spacing in float)
+    reader.SetFileName(path)
+    reader.Update()
+    spacing, origin = reader.GetOutput().GetSpacing(), reader.GetOutput().GetOrigin()
+    store = os.path.join(WORK, "metaimage.store")
+    run("ingest", "--input", path, "--store", store, "--timestep", "0")
+    world = info_json(store).get("world", {})
+    expected = np.hstack([np.diag(spacing), np.array(origin)[:, None]])
+    stored = np.array(world.get("voxel_to_world", [0] * 12)).reshape(3, 4)
+    check(world.get("space") == "LPS", f"metaimage: info says the world is LPS ({world})")
+    check(np.abs(stored - expected).max() < 1e-9, f"metaimage: info's affine is VTK's origin and spacing\n{stored}")
+    check_mesh("metaimage", store, 100, lambda p: p * np.array(spacing) + np.array(origin), np.diag(spacing))
+
+
 def main():
     shutil.rmtree(WORK, ignore_errors=True)
     os.makedirs(WORK)
     nifti_case("sform", oblique_mirroring_sform)
     nifti_case("qform", qform_only)
     dicom_case()
+    metaimage_case()
     raw_store = os.path.join(WORK, "sform.store")
     r = subprocess.run([BIN, "query", "--store", raw_store, "--iso", "100", "--units", "feet", "--out", "x.ply"],
                        capture_output=True, text=True)

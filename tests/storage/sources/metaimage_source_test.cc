@@ -148,6 +148,48 @@ TEST(MetaImageSourceTest, UnsupportedValuesAreNamed) {
   }
 }
 
+TEST(MetaImageSourceTest, PlacesTheVolumeAsItkReadsTransformMatrixAndOffset) {
+  auto fs = NewMemoryFileSystem();
+  const std::string samples = testing::MakeSamples(ScalarType::kUint8, kDims);
+  // Axis x points along −y, y along +x (a rotation about z), z along +z; spacings 0.75 0.75 1.5.
+  testing::WriteFile(fs.get(), "w/r.mha",
+                     "ObjectType = Image\nNDims = 3\nDimSize = 5 7 8\nElementType = MET_UCHAR\n"
+                     "TransformMatrix = 0 -1 0 1 0 0 0 0 1\nOffset = 10 -20 30.5\n"
+                     "ElementSpacing = 0.75 0.75 1.5\nElementDataFile = LOCAL\n" + samples);
+  auto rotated = Open(fs.get(), "w/r.mha");
+  ASSERT_TRUE(rotated.ok()) << rotated.status().message();
+  const VolumeInfo& info = (*rotated)->info();
+  ASSERT_TRUE(info.world.has_value());
+  EXPECT_EQ(info.world->space, "LPS");
+  EXPECT_EQ(info.world->voxel_to_world,
+            (std::array<double, 12>{0, 0.75, 0, 10, -0.75, 0, 0, -20, 0, 0, 1.5, 30.5}));
+
+  // ITK's aliases, a mirrored axis, and Offset alone (the axes stay the grid's).
+  testing::WriteFile(fs.get(), "w/m.mha",
+                     "ObjectType = Image\nNDims = 3\nDimSize = 5 7 8\nElementType = MET_UCHAR\n"
+                     "Orientation = -1 0 0 0 1 0 0 0 1\nPosition = 1 2 3\nElementDataFile = LOCAL\n" + samples);
+  auto mirrored = Open(fs.get(), "w/m.mha");
+  ASSERT_TRUE(mirrored.ok()) << mirrored.status().message();
+  EXPECT_EQ((*mirrored)->info().world->voxel_to_world, (std::array<double, 12>{-1, 0, 0, 1, 0, 1, 0, 2, 0, 0, 1, 3}));
+  testing::WriteFile(fs.get(), "w/o.mha", Header(ScalarType::kUint8, "ElementDataFile = LOCAL\n") + samples);
+  auto offset_only = Open(fs.get(), "w/o.mha");
+  ASSERT_TRUE(offset_only.ok()) << offset_only.status().message();
+  EXPECT_EQ((*offset_only)->info().world->voxel_to_world,
+            (std::array<double, 12>{0.75, 0, 0, 0, 0, 0.75, 0, 0, 0, 0, 1.5, 0}));
+
+  testing::WriteFile(fs.get(), "w/n.mha",
+                     "ObjectType = Image\nNDims = 3\nDimSize = 5 7 8\nElementType = MET_UCHAR\n"
+                     "ElementDataFile = LOCAL\n" + samples);
+  auto unplaced = Open(fs.get(), "w/n.mha");
+  ASSERT_TRUE(unplaced.ok()) << unplaced.status().message();
+  EXPECT_FALSE((*unplaced)->info().world.has_value()) << "no Offset or TransformMatrix places nothing";
+
+  for (const std::string bad : {"TransformMatrix = 1 0 0\n", "Offset = 0 nan 0\n", "Rotation = 1 0 0 0 1 0 0 0 x\n"}) {
+    testing::WriteFile(fs.get(), "w/bad.mha", Header(ScalarType::kUint8, bad + "ElementDataFile = LOCAL\n") + samples);
+    EXPECT_TRUE(FailsWith(Open(fs.get(), "w/bad.mha").status(), {"w/bad.mha:", "finite numbers"})) << bad;
+  }
+}
+
 TEST(MetaImageSourceTest, ShortDataAndTruncatedZlibNameTheFile) {
   auto fs = NewMemoryFileSystem();
   testing::WriteFile(fs.get(), "s/a.mhd", Header(ScalarType::kInt16, "ElementDataFile = a.raw\n"));
