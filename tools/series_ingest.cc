@@ -5,6 +5,7 @@
 #include <chrono>
 #include <optional>
 
+#include "storage/sources/data_stream.h"
 #include "storage/sources/stream_volume_source.h"
 
 namespace voxstore::tools {
@@ -51,6 +52,7 @@ Result<std::unique_ptr<VolumeSource>> OpenStep(FileSystem* fs, const SeriesStep&
 Result<SeriesIngestResult> IngestSeries(Store* store, FileSystem* fs, const std::vector<SeriesStep>& steps,
                                         const IngestOptions& options, bool resume, Progress* progress) {
   if (progress == nullptr) progress = NoProgress();
+  const KeepDecoderScope keep_decoder;  // step t + 1 of a compressed 4-D file goes on where step t ended
   const auto start = std::chrono::steady_clock::now();
   SeriesIngestResult out;
   std::vector<int64_t> published;

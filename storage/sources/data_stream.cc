@@ -41,12 +41,30 @@ class PlainDataStream final : public DataStream {
   uint64_t file_offset_;
 };
 
+// A compressed stream's decoding state: what a KeepDecoderScope keeps when the stream closes.
+struct DecoderState {
+  FileSystem* fs;
+  std::string path;  // as opened
+  uint64_t file_offset;
+  Codec codec;
+  std::unique_ptr<ReadableFile> file;
+  std::unique_ptr<Decoder> decoder;  // reads `file`
+  uint64_t pos = 0;                  // decoded bytes consumed so far
+  bool failed = false;
+  std::vector<char> scratch;
+};
+
+thread_local int open_keep_scopes = 0;
+thread_local std::unique_ptr<DecoderState> kept_decoder;
+
 // Compressed data: decodes forward, skipping by decoding into a scratch buffer, restarting the
 // decoder when a read starts behind the current position.
 class DecodingDataStream final : public DataStream {
  public:
-  DecodingDataStream(std::unique_ptr<ReadableFile> file, Codec codec, std::unique_ptr<Decoder> decoder)
-      : file_(std::move(file)), codec_(codec), decoder_(std::move(decoder)) {}
+  explicit DecodingDataStream(std::unique_ptr<DecoderState> state) : s_(std::move(state)) {}
+  ~DecodingDataStream() override {
+    if (open_keep_scopes > 0 && !s_->failed) kept_decoder = std::move(s_);
+  }
 
   Status ReadAt(uint64_t offset, void* buf, size_t n) override {
     VOXSTORE_RETURN_IF_ERROR(SeekTo(offset));
@@ -60,56 +78,62 @@ class DecodingDataStream final : public DataStream {
     char extra;
     VOXSTORE_ASSIGN_OR_RETURN(size_t got, Decode(&extra, 1));
     if (got != 0) {
-      return Status::Corruption(path() + ": " + std::string(CodecName(codec_)) +
+      return Status::Corruption(path() + ": " + std::string(CodecName(s_->codec)) +
                                 " data is longer than the expected " + std::to_string(offset) + " bytes");
     }
     return Status::Ok();
   }
 
-  const std::string& path() const override { return file_->path(); }
-  Codec codec() const override { return codec_; }
+  const std::string& path() const override { return s_->file->path(); }
+  Codec codec() const override { return s_->codec; }
 
  private:
   static constexpr size_t kScratchBytes = 1 << 18;
 
   // Decodes the next bytes; after a failure the decoder's state is unknown, so the next seek restarts.
   Result<size_t> Decode(void* buf, size_t n) {
-    Result<size_t> got = decoder_->Read(buf, n);
+    Result<size_t> got = s_->decoder->Read(buf, n);
     if (!got.ok()) {
-      failed_ = true;
+      s_->failed = true;
       return got.status();
     }
-    pos_ += *got;
+    s_->pos += *got;
     return *got;
   }
 
   Status SeekTo(uint64_t offset) {
-    if (offset < pos_ || failed_) {
-      VOXSTORE_RETURN_IF_ERROR(decoder_->Restart());
-      pos_ = 0;
-      failed_ = false;
+    if (offset < s_->pos || s_->failed) {
+      VOXSTORE_RETURN_IF_ERROR(s_->decoder->Restart());
+      s_->pos = 0;
+      s_->failed = false;
     }
-    if (pos_ < offset && scratch_.empty()) scratch_.resize(kScratchBytes);
-    while (pos_ < offset) {
-      const size_t want = static_cast<size_t>(std::min<uint64_t>(scratch_.size(), offset - pos_));
-      VOXSTORE_ASSIGN_OR_RETURN(size_t got, Decode(scratch_.data(), want));
+    std::vector<char>& scratch = s_->scratch;
+    if (s_->pos < offset && scratch.empty()) scratch.resize(kScratchBytes);
+    while (s_->pos < offset) {
+      const size_t want = static_cast<size_t>(std::min<uint64_t>(scratch.size(), offset - s_->pos));
+      VOXSTORE_ASSIGN_OR_RETURN(size_t got, Decode(scratch.data(), want));
       if (got < want) return Truncated(offset);
     }
     return Status::Ok();
   }
 
   Status Truncated(uint64_t expected) const {
-    return Status::Corruption(path() + ": " + std::string(CodecName(codec_)) + " data ends after " +
-                              std::to_string(pos_) + " bytes, expected at least " + std::to_string(expected));
+    return Status::Corruption(path() + ": " + std::string(CodecName(s_->codec)) + " data ends after " +
+                              std::to_string(s_->pos) + " bytes, expected at least " + std::to_string(expected));
   }
 
-  std::unique_ptr<ReadableFile> file_;
-  Codec codec_;
-  std::unique_ptr<Decoder> decoder_;
-  uint64_t pos_ = 0;  // decoded bytes consumed so far
-  bool failed_ = false;
-  std::vector<char> scratch_;
+  std::unique_ptr<DecoderState> s_;
 };
+
+// The kept decoder if it reads `path` from `file_offset` with `codec` through `fs`, else null.
+std::unique_ptr<DecoderState> TakeKeptDecoder(FileSystem* fs, const std::string& path, uint64_t file_offset,
+                                              Codec codec) {
+  if (kept_decoder == nullptr || kept_decoder->fs != fs || kept_decoder->path != path ||
+      kept_decoder->file_offset != file_offset || kept_decoder->codec != codec) {
+    return nullptr;
+  }
+  return std::move(kept_decoder);
+}
 
 }  // namespace
 
@@ -127,16 +151,27 @@ std::string_view CodecName(Codec codec) {
   return "unknown";
 }
 
+KeepDecoderScope::KeepDecoderScope() { ++open_keep_scopes; }
+
+KeepDecoderScope::~KeepDecoderScope() {
+  if (--open_keep_scopes == 0) kept_decoder.reset();
+}
+
 Result<std::unique_ptr<DataStream>> OpenDataStream(FileSystem* fs, const std::string& path,
                                                    uint64_t file_offset, Codec codec) {
+  if (codec != Codec::kNone) {
+    if (std::unique_ptr<DecoderState> kept = TakeKeptDecoder(fs, path, file_offset, codec)) {
+      return std::unique_ptr<DataStream>(new DecodingDataStream(std::move(kept)));
+    }
+  }
   VOXSTORE_ASSIGN_OR_RETURN(std::unique_ptr<ReadableFile> file, fs->NewReadableFile(path));
   if (codec == Codec::kNone) {
     return std::unique_ptr<DataStream>(new PlainDataStream(std::move(file), file_offset));
   }
-  std::unique_ptr<Decoder> decoder = codec == Codec::kZstd
-                                         ? NewZstdDecoder(file.get(), file_offset)
-                                         : NewInflateDecoder(file.get(), file_offset, codec);
-  return std::unique_ptr<DataStream>(new DecodingDataStream(std::move(file), codec, std::move(decoder)));
+  auto state = std::make_unique<DecoderState>(DecoderState{fs, path, file_offset, codec, std::move(file), nullptr});
+  state->decoder = codec == Codec::kZstd ? NewZstdDecoder(state->file.get(), file_offset)
+                                         : NewInflateDecoder(state->file.get(), file_offset, codec);
+  return std::unique_ptr<DataStream>(new DecodingDataStream(std::move(state)));
 }
 
 }  // namespace voxstore

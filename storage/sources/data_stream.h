@@ -36,6 +36,20 @@ class DataStream {
   virtual Codec codec() const = 0;
 };
 
+// While one is alive on a thread, a compressed stream closed on that thread is kept (its decoder and
+// position), and the next OpenDataStream of the same file system, path, start and codec on that
+// thread continues from it instead of decoding from the start: the volumes of a 4-D .nii.gz read in
+// order, as a series ingest reads them, then cost one pass over the file, not T²/2 volumes. One
+// stream is kept at a time and freed when the outermost scope ends. A file rewritten while its
+// stream is kept is not noticed: a scope spans one command's reading of its input, no longer.
+class KeepDecoderScope {
+ public:
+  KeepDecoderScope();
+  ~KeepDecoderScope();
+  KeepDecoderScope(const KeepDecoderScope&) = delete;
+  KeepDecoderScope& operator=(const KeepDecoderScope&) = delete;
+};
+
 // Opens `path` through `fs`; the data section starts at byte `file_offset` of the file (for a
 // compressed codec: where the compressed stream starts).
 Result<std::unique_ptr<DataStream>> OpenDataStream(FileSystem* fs, const std::string& path,

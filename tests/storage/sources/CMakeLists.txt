@@ -9,6 +9,7 @@ voxstore_test(nrrd_source_test nrrd_source_test.cc voxstore_storage voxstore_sou
 voxstore_test(metaimage_source_test metaimage_source_test.cc voxstore_storage voxstore_sources_test_util)
 voxstore_test(slice_stack_source_test slice_stack_source_test.cc voxstore_storage voxstore_sources_test_util)
 voxstore_test(time_series_test time_series_test.cc voxstore_storage)
+voxstore_test(data_stream_test data_stream_test.cc voxstore_storage voxstore_sources_test_util)
 voxstore_test(shared_data_test shared_data_test.cc voxstore_storage voxstore_test_support LABELS shared_data)
 
 # The independent writers of the optional formats: Python scripts beside these tests.
