@@ -54,6 +54,10 @@ struct DecoderState {
   std::vector<char> scratch;
 };
 
+bool SameData(const DecoderState& a, const DecoderState& b) {
+  return a.fs == b.fs && a.path == b.path && a.file_offset == b.file_offset && a.codec == b.codec;
+}
+
 thread_local int open_keep_scopes = 0;
 thread_local std::unique_ptr<DecoderState> kept_decoder;
 
@@ -62,8 +66,13 @@ thread_local std::unique_ptr<DecoderState> kept_decoder;
 class DecodingDataStream final : public DataStream {
  public:
   explicit DecodingDataStream(std::unique_ptr<DecoderState> state) : s_(std::move(state)) {}
+  // Kept unless the kept decoder reads the same data and is further along (a short read of the
+  // header must not replace the decoder a series will go on with).
   ~DecodingDataStream() override {
-    if (open_keep_scopes > 0 && !s_->failed) kept_decoder = std::move(s_);
+    if (open_keep_scopes == 0 || s_->failed) return;
+    if (kept_decoder == nullptr || !SameData(*kept_decoder, *s_) || kept_decoder->pos <= s_->pos) {
+      kept_decoder = std::move(s_);
+    }
   }
 
   Status ReadAt(uint64_t offset, void* buf, size_t n) override {
@@ -102,6 +111,11 @@ class DecodingDataStream final : public DataStream {
   }
 
   Status SeekTo(uint64_t offset) {
+    // The kept decoder of the same data, where it gets to `offset` with less decoding than ours.
+    if (kept_decoder != nullptr && SameData(*kept_decoder, *s_) && kept_decoder->pos <= offset &&
+        (kept_decoder->pos > s_->pos || offset < s_->pos || s_->failed)) {
+      s_ = std::move(kept_decoder);
+    }
     if (offset < s_->pos || s_->failed) {
       VOXSTORE_RETURN_IF_ERROR(s_->decoder->Restart());
       s_->pos = 0;
@@ -124,16 +138,6 @@ class DecodingDataStream final : public DataStream {
 
   std::unique_ptr<DecoderState> s_;
 };
-
-// The kept decoder if it reads `path` from `file_offset` with `codec` through `fs`, else null.
-std::unique_ptr<DecoderState> TakeKeptDecoder(FileSystem* fs, const std::string& path, uint64_t file_offset,
-                                              Codec codec) {
-  if (kept_decoder == nullptr || kept_decoder->fs != fs || kept_decoder->path != path ||
-      kept_decoder->file_offset != file_offset || kept_decoder->codec != codec) {
-    return nullptr;
-  }
-  return std::move(kept_decoder);
-}
 
 }  // namespace
 
@@ -159,11 +163,6 @@ KeepDecoderScope::~KeepDecoderScope() {
 
 Result<std::unique_ptr<DataStream>> OpenDataStream(FileSystem* fs, const std::string& path,
                                                    uint64_t file_offset, Codec codec) {
-  if (codec != Codec::kNone) {
-    if (std::unique_ptr<DecoderState> kept = TakeKeptDecoder(fs, path, file_offset, codec)) {
-      return std::unique_ptr<DataStream>(new DecodingDataStream(std::move(kept)));
-    }
-  }
   VOXSTORE_ASSIGN_OR_RETURN(std::unique_ptr<ReadableFile> file, fs->NewReadableFile(path));
   if (codec == Codec::kNone) {
     return std::unique_ptr<DataStream>(new PlainDataStream(std::move(file), file_offset));

@@ -37,10 +37,11 @@ class DataStream {
 };
 
 // While one is alive on a thread, a compressed stream closed on that thread is kept (its decoder and
-// position), and the next OpenDataStream of the same file system, path, start and codec on that
-// thread continues from it instead of decoding from the start: the volumes of a 4-D .nii.gz read in
-// order, as a series ingest reads them, then cost one pass over the file, not T²/2 volumes. One
-// stream is kept at a time and freed when the outermost scope ends. A file rewritten while its
+// position), and a later stream of the same file system, path, start and codec on that thread whose
+// read lies at or beyond the kept position goes on from it instead of decoding from the start: the
+// volumes of a 4-D .nii.gz read in order, as a series ingest reads them, then cost one pass over
+// the file, not T²/2 volumes. One stream is kept at a time (a closing stream does not replace a
+// further-along one of the same data) and freed when the outermost scope ends. A file rewritten while its
 // stream is kept is not noticed: a scope spans one command's reading of its input, no longer.
 class KeepDecoderScope {
  public:

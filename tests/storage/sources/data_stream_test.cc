@@ -44,6 +44,9 @@ TEST(DataStreamTest, KeptDecoderContinuesWhereTheLastStreamStopped) {
       const KeepDecoderScope keep;
       ReadThroughNewStream(&fs, codec, 0, volume, data);
       for (size_t t = 1; t < 4; ++t) {
+        // A look at the file's first bytes between two volumes (as the NIfTI reader's check of the
+        // header) decodes them afresh and leaves the further-along decoder kept.
+        EXPECT_EQ(ReadThroughNewStream(&fs, codec, 0, 4, data).front(), 0u);
         const std::vector<uint64_t> reads = ReadThroughNewStream(&fs, codec, t * volume, volume, data);
         ASSERT_FALSE(reads.empty());
         EXPECT_GT(reads.front(), 0u) << "volume " << t << " went on from volume " << t - 1 << "'s position";
