@@ -14,8 +14,8 @@ using dvr_internal::BlockSamples;
 using dvr_internal::CornerValues;
 using dvr_internal::FirstSampleAtOrAfter;
 using dvr_internal::GatherCorners;
+using dvr_internal::GroupAccumulator;
 using dvr_internal::Headlight;
-using dvr_internal::RayAccumulator;
 using dvr_internal::ToVec;
 using dvr_internal::Trilinear;
 
@@ -65,10 +65,6 @@ void DvrTracer::CompositeGroupSamples(const DvrBlockMemo::Slot& slot, const Vec3
   }
   Float4 pos[3], delta[3];  // per axis, lane r: ray r
   Int4 from{}, to{};        // lane r: [first[r], end[r]) − i0 (empty for other lanes)
-  // Every lane's sums (no optional to clear per call); those of lanes that take part are stored.
-  using Sums = RayAccumulator<Classify::kSegments>;
-  std::array<Sums, 4> sums = {Sums(group->states[0], frame_), Sums(group->states[1], frame_),
-                              Sums(group->states[2], frame_), Sums(group->states[3], frame_)};
   const int taking_part = lanes;
   for (int r = 0; r < 4; ++r) {
     const Ray& ray = *group->rays[r];
@@ -81,6 +77,8 @@ void DvrTracer::CompositeGroupSamples(const DvrBlockMemo::Slot& slot, const Vec3
     from[r] = static_cast<int>(first[r] - i0);
     to[r] = static_cast<int>(end[r] - i0);
   }
+  GroupAccumulator<Classify::kSegments> sums(*group, lanes, i0, frame_);
+  const bool shading = frame_.shading;
   const Float4 zero{}, last_cell[3] = {zero + static_cast<float>(cells[0] - 1), zero + static_cast<float>(cells[1] - 1),
                                        zero + static_cast<float>(cells[2] - 1)};
   for (int i = 0; i < i1 - i0 && lanes != 0; ++i) {
@@ -94,17 +92,13 @@ void DvrTracer::CompositeGroupSamples(const DvrBlockMemo::Slot& slot, const Vec3
       w[a] = pos[a] - __builtin_convertvector(c[a], Float4);
       pos[a] += delta[a];
     }
-    const Int4 in_span = (i >= from) & (i < to);
-    int active = 0;
-    if (every_leaf_visible) {
-      for (int r = 0; r < 4; ++r) active |= (in_span[r] & 1) << r;
-    } else {
+    int active = LaneBits((i >= from) & (i < to)) & lanes;
+    if (!every_leaf_visible) {
       const Int4 leaf = (c[0] >> 1) + leaves * ((c[1] >> 1) + leaves * (c[2] >> 1));
-      for (int r = 0; r < 4; ++r) {
-        active |= static_cast<int>(in_span[r] & 1 & static_cast<int>(block.visible >> leaf[r])) << r;
-      }
+      int visible = 0;
+      for (int r = 0; r < 4; ++r) visible |= static_cast<int>((block.visible >> leaf[r]) & 1) << r;
+      active &= visible;
     }
-    active &= lanes;
     if (active == 0) continue;
     const Int4 base = c[0] + side * (c[1] + side * c[2]);
     Float4 cv[8], cg[8];
@@ -115,21 +109,22 @@ void DvrTracer::CompositeGroupSamples(const DvrBlockMemo::Slot& slot, const Vec3
       GatherCorners(block.gradients, base, block.dy, block.dz, cg);
       gradients = Trilinear(cg, w);
     }
+    Float4 rgba[4] = {};  // the other lanes' stay zero: they composite nothing
     for (unsigned pending = static_cast<unsigned>(active); pending != 0; pending &= pending - 1) {
       const int r = std::countr_zero(pending);  // the next active lane
-      Sums& sum = sums[r];
-      const int64_t n = i0 + i;
-      const Float4 rgba = classify(values[r], gradients[r], sum.Follows(n), sum.last_value);
-      const auto light = [&] {  // gathers lane r's corners again, so that cv stays in registers
+      rgba[r] = classify(values[r], gradients[r], sums.Follows(r, i), sums.last_value[r]);
+      if (shading && rgba[r][3] > 0) {
+        // Gathers lane r's corners again, so that cv stays in registers.
         float corners[8];
         CornerValues(block.values + base[r], block.dy, block.dz, corners);
-        return Headlight(corners, w[0][r], w[1][r], w[2][r], group->rays[r]->dir);
-      };
-      if (sum.Add(n, values[r], rgba, light)) lanes &= ~(1 << r);
+        const float light = Headlight(corners, w[0][r], w[1][r], w[2][r], group->rays[r]->dir);
+        rgba[r] *= Float4{light, light, light, 1};
+      }
     }
+    lanes &= ~sums.Add(i, active, values, rgba);
   }
   for (int r = 0; r < 4; ++r) {
-    if ((taking_part >> r) & 1) sums[r].Store(&group->states[r], &group->work[r]);
+    if ((taking_part >> r) & 1) sums.Store(r, &group->states[r], &group->work[r]);
   }
 }
 

@@ -131,6 +131,86 @@ struct RayAccumulator {
   int64_t last_index, composited = 0;
 };
 
+// The running sums of the four rays of a 2 × 2 group while a block's samples are composited, one
+// lane per ray (RayAccumulator's sums, transposed): they stay in registers through the block and
+// one sample index composites every active lane with a handful of vector operations.
+template <bool kSegments>
+struct GroupAccumulator {
+  // Lanes `lanes` of group.states; first_index: the block's first sample index (the indices below
+  // are relative to it).
+  GroupAccumulator(const DvrRayGroup& group, int lanes, int64_t first_index, const DvrFrame& frame)
+      : stop(Float4{} + (1 - static_cast<float>(frame.ert))), i0(first_index), step(frame.step) {
+    for (int r = 0; r < 4; ++r) {
+      const DvrRayState& s = group.states[r];
+      red[r] = s.rgb[0], green[r] = s.rgb[1], blue[r] = s.rgb[2];
+      transmittance[r] = 1 - s.alpha;
+      first_t[r] = s.first_t;
+      last_value[r] = s.last_value;
+      // Relative to first_index (a lane may begin later than the block's first index).
+      last[r] = s.last_index >= first_index - 1 ? static_cast<int>(s.last_index - first_index)
+                                                : std::numeric_limits<int>::min();
+      if (((lanes >> r) & 1) && s.first_t == std::numeric_limits<double>::infinity()) no_first |= 1 << r;
+    }
+  }
+
+  // Whether lane r's sample at relative index i follows its last composited one.
+  bool Follows(int r, int i) const { return last[r] == i - 1; }
+  // Composites relative sample i of the lanes `active` (bit r), of values v and colours rgba[r]
+  // (α in lane 3; zero for the other lanes); returns the lanes that reached ert.
+  int Add(int i, int active, Float4 v, const Float4 rgba[4]) {
+    const Int4 on = LanesOf(active);
+    if constexpr (kSegments) {
+      last = on ? (Int4{} + i) : last;
+      last_value = on ? v : last_value;
+    }
+    composited -= on;
+    // The 4 × 4 transpose: lane r of r_, g_, b_, a_ from rgba[r].
+    const Float4 lo01 = __builtin_shufflevector(rgba[0], rgba[1], 0, 4, 1, 5);
+    const Float4 hi01 = __builtin_shufflevector(rgba[0], rgba[1], 2, 6, 3, 7);
+    const Float4 lo23 = __builtin_shufflevector(rgba[2], rgba[3], 0, 4, 1, 5);
+    const Float4 hi23 = __builtin_shufflevector(rgba[2], rgba[3], 2, 6, 3, 7);
+    const Float4 r_ = __builtin_shufflevector(lo01, lo23, 0, 1, 4, 5);
+    const Float4 g_ = __builtin_shufflevector(lo01, lo23, 2, 3, 6, 7);
+    const Float4 b_ = __builtin_shufflevector(hi01, hi23, 0, 1, 4, 5);
+    const Float4 a_ = __builtin_shufflevector(hi01, hi23, 2, 3, 6, 7);
+    const Int4 positive = a_ > 0;  // lanes with α <= 0 (or NaN) composite nothing
+    const Float4 alpha = positive ? a_ : Float4{};
+    const Float4 weight = transmittance * alpha;
+    red += weight * r_;
+    green += weight * g_;
+    blue += weight * b_;
+    transmittance *= 1 - alpha;
+    if (const int first = LaneBits(positive) & no_first; first != 0) {
+      for (int r = 0; r < 4; ++r) {
+        if ((first >> r) & 1) first_t[r] = static_cast<double>(i0 + i) * step;
+      }
+      no_first &= ~first;
+    }
+    const int reached = LaneBits(positive & (transmittance <= stop));
+    done |= reached;
+    return reached;
+  }
+  // Writes lane r back to its ray's state and work.
+  void Store(int r, DvrRayState* s, DvrRayWork* work) const {
+    s->rgb[0] = red[r], s->rgb[1] = green[r], s->rgb[2] = blue[r];
+    s->alpha = 1 - transmittance[r];
+    s->first_t = first_t[r];
+    if (kSegments && last[r] >= 0) {
+      s->last_index = i0 + last[r];
+      s->last_value = last_value[r];
+    }
+    s->done = (done >> r) & 1;
+    work->composition_steps += composited[r];
+  }
+
+  Float4 red, green, blue, transmittance, stop, last_value;
+  Int4 last, composited{};
+  std::array<double, 4> first_t;
+  int no_first = 0, done = 0;
+  int64_t i0;
+  double step;
+};
+
 // The first sample index i >= 0 with i·Δt >= t (t >= 0), exactly as the products compare
 // (inv_step = 1 / Δt gives the first guess; truncated rather than rounded up by std::ceil, a
 // libm call on baseline x86-64, since the loops correct the guess either way).

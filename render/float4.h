@@ -9,4 +9,16 @@ namespace voxstore::render {
 using Float4 = float __attribute__((vector_size(16)));
 using Int4 = int __attribute__((vector_size(16)));
 
+// Bit r: lane r of m (a comparison's result, 0 or −1 per lane) is set — one movmskps on x86-64.
+inline int LaneBits(Int4 m) {
+#if defined(__SSE__)
+  return __builtin_ia32_movmskps(reinterpret_cast<Float4>(m));
+#else
+  return (m[0] & 1) | (m[1] & 2) | (m[2] & 4) | (m[3] & 8);
+#endif
+}
+
+// Lane r all ones where bit r of `bits` is set (LaneBits' inverse).
+inline Int4 LanesOf(int bits) { return (Int4{1, 2, 4, 8} & bits) != 0; }
+
 }  // namespace voxstore::render
