@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 
 #include "render/dvr_tracer.h"
@@ -55,13 +56,27 @@ struct BlockSamples {
 }
 
 // corners[k] lane r: corner k of the cell whose first vertex is values[base[r]] (as CornerValues).
+// A cell's x-neighbour corners are adjacent, so each lane loads them as one pair: per corner pair,
+// four 8-byte loads and two shuffles instead of eight loads and six inserts.
 [[gnu::always_inline]] inline void GatherCorners(const float* values, Int4 base, std::ptrdiff_t dy, std::ptrdiff_t dz,
                                                  Float4 corners[8]) {
+  using Float2 = float __attribute__((vector_size(8)));
   const float* p[4] = {values + base[0], values + base[1], values + base[2], values + base[3]};
-  const auto gather = [&p](std::ptrdiff_t off) { return Float4{p[0][off], p[1][off], p[2][off], p[3][off]}; };
-  const std::ptrdiff_t dyz = dy + dz;
-  corners[0] = gather(0), corners[1] = gather(1), corners[2] = gather(dy), corners[3] = gather(dy + 1);
-  corners[4] = gather(dz), corners[5] = gather(dz + 1), corners[6] = gather(dyz), corners[7] = gather(dyz + 1);
+  const auto pair = [](const float* q) {
+    Float2 v;
+    std::memcpy(&v, q, sizeof v);
+    return v;
+  };
+  const auto gather = [&](std::ptrdiff_t off, Float4* low, Float4* high) {
+    const Float4 lanes01 = __builtin_shufflevector(pair(p[0] + off), pair(p[1] + off), 0, 1, 2, 3);
+    const Float4 lanes23 = __builtin_shufflevector(pair(p[2] + off), pair(p[3] + off), 0, 1, 2, 3);
+    *low = __builtin_shufflevector(lanes01, lanes23, 0, 2, 4, 6);
+    *high = __builtin_shufflevector(lanes01, lanes23, 1, 3, 5, 7);
+  };
+  gather(0, &corners[0], &corners[1]);
+  gather(dy, &corners[2], &corners[3]);
+  gather(dz, &corners[4], &corners[5]);
+  gather(dy + dz, &corners[6], &corners[7]);
 }
 
 // The trilinear interpolants of four cells with corner values c (corner k: bits x, y, z) at
