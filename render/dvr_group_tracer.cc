@@ -109,17 +109,23 @@ void DvrTracer::CompositeGroupSamples(const DvrBlockMemo::Slot& slot, const Vec3
       GatherCorners(block.gradients, base, block.dy, block.dz, cg);
       gradients = Trilinear(cg, w);
     }
-    Float4 rgba[4] = {};  // the other lanes' stay zero: they composite nothing
-    for (unsigned pending = static_cast<unsigned>(active); pending != 0; pending &= pending - 1) {
-      const int r = std::countr_zero(pending);  // the next active lane
-      rgba[r] = classify(values[r], gradients[r], sums.Follows(r, i), sums.last_value[r]);
-      if (shading && rgba[r][3] > 0) {
-        // Gathers lane r's corners again, so that cv stays in registers.
-        float corners[8];
-        CornerValues(block.values + base[r], block.dy, block.dz, corners);
-        const float light = Headlight(corners, w[0][r], w[1][r], w[2][r], group->rays[r]->dir);
-        rgba[r] *= Float4{light, light, light, 1};
+    Float4 rgba[4] = {};  // finite in the other lanes (they composite nothing)
+    if constexpr (Classify::kLanes) {
+      classify.lanes(values, active, rgba);
+    } else {
+      for (unsigned pending = static_cast<unsigned>(active); pending != 0; pending &= pending - 1) {
+        const int r = std::countr_zero(pending);  // the next active lane
+        rgba[r] = classify(values[r], gradients[r], sums.Follows(r, i), sums.last_value[r]);
       }
+    }
+    for (unsigned pending = shading ? static_cast<unsigned>(active) : 0; pending != 0; pending &= pending - 1) {
+      const int r = std::countr_zero(pending);
+      if (!(rgba[r][3] > 0)) continue;
+      // Gathers lane r's corners again, so that cv stays in registers.
+      float corners[8];
+      CornerValues(block.values + base[r], block.dy, block.dz, corners);
+      const float light = Headlight(corners, w[0][r], w[1][r], w[2][r], group->rays[r]->dir);
+      rgba[r] *= Float4{light, light, light, 1};
     }
     lanes &= ~sums.Add(i, active, values, rgba);
   }

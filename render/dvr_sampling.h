@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <type_traits>
 
 #include "render/dvr_tracer.h"
 #include "render/float4.h"
@@ -171,7 +172,7 @@ struct GroupAccumulator {
   // Whether lane r's sample at relative index i follows its last composited one.
   bool Follows(int r, int i) const { return last[r] == i - 1; }
   // Composites relative sample i of the lanes `active` (bit r), of values v and colours rgba[r]
-  // (α in lane 3; zero for the other lanes); returns the lanes that reached ert.
+  // (α in lane 3; finite in the other lanes); returns the lanes that reached ert.
   int Add(int i, int active, Float4 v, const Float4 rgba[4]) {
     const Int4 on = LanesOf(active);
     if constexpr (kSegments) {
@@ -188,7 +189,7 @@ struct GroupAccumulator {
     const Float4 g_ = __builtin_shufflevector(lo01, lo23, 2, 3, 6, 7);
     const Float4 b_ = __builtin_shufflevector(hi01, hi23, 0, 1, 4, 5);
     const Float4 a_ = __builtin_shufflevector(hi01, hi23, 2, 3, 6, 7);
-    const Int4 positive = a_ > 0;  // lanes with α <= 0 (or NaN) composite nothing
+    const Int4 positive = on & (a_ > 0);  // lanes with α <= 0 (or NaN) composite nothing
     const Float4 alpha = positive ? a_ : Float4{};
     const Float4 weight = transmittance * alpha;
     red += weight * r_;
@@ -238,16 +239,25 @@ inline int64_t FirstSampleAtOrAfter(double t, double step, double inv_step) {
 
 // A sample's colour and α from (value, gradient magnitude, whether it follows the last composited
 // sample, that sample's value); kSegments: it reads the last two (so the loops track them).
-template <bool Segments, typename Fn>
+// kLanes: lanes(Float4 values, int lanes, Float4 rgba[4]) classifies four samples of values alone
+// at once (rgba[r] for the lanes r in `lanes`, finite in the others).
+template <bool Segments, typename Fn, typename LanesFn = std::nullptr_t>
 struct Classifier {
   static constexpr bool kSegments = Segments;
+  static constexpr bool kLanes = !std::is_same_v<LanesFn, std::nullptr_t>;
   Float4 operator()(float v, float g, bool follows, float previous) const { return fn(v, g, follows, previous); }
   Fn fn;
+  LanesFn lanes = nullptr;
 };
 
 template <bool kSegments, typename Fn>
 Classifier<kSegments, Fn> MakeClassifier(Fn fn) {
   return {fn};
+}
+
+template <typename Fn, typename LanesFn>
+Classifier<false, Fn, LanesFn> MakeLanesClassifier(Fn fn, LanesFn lanes) {
+  return {fn, lanes};
 }
 
 }  // namespace dvr_internal
@@ -265,7 +275,8 @@ void DvrTracer::WithClassifier(Run&& run) const {
     }));
   } else if (samples_) {
     const StepSampleTable& table = *samples_;
-    run(MakeClassifier<false>([&table](float v, float, bool, float) { return table(v); }));
+    run(dvr_internal::MakeLanesClassifier([&table](float v, float, bool, float) { return table(v); },
+                                          [&table](Float4 v, int lanes, Float4 rgba[4]) { table.Lanes(v, lanes, rgba); }));
   } else {
     const TransferFunction& tf = *frame_.tf;
     const StepAlphaTable& alpha = alpha_;

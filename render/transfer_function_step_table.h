@@ -36,6 +36,22 @@ class StepSampleTable {
     const Float4 q = entries_[k + 1];  // entries_[kEntries + 1] repeats entries_[kEntries]
     return p + (q - p) * (x - static_cast<float>(k));
   }
+  // out[r] = (*this)(v[r]) for the lanes r in `lanes` (bit r), with the positions of the four lanes
+  // in vector operations; the other lanes' out is a finite colour of no meaning.
+  void Lanes(Float4 v, int lanes, Float4 out[4]) const {
+    const Float4 zero{}, last = zero + static_cast<float>(kEntries), scaled = (v - first_) * scale_;
+    const Float4 x = scaled < zero ? zero : (last < scaled ? last : scaled);  // Position's clamp
+    const Int4 k = __builtin_convertvector(x, Int4);
+    const Float4 t = x - __builtin_convertvector(k, Float4);
+    for (int r = 0; r < 4; ++r) {
+      if (exact_[k[r]] && ((lanes >> r) & 1)) {
+        out[r] = Exact(v[r]);
+        continue;
+      }
+      const Float4 p = entries_[k[r]];
+      out[r] = p + (entries_[k[r] + 1] - p) * t[r];
+    }
+  }
 
  private:
   // The table position of value v, in [0, kEntries].
