@@ -19,22 +19,82 @@ using dvr_internal::Headlight;
 using dvr_internal::ToVec;
 using dvr_internal::Trilinear;
 
+namespace {
+
+// The lanes of `live` whose rays have samples in the box [lo, hi], and their sample spans
+// [first[r], end[r]): RayBox (t1 >= 0) and FirstSampleAtOrAfter of each ray, in vector operations
+// (the same comparisons and products, so the same spans).
+VOXSTORE_CPU_CLONES
+int GroupSpans(const DvrRayGroup& group, int live, const Vec3& lo, const Vec3& hi, double step, double inv_step,
+               std::array<int64_t, 4>* first, std::array<int64_t, 4>* end) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const Double4 none{}, minus_inf = none - kInf, plus_inf = none + kInf;
+  Double4 near = minus_inf, far = plus_inf;
+  for (int a = 0; a < 3; ++a) {
+    const Double4 o = group.origin[a];
+    const Double4 ta = (lo[a] - o) * group.inv_dir[a], tb = (hi[a] - o) * group.inv_dir[a];
+    const Long4 swap = ta > tb;
+    Double4 enter = swap ? tb : ta, exit = swap ? ta : tb;
+    if (group.any_flat) {  // RayBox: a ray parallel to the slab meets it everywhere or nowhere
+      const Long4 inside = (o >= lo[a]) & (o <= hi[a]), flat = group.flat[a];
+      enter = flat ? (inside ? minus_inf : plus_inf) : enter;
+      exit = flat ? (inside ? plus_inf : minus_inf) : exit;
+    }
+    near = near < enter ? enter : near;
+    far = exit < far ? exit : far;
+  }
+  const Long4 meets = (near <= far) & (far >= 0);
+  const Double4 t0 = meets ? (near < 0 ? none : near) : none, t1 = meets ? far : none;
+  // FirstSampleAtOrAfter in each lane; its truncated guess as trunc(t / Δt) in double (for x >= 0, an
+  // integer below 2^52 rounds exactly when 2^52 is added; every double from 2^52 on is an integer).
+  const Double4 big = none + 4503599627370496.0;
+  const auto first_at_or_after = [&](const Double4& t, Double4* index) {
+    const Double4 x = t * inv_step, rounded = (x + big) - big;
+    Double4 i = x < big ? (rounded > x ? rounded - 1 : rounded) : x;
+    for (Long4 up; LaneBits(up = i * step < t) != 0;) i = up ? i + 1 : i;
+    for (Long4 down; LaneBits(down = (i > 0) & ((i - 1) * step >= t)) != 0;) i = down ? i - 1 : i;
+    *index = i;
+  };
+  Double4 i0, i1;
+  first_at_or_after(t0, &i0);
+  first_at_or_after(t1, &i1);
+  int lanes = live & LaneBits(meets & (i0 < i1));
+  for (int r = 0; r < 4; ++r) {
+    (*first)[r] = static_cast<int64_t>(i0[r]);
+    (*end)[r] = static_cast<int64_t>(i1[r]);
+  }
+  return lanes;
+}
+
+}  // namespace
+
+void DvrRayGroup::SetRays(const std::array<Ray, 4>& rays_in) {
+  any_flat = false;
+  for (int r = 0; r < 4; ++r) {
+    const Ray& ray = rays_in[r];
+    rays[r] = &ray;
+    for (int a = 0; a < 3; ++a) {
+      origin[a][r] = ray.origin[a];
+      inv_dir[a][r] = ray.inv_dir[a];
+      flat[a][r] = ray.dir[a] == 0 ? -1 : 0;
+      any_flat |= ray.dir[a] == 0;
+    }
+  }
+}
+
 Status DvrTracer::TraceGroupBlock(uint32_t id, DvrBlockMemo* memo, DvrRayGroup* group) const {
   std::array<int64_t, 3> origin;
   std::array<int, 3> cells;
   BlockBox(id, &origin, &cells);
   const Vec3 lo = ToVec(origin), hi = lo + Vec3{double(cells[0]), double(cells[1]), double(cells[2])};
-  std::array<int64_t, 4> first{}, end{};
-  int lanes = 0;  // the rays with samples in the block's box
+  int live = 0;  // the rays not done
   for (int r = 0; r < 4; ++r) {
     if (!((group->lanes >> r) & 1) || group->states[r].done) continue;
     ++group->work[r].traversal_steps;
-    double t0, t1;
-    if (!RayBox(*group->rays[r], lo, hi, &t0, &t1) || t1 < 0) continue;
-    first[r] = FirstSampleAtOrAfter(std::max(t0, 0.0), frame_.step, inv_step_);
-    end[r] = FirstSampleAtOrAfter(t1, frame_.step, inv_step_);
-    if (first[r] < end[r]) lanes |= 1 << r;
+    live |= 1 << r;
   }
+  std::array<int64_t, 4> first, end;
+  const int lanes = live == 0 ? 0 : GroupSpans(*group, live, lo, hi, frame_.step, inv_step_, &first, &end);
   if (lanes == 0) return Status::Ok();
   VOXSTORE_ASSIGN_OR_RETURN(const DvrBlockMemo::Slot* slot, MemoBlock(id, memo));
   if (slot->payload.visible_leaves == 0) return Status::Ok();

@@ -118,8 +118,8 @@ class DvrRenderer {
                                      Ray(eye, rays_.Direction(i, std::min(j + 1, h - 1))),
                                      Ray(eye, rays_.Direction(std::min(i + 1, w - 1), std::min(j + 1, h - 1)))};
     DvrRayGroup group;
+    group.SetRays(rays);
     for (int r = 0; r < 4; ++r) {
-      group.rays[r] = &rays[r];
       if (i + (r & 1) < w && j + (r >> 1) < h) group.lanes |= 1 << r;
     }
     const int g = lists.Group(i, j);

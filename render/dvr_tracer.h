@@ -78,10 +78,18 @@ using DvrBlockMemo = BlockMemo<DvrBlockExtra>;
 // The rays of one 2 × 2 pixel group, traced through the group's block list together: lane r is
 // the ray of pixel (r & 1, r >> 1) of the group. The rays are not owned.
 struct DvrRayGroup {
+  // Sets rays[r] = &rays_in[r] and the lanes below from them.
+  void SetRays(const std::array<Ray, 4>& rays_in);
+
   std::array<const Ray*, 4> rays{};
   std::array<DvrRayState, 4> states;
   std::array<DvrRayWork, 4> work;
   int lanes = 0;  // bit r: ray r exists (its pixel lies in the image)
+  // Per axis, lane r: ray r's origin, inverse direction, and whether its direction is 0 there
+  // (any_flat: for some ray and axis), for the box tests of the four rays in vector operations.
+  Double4 origin[3], inv_dir[3];
+  Long4 flat[3];
+  bool any_flat = false;
 };
 
 class DvrTracer {

@@ -9,6 +9,10 @@ namespace voxstore::render {
 using Float4 = float __attribute__((vector_size(16)));
 using Int4 = int __attribute__((vector_size(16)));
 
+// Four doubles (the DVR caster's box tests of a 2 × 2 ray group) and a comparison's result of them.
+using Double4 = double __attribute__((vector_size(32)));
+using Long4 = long long __attribute__((vector_size(32)));
+
 // Bit r: lane r of m (a comparison's result, 0 or −1 per lane) is set — one movmskps on x86-64.
 inline int LaneBits(Int4 m) {
 #if defined(__SSE__)
@@ -16,6 +20,10 @@ inline int LaneBits(Int4 m) {
 #else
   return (m[0] & 1) | (m[1] & 2) | (m[2] & 4) | (m[3] & 8);
 #endif
+}
+
+inline int LaneBits(Long4 m) {
+  return static_cast<int>((m[0] & 1) | (m[1] & 2) | (m[2] & 4) | (m[3] & 8));
 }
 
 // Lane r all ones where bit r of `bits` is set (LaneBits' inverse).
