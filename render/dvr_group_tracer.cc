@@ -75,6 +75,7 @@ void DvrRayGroup::SetRays(const std::array<Ray, 4>& rays_in) {
     rays[r] = &ray;
     for (int a = 0; a < 3; ++a) {
       origin[a][r] = ray.origin[a];
+      dir[a][r] = ray.dir[a];
       inv_dir[a][r] = ray.inv_dir[a];
       flat[a][r] = ray.dir[a] == 0 ? -1 : 0;
       any_flat |= ray.dir[a] == 0;
@@ -123,16 +124,16 @@ void DvrTracer::CompositeGroupSamples(const DvrBlockMemo::Slot& slot, const Vec3
     i0 = std::min(i0, first[r]);
     i1 = std::max(i1, end[r]);
   }
-  Float4 pos[3], delta[3];  // per axis, lane r: ray r
-  Int4 from{}, to{};        // lane r: [first[r], end[r]) − i0 (empty for other lanes)
+  // Per axis, lane r: ray r's position at index i0 relative to o, and its step.
+  Float4 pos[3], delta[3];
+  const Double4 t0 = Double4{} + static_cast<double>(i0) * step;
+  for (int a = 0; a < 3; ++a) {
+    pos[a] = __builtin_convertvector(group->origin[a] + group->dir[a] * t0 - o[a], Float4);
+    delta[a] = __builtin_convertvector(group->dir[a] * step, Float4);
+  }
+  Int4 from{}, to{};  // lane r: [first[r], end[r]) − i0 (empty for other lanes)
   const int taking_part = lanes;
   for (int r = 0; r < 4; ++r) {
-    const Ray& ray = *group->rays[r];
-    const Vec3 p = ray.origin + ray.dir * (static_cast<double>(i0) * step) - o;
-    for (int a = 0; a < 3; ++a) {
-      pos[a][r] = static_cast<float>(p[a]);
-      delta[a][r] = static_cast<float>(ray.dir[a] * step);
-    }
     if (!((lanes >> r) & 1)) continue;
     from[r] = static_cast<int>(first[r] - i0);
     to[r] = static_cast<int>(end[r] - i0);
@@ -169,10 +170,11 @@ void DvrTracer::CompositeGroupSamples(const DvrBlockMemo::Slot& slot, const Vec3
       GatherCorners(block.gradients, base, block.dy, block.dz, cg);
       gradients = Trilinear(cg, w);
     }
-    Float4 rgba[4] = {};  // finite in the other lanes (they composite nothing)
+    Float4 rgba[4];  // finite in the other lanes (they composite nothing)
     if constexpr (Classify::kLanes) {
       classify.lanes(values, active, rgba);
     } else {
+      rgba[0] = rgba[1] = rgba[2] = rgba[3] = zero;
       for (unsigned pending = static_cast<unsigned>(active); pending != 0; pending &= pending - 1) {
         const int r = std::countr_zero(pending);  // the next active lane
         rgba[r] = classify(values[r], gradients[r], sums.Follows(r, i), sums.last_value[r]);

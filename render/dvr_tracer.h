@@ -85,9 +85,10 @@ struct DvrRayGroup {
   std::array<DvrRayState, 4> states;
   std::array<DvrRayWork, 4> work;
   int lanes = 0;  // bit r: ray r exists (its pixel lies in the image)
-  // Per axis, lane r: ray r's origin, inverse direction, and whether its direction is 0 there
-  // (any_flat: for some ray and axis), for the box tests of the four rays in vector operations.
-  Double4 origin[3], inv_dir[3];
+  // Per axis, lane r: ray r's origin, direction, inverse direction, and whether its direction is
+  // 0 there (any_flat: for some ray and axis), for the box tests and sample positions of the four
+  // rays in vector operations.
+  Double4 origin[3], dir[3], inv_dir[3];
   Long4 flat[3];
   bool any_flat = false;
 };

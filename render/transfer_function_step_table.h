@@ -43,13 +43,14 @@ class StepSampleTable {
     const Float4 x = scaled < zero ? zero : (last < scaled ? last : scaled);  // Position's clamp
     const Int4 k = __builtin_convertvector(x, Int4);
     const Float4 t = x - __builtin_convertvector(k, Float4);
+    const Float4* entries = entries_.data();  // loaded once: the stores to out might alias the vector
     for (int r = 0; r < 4; ++r) {
       if (exact_[k[r]] && ((lanes >> r) & 1)) {
         out[r] = Exact(v[r]);
         continue;
       }
-      const Float4 p = entries_[k[r]];
-      out[r] = p + (entries_[k[r] + 1] - p) * t[r];
+      const Float4 p = entries[k[r]];
+      out[r] = p + (entries[k[r] + 1] - p) * t[r];
     }
   }
 
