@@ -45,12 +45,13 @@ int GroupSpans(const DvrRayGroup& group, int live, const Vec3& lo, const Vec3& h
   }
   const Long4 meets = (near <= far) & (far >= 0);
   const Double4 t0 = meets ? (near < 0 ? none : near) : none, t1 = meets ? far : none;
-  // FirstSampleAtOrAfter in each lane; its truncated guess as trunc(t / Δt) in double (for x >= 0, an
-  // integer below 2^52 rounds exactly when 2^52 is added; every double from 2^52 on is an integer).
+  // FirstSampleAtOrAfter in each lane, from the guess ceil(t / Δt) (which its loops rarely correct;
+  // for x >= 0 an integer below 2^52 rounds exactly when 2^52 is added, and every double from
+  // 2^52 on is an integer).
   const Double4 big = none + 4503599627370496.0;
   const auto first_at_or_after = [&](const Double4& t, Double4* index) {
     const Double4 x = t * inv_step, rounded = (x + big) - big;
-    Double4 i = x < big ? (rounded > x ? rounded - 1 : rounded) : x;
+    Double4 i = x < big ? (rounded < x ? rounded + 1 : rounded) : x;
     for (Long4 up; LaneBits(up = i * step < t) != 0;) i = up ? i + 1 : i;
     for (Long4 down; LaneBits(down = (i > 0) & ((i - 1) * step >= t)) != 0;) i = down ? i - 1 : i;
     *index = i;

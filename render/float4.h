@@ -23,7 +23,15 @@ inline int LaneBits(Int4 m) {
 }
 
 inline int LaneBits(Long4 m) {
+#if defined(__SSE2__)
+  using Long2 = long long __attribute__((vector_size(16)));
+  using Double2 = double __attribute__((vector_size(16)));
+  const Long2 low = __builtin_shufflevector(m, m, 0, 1), high = __builtin_shufflevector(m, m, 2, 3);
+  return __builtin_ia32_movmskpd(reinterpret_cast<Double2>(low)) |
+         (__builtin_ia32_movmskpd(reinterpret_cast<Double2>(high)) << 2);
+#else
   return static_cast<int>((m[0] & 1) | (m[1] & 2) | (m[2] & 4) | (m[3] & 8));
+#endif
 }
 
 // Lane r all ones where bit r of `bits` is set (LaneBits' inverse).
