@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "render/cpu_dispatch.h"
@@ -181,14 +182,21 @@ void DvrTracer::CompositeGroupSamples(const DvrBlockMemo::Slot& slot, const Vec3
         rgba[r] = classify(values[r], gradients[r], sums.Follows(r, i), sums.last_value[r]);
       }
     }
-    for (unsigned pending = shading ? static_cast<unsigned>(active) : 0; pending != 0; pending &= pending - 1) {
-      const int r = std::countr_zero(pending);
-      if (!(rgba[r][3] > 0)) continue;
-      // Gathers lane r's corners again, so that cv stays in registers.
-      float corners[8];
-      CornerValues(block.values + base[r], block.dy, block.dz, corners);
-      const float light = Headlight(corners, w[0][r], w[1][r], w[2][r], group->rays[r]->dir);
-      rgba[r] *= Float4{light, light, light, 1};
+    if (shading) {
+      // Lane by lane for the lanes with α > 0; rgba and w are read by fixed lanes only, so that
+      // they stay in registers when shading is off.
+      const Float4 alpha = {rgba[0][3], rgba[1][3], rgba[2][3], rgba[3][3]};
+      float light[4] = {1, 1, 1, 1}, wx[4], wy[4], wz[4];
+      std::memcpy(wx, &w[0], sizeof wx);
+      std::memcpy(wy, &w[1], sizeof wy);
+      std::memcpy(wz, &w[2], sizeof wz);
+      for (unsigned pending = active & LaneBits(alpha > 0); pending != 0; pending &= pending - 1) {
+        const int r = std::countr_zero(pending);
+        float corners[8];  // gathered again, so that cv stays in registers
+        CornerValues(block.values + base[r], block.dy, block.dz, corners);
+        light[r] = Headlight(corners, wx[r], wy[r], wz[r], group->rays[r]->dir);
+      }
+      for (int r = 0; r < 4; ++r) rgba[r] *= Float4{light[r], light[r], light[r], 1};
     }
     lanes &= ~sums.Add(i, active, values, rgba);
   }
