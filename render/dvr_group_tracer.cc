@@ -200,9 +200,7 @@ void DvrTracer::CompositeGroupSamples(const DvrBlockMemo::Slot& slot, const Vec3
     }
     lanes &= ~sums.Add(i, active, values, rgba);
   }
-  for (int r = 0; r < 4; ++r) {
-    if ((taking_part >> r) & 1) sums.Store(r, &group->states[r], &group->work[r]);
-  }
+  sums.Store(taking_part, group);
 }
 
 }  // namespace voxstore::render

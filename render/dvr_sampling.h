@@ -147,6 +147,23 @@ struct RayAccumulator {
   int64_t last_index, composited = 0;
 };
 
+// out[k] lane r = in[r] lane k.
+[[gnu::always_inline]] inline void Transpose(const Float4 in[4], Float4 out[4]) {
+  const Float4 lo01 = __builtin_shufflevector(in[0], in[1], 0, 4, 1, 5);
+  const Float4 hi01 = __builtin_shufflevector(in[0], in[1], 2, 6, 3, 7);
+  const Float4 lo23 = __builtin_shufflevector(in[2], in[3], 0, 4, 1, 5);
+  const Float4 hi23 = __builtin_shufflevector(in[2], in[3], 2, 6, 3, 7);
+  out[0] = __builtin_shufflevector(lo01, lo23, 0, 1, 4, 5);
+  out[1] = __builtin_shufflevector(lo01, lo23, 2, 3, 6, 7);
+  out[2] = __builtin_shufflevector(hi01, hi23, 0, 1, 4, 5);
+  out[3] = __builtin_shufflevector(hi01, hi23, 2, 3, 6, 7);
+}
+
+// A ray state's colour and opacity, (r, g, b, A): 16 contiguous bytes, read and written as one Float4.
+static_assert(offsetof(DvrRayState, alpha) == offsetof(DvrRayState, rgb) + 3 * sizeof(float));
+inline const char* StateColour(const DvrRayState& s) { return reinterpret_cast<const char*>(&s) + offsetof(DvrRayState, rgb); }
+inline char* StateColour(DvrRayState& s) { return reinterpret_cast<char*>(&s) + offsetof(DvrRayState, rgb); }
+
 // The running sums of the four rays of a 2 × 2 group while a block's samples are composited, one
 // lane per ray (RayAccumulator's sums, transposed): they stay in registers through the block and
 // one sample index composites every active lane with a handful of vector operations.
@@ -156,10 +173,12 @@ struct GroupAccumulator {
   // are relative to it).
   GroupAccumulator(const DvrRayGroup& group, int lanes, int64_t first_index, const DvrFrame& frame)
       : stop(Float4{} + (1 - static_cast<float>(frame.ert))), i0(first_index), step(frame.step) {
+    Float4 colours[4], channels[4];  // lane r: ray r's (r, g, b, A); channel c: lane r of ray r
+    for (int r = 0; r < 4; ++r) std::memcpy(&colours[r], StateColour(group.states[r]), sizeof(Float4));
+    Transpose(colours, channels);
+    red = channels[0], green = channels[1], blue = channels[2], transmittance = 1 - channels[3];
     for (int r = 0; r < 4; ++r) {
       const DvrRayState& s = group.states[r];
-      red[r] = s.rgb[0], green[r] = s.rgb[1], blue[r] = s.rgb[2];
-      transmittance[r] = 1 - s.alpha;
       first_t[r] = s.first_t;
       last_value[r] = s.last_value;
       // Relative to first_index (a lane may begin later than the block's first index).
@@ -180,21 +199,14 @@ struct GroupAccumulator {
       last_value = on ? v : last_value;
     }
     composited -= on;
-    // The 4 × 4 transpose: lane r of r_, g_, b_, a_ from rgba[r].
-    const Float4 lo01 = __builtin_shufflevector(rgba[0], rgba[1], 0, 4, 1, 5);
-    const Float4 hi01 = __builtin_shufflevector(rgba[0], rgba[1], 2, 6, 3, 7);
-    const Float4 lo23 = __builtin_shufflevector(rgba[2], rgba[3], 0, 4, 1, 5);
-    const Float4 hi23 = __builtin_shufflevector(rgba[2], rgba[3], 2, 6, 3, 7);
-    const Float4 r_ = __builtin_shufflevector(lo01, lo23, 0, 1, 4, 5);
-    const Float4 g_ = __builtin_shufflevector(lo01, lo23, 2, 3, 6, 7);
-    const Float4 b_ = __builtin_shufflevector(hi01, hi23, 0, 1, 4, 5);
-    const Float4 a_ = __builtin_shufflevector(hi01, hi23, 2, 3, 6, 7);
-    const Int4 positive = on & (a_ > 0);  // lanes with α <= 0 (or NaN) composite nothing
-    const Float4 alpha = positive ? a_ : Float4{};
+    Float4 c[4];  // lane r of channel c[k]: rgba[r][k]
+    Transpose(rgba, c);
+    const Int4 positive = on & (c[3] > 0);  // lanes with α <= 0 (or NaN) composite nothing
+    const Float4 alpha = positive ? c[3] : Float4{};
     const Float4 weight = transmittance * alpha;
-    red += weight * r_;
-    green += weight * g_;
-    blue += weight * b_;
+    red += weight * c[0];
+    green += weight * c[1];
+    blue += weight * c[2];
     transmittance *= 1 - alpha;
     if (const int first = LaneBits(positive) & no_first; first != 0) {
       for (int r = 0; r < 4; ++r) {
@@ -206,17 +218,23 @@ struct GroupAccumulator {
     done |= reached;
     return reached;
   }
-  // Writes lane r back to its ray's state and work.
-  void Store(int r, DvrRayState* s, DvrRayWork* work) const {
-    s->rgb[0] = red[r], s->rgb[1] = green[r], s->rgb[2] = blue[r];
-    s->alpha = 1 - transmittance[r];
-    s->first_t = first_t[r];
-    if (kSegments && last[r] >= 0) {
-      s->last_index = i0 + last[r];
-      s->last_value = last_value[r];
+  // Writes the lanes `lanes` back to their rays' states and work.
+  void Store(int lanes, DvrRayGroup* group) const {
+    const Float4 channels[4] = {red, green, blue, 1 - transmittance};
+    Float4 colours[4];
+    Transpose(channels, colours);
+    for (int r = 0; r < 4; ++r) {
+      if (!((lanes >> r) & 1)) continue;
+      DvrRayState* s = &group->states[r];
+      std::memcpy(StateColour(*s), &colours[r], sizeof(Float4));
+      s->first_t = first_t[r];
+      if (kSegments && last[r] >= 0) {
+        s->last_index = i0 + last[r];
+        s->last_value = last_value[r];
+      }
+      s->done = (done >> r) & 1;
+      group->work[r].composition_steps += composited[r];
     }
-    s->done = (done >> r) & 1;
-    work->composition_steps += composited[r];
   }
 
   Float4 red, green, blue, transmittance, stop, last_value;
