@@ -15,8 +15,9 @@
 // ambient + diffuse·|n·d| (headlight) with n the gradient of the trilinear interpolant.
 // The hybrid caster traces the four rays of a 2 × 2 pixel group through their shared list
 // together (TraceGroupBlock): one block look-up per group and block, and each sample index's
-// positions, cells, corners and trilinear values for the four rays in the lanes of a Float4; the
-// transfer function and compositing stay per ray, so each ray composites the same samples.
+// positions, cells, corners and trilinear values for the four rays in the lanes of a Float4, and
+// the four rays' sums composited in Float4 lanes; each ray composites the same samples with the
+// same float operations as alone.
 // Committed once per frame; thread-safe: the Trace* methods may run concurrently on distinct
 // ray states and distinct DvrBlockMemo objects (one per thread).
 #pragma once
