@@ -9,7 +9,9 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <limits>
+#include <type_traits>
 
 #include "render/dvr_tracer.h"
 #include "render/float4.h"
@@ -55,13 +57,27 @@ struct BlockSamples {
 }
 
 // corners[k] lane r: corner k of the cell whose first vertex is values[base[r]] (as CornerValues).
+// A cell's x-neighbour corners are adjacent, so each lane loads them as one pair: per corner pair,
+// four 8-byte loads and two shuffles instead of eight loads and six inserts.
 [[gnu::always_inline]] inline void GatherCorners(const float* values, Int4 base, std::ptrdiff_t dy, std::ptrdiff_t dz,
                                                  Float4 corners[8]) {
+  using Float2 = float __attribute__((vector_size(8)));
   const float* p[4] = {values + base[0], values + base[1], values + base[2], values + base[3]};
-  const auto gather = [&p](std::ptrdiff_t off) { return Float4{p[0][off], p[1][off], p[2][off], p[3][off]}; };
-  const std::ptrdiff_t dyz = dy + dz;
-  corners[0] = gather(0), corners[1] = gather(1), corners[2] = gather(dy), corners[3] = gather(dy + 1);
-  corners[4] = gather(dz), corners[5] = gather(dz + 1), corners[6] = gather(dyz), corners[7] = gather(dyz + 1);
+  const auto pair = [](const float* q) {
+    Float2 v;
+    std::memcpy(&v, q, sizeof v);
+    return v;
+  };
+  const auto gather = [&](std::ptrdiff_t off, Float4* low, Float4* high) {
+    const Float4 lanes01 = __builtin_shufflevector(pair(p[0] + off), pair(p[1] + off), 0, 1, 2, 3);
+    const Float4 lanes23 = __builtin_shufflevector(pair(p[2] + off), pair(p[3] + off), 0, 1, 2, 3);
+    *low = __builtin_shufflevector(lanes01, lanes23, 0, 2, 4, 6);
+    *high = __builtin_shufflevector(lanes01, lanes23, 1, 3, 5, 7);
+  };
+  gather(0, &corners[0], &corners[1]);
+  gather(dy, &corners[2], &corners[3]);
+  gather(dz, &corners[4], &corners[5]);
+  gather(dy + dz, &corners[6], &corners[7]);
 }
 
 // The trilinear interpolants of four cells with corner values c (corner k: bits x, y, z) at
@@ -131,6 +147,104 @@ struct RayAccumulator {
   int64_t last_index, composited = 0;
 };
 
+// out[k] lane r = in[r] lane k.
+[[gnu::always_inline]] inline void Transpose(const Float4 in[4], Float4 out[4]) {
+  const Float4 lo01 = __builtin_shufflevector(in[0], in[1], 0, 4, 1, 5);
+  const Float4 hi01 = __builtin_shufflevector(in[0], in[1], 2, 6, 3, 7);
+  const Float4 lo23 = __builtin_shufflevector(in[2], in[3], 0, 4, 1, 5);
+  const Float4 hi23 = __builtin_shufflevector(in[2], in[3], 2, 6, 3, 7);
+  out[0] = __builtin_shufflevector(lo01, lo23, 0, 1, 4, 5);
+  out[1] = __builtin_shufflevector(lo01, lo23, 2, 3, 6, 7);
+  out[2] = __builtin_shufflevector(hi01, hi23, 0, 1, 4, 5);
+  out[3] = __builtin_shufflevector(hi01, hi23, 2, 3, 6, 7);
+}
+
+// A ray state's colour and opacity, (r, g, b, A): 16 contiguous bytes, read and written as one Float4.
+static_assert(offsetof(DvrRayState, alpha) == offsetof(DvrRayState, rgb) + 3 * sizeof(float));
+inline const char* StateColour(const DvrRayState& s) { return reinterpret_cast<const char*>(&s) + offsetof(DvrRayState, rgb); }
+inline char* StateColour(DvrRayState& s) { return reinterpret_cast<char*>(&s) + offsetof(DvrRayState, rgb); }
+
+// The running sums of the four rays of a 2 × 2 group while a block's samples are composited, one
+// lane per ray (RayAccumulator's sums, transposed): they stay in registers through the block and
+// one sample index composites every active lane with a handful of vector operations.
+template <bool kSegments>
+struct GroupAccumulator {
+  // Lanes `lanes` of group.states; first_index: the block's first sample index (the indices below
+  // are relative to it).
+  GroupAccumulator(const DvrRayGroup& group, int lanes, int64_t first_index, const DvrFrame& frame)
+      : stop(Float4{} + (1 - static_cast<float>(frame.ert))), i0(first_index), step(frame.step) {
+    Float4 colours[4], channels[4];  // lane r: ray r's (r, g, b, A); channel c: lane r of ray r
+    for (int r = 0; r < 4; ++r) std::memcpy(&colours[r], StateColour(group.states[r]), sizeof(Float4));
+    Transpose(colours, channels);
+    red = channels[0], green = channels[1], blue = channels[2], transmittance = 1 - channels[3];
+    for (int r = 0; r < 4; ++r) {
+      const DvrRayState& s = group.states[r];
+      first_t[r] = s.first_t;
+      last_value[r] = s.last_value;
+      // Relative to first_index (a lane may begin later than the block's first index).
+      last[r] = s.last_index >= first_index - 1 ? static_cast<int>(s.last_index - first_index)
+                                                : std::numeric_limits<int>::min();
+      if (((lanes >> r) & 1) && s.first_t == std::numeric_limits<double>::infinity()) no_first |= 1 << r;
+    }
+  }
+
+  // Whether lane r's sample at relative index i follows its last composited one.
+  bool Follows(int r, int i) const { return last[r] == i - 1; }
+  // Composites relative sample i of the lanes `active` (bit r), of values v and colours rgba[r]
+  // (α in lane 3; finite in the other lanes); returns the lanes that reached ert.
+  int Add(int i, int active, Float4 v, const Float4 rgba[4]) {
+    const Int4 on = LanesOf(active);
+    if constexpr (kSegments) {
+      last = on ? (Int4{} + i) : last;
+      last_value = on ? v : last_value;
+    }
+    composited -= on;
+    Float4 c[4];  // lane r of channel c[k]: rgba[r][k]
+    Transpose(rgba, c);
+    const Int4 positive = on & (c[3] > 0);  // lanes with α <= 0 (or NaN) composite nothing
+    const Float4 alpha = positive ? c[3] : Float4{};
+    const Float4 weight = transmittance * alpha;
+    red += weight * c[0];
+    green += weight * c[1];
+    blue += weight * c[2];
+    transmittance *= 1 - alpha;
+    if (const int first = LaneBits(positive) & no_first; first != 0) {
+      for (int r = 0; r < 4; ++r) {
+        if ((first >> r) & 1) first_t[r] = static_cast<double>(i0 + i) * step;
+      }
+      no_first &= ~first;
+    }
+    const int reached = LaneBits(positive & (transmittance <= stop));
+    done |= reached;
+    return reached;
+  }
+  // Writes the lanes `lanes` back to their rays' states and work.
+  void Store(int lanes, DvrRayGroup* group) const {
+    const Float4 channels[4] = {red, green, blue, 1 - transmittance};
+    Float4 colours[4];
+    Transpose(channels, colours);
+    for (int r = 0; r < 4; ++r) {
+      if (!((lanes >> r) & 1)) continue;
+      DvrRayState* s = &group->states[r];
+      std::memcpy(StateColour(*s), &colours[r], sizeof(Float4));
+      s->first_t = first_t[r];
+      if (kSegments && last[r] >= 0) {
+        s->last_index = i0 + last[r];
+        s->last_value = last_value[r];
+      }
+      s->done = (done >> r) & 1;
+      group->work[r].composition_steps += composited[r];
+    }
+  }
+
+  Float4 red, green, blue, transmittance, stop, last_value;
+  Int4 last, composited{};
+  std::array<double, 4> first_t;
+  int no_first = 0, done = 0;
+  int64_t i0;
+  double step;
+};
+
 // The first sample index i >= 0 with i·Δt >= t (t >= 0), exactly as the products compare
 // (inv_step = 1 / Δt gives the first guess; truncated rather than rounded up by std::ceil, a
 // libm call on baseline x86-64, since the loops correct the guess either way).
@@ -143,16 +257,25 @@ inline int64_t FirstSampleAtOrAfter(double t, double step, double inv_step) {
 
 // A sample's colour and α from (value, gradient magnitude, whether it follows the last composited
 // sample, that sample's value); kSegments: it reads the last two (so the loops track them).
-template <bool Segments, typename Fn>
+// kLanes: lanes(Float4 values, int lanes, Float4 rgba[4]) classifies four samples of values alone
+// at once (rgba[r] for the lanes r in `lanes`, finite in the others).
+template <bool Segments, typename Fn, typename LanesFn = std::nullptr_t>
 struct Classifier {
   static constexpr bool kSegments = Segments;
+  static constexpr bool kLanes = !std::is_same_v<LanesFn, std::nullptr_t>;
   Float4 operator()(float v, float g, bool follows, float previous) const { return fn(v, g, follows, previous); }
   Fn fn;
+  LanesFn lanes = nullptr;
 };
 
 template <bool kSegments, typename Fn>
 Classifier<kSegments, Fn> MakeClassifier(Fn fn) {
   return {fn};
+}
+
+template <typename Fn, typename LanesFn>
+Classifier<false, Fn, LanesFn> MakeLanesClassifier(Fn fn, LanesFn lanes) {
+  return {fn, lanes};
 }
 
 }  // namespace dvr_internal
@@ -170,7 +293,8 @@ void DvrTracer::WithClassifier(Run&& run) const {
     }));
   } else if (samples_) {
     const StepSampleTable& table = *samples_;
-    run(MakeClassifier<false>([&table](float v, float, bool, float) { return table(v); }));
+    run(dvr_internal::MakeLanesClassifier([&table](float v, float, bool, float) { return table(v); },
+                                          [&table](Float4 v, int lanes, Float4 rgba[4]) { table.Lanes(v, lanes, rgba); }));
   } else {
     const TransferFunction& tf = *frame_.tf;
     const StepAlphaTable& alpha = alpha_;

@@ -15,8 +15,9 @@
 // ambient + diffuse·|n·d| (headlight) with n the gradient of the trilinear interpolant.
 // The hybrid caster traces the four rays of a 2 × 2 pixel group through their shared list
 // together (TraceGroupBlock): one block look-up per group and block, and each sample index's
-// positions, cells, corners and trilinear values for the four rays in the lanes of a Float4; the
-// transfer function and compositing stay per ray, so each ray composites the same samples.
+// positions, cells, corners and trilinear values for the four rays in the lanes of a Float4, and
+// the four rays' sums composited in Float4 lanes; each ray composites the same samples with the
+// same float operations as alone.
 // Committed once per frame; thread-safe: the Trace* methods may run concurrently on distinct
 // ray states and distinct DvrBlockMemo objects (one per thread).
 #pragma once
@@ -78,10 +79,19 @@ using DvrBlockMemo = BlockMemo<DvrBlockExtra>;
 // The rays of one 2 × 2 pixel group, traced through the group's block list together: lane r is
 // the ray of pixel (r & 1, r >> 1) of the group. The rays are not owned.
 struct DvrRayGroup {
+  // Sets rays[r] = &rays_in[r] and the lanes below from them.
+  void SetRays(const std::array<Ray, 4>& rays_in);
+
   std::array<const Ray*, 4> rays{};
   std::array<DvrRayState, 4> states;
   std::array<DvrRayWork, 4> work;
   int lanes = 0;  // bit r: ray r exists (its pixel lies in the image)
+  // Per axis, lane r: ray r's origin, direction, inverse direction, and whether its direction is
+  // 0 there (any_flat: for some ray and axis), for the box tests and sample positions of the four
+  // rays in vector operations.
+  Double4 origin[3], dir[3], inv_dir[3];
+  Long4 flat[3];
+  bool any_flat = false;
 };
 
 class DvrTracer {
