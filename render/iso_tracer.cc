@@ -23,10 +23,136 @@ Vec3 ToVec(const std::array<int64_t, 3>& a) {
   return {static_cast<double>(a[0]), static_cast<double>(a[1]), static_cast<double>(a[2])};
 }
 
+// RayBox for a Ray::regular ray: the near plane of each axis is picked by the sign of dir rather
+// than by swapping the two distances, which gives RayBox's values bit for bit (for a finite
+// nonzero 1/dir, (lo − o)/d and (hi − o)/d are ordered as the sign says).
+inline bool RegularRayBox(const Ray& ray, const Vec3& lo, const Vec3& hi, double* t0, double* t1) {
+  double near = -kInf, far = kInf;
+  for (int a = 0; a < 3; ++a) {
+    const bool negative = (ray.sign_mask >> a) & 1;
+    near = std::max(near, ((negative ? hi[a] : lo[a]) - ray.origin[a]) * ray.inv_dir[a]);
+    far = std::min(far, ((negative ? lo[a] : hi[a]) - ray.origin[a]) * ray.inv_dir[a]);
+  }
+  *t0 = near;
+  *t1 = far;
+  return near <= far;
+}
+
+// One ray's front-to-back walk through one block's min/max octree, kB (4 or 8) cells per side:
+// the levels and strides are constants, a child's range is tested before it is entered, and the
+// root's box is not tested again (the caller has: MeetsBlock). Visits and counts the same nodes,
+// and intersects the same cells in the same order, as a walk testing every node's box would.
+template <int kB>
+class OctreeWalk {
+ public:
+  OctreeWalk(const Ray& ray, const CachedBlock& block, double iso, RayWork* work, std::optional<IsoHit>* hit)
+      : ray_(ray), block_(block), iso_(iso), work_(work), hit_(hit) {}
+
+  bool Run() {
+    ++work_->traversal_steps;
+    return block_.octree.node(0, 0, 0, 0).Active(iso_) && Node<0>(0, 0, 0);
+  }
+
+ private:
+  static constexpr int kSide = kB + 1;
+  static constexpr int kLeafLevel = kB == 4 ? 1 : 2;
+
+  // Node (x, y, z) of `kLevel`, counted and active.
+  template <int kLevel>
+  bool Node(int x, int y, int z) {
+    constexpr int s = kB >> kLevel;
+    if constexpr (kLevel > 0) {
+      const auto& o = block_.origin;
+      const auto& cells = block_.cells;
+      const Vec3 lo{double(o[0] + x * s), double(o[1] + y * s), double(o[2] + z * s)};
+      const Vec3 hi{double(o[0] + std::min(x * s + s, cells[0])), double(o[1] + std::min(y * s + s, cells[1])),
+                    double(o[2] + std::min(z * s + s, cells[2]))};
+      if (!MeetsNode(lo, hi)) return false;
+    }
+    if constexpr (kLevel == kLeafLevel) {
+      return LeafCells(x, y, z);
+    } else {
+      for (int i = 0; i < 8; ++i) {
+        const int c = i ^ ray_.sign_mask;
+        const int cx = 2 * x + (c & 1), cy = 2 * y + ((c >> 1) & 1), cz = 2 * z + (c >> 2);
+        ++work_->traversal_steps;
+        if (block_.octree.node(kLevel + 1, cx, cy, cz).Active(iso_) && Node<kLevel + 1>(cx, cy, cz)) return true;
+      }
+      return false;
+    }
+  }
+
+  bool MeetsNode(const Vec3& lo, const Vec3& hi) const {
+    if (!ray_.regular) return RayMeetsNode(ray_, lo, hi);
+    const Vec3 slack{kNodeSlack, kNodeSlack, kNodeSlack};
+    double t0, t1;
+    return RegularRayBox(ray_, lo - slack, hi + slack, &t0, &t1) && t1 >= 0;
+  }
+
+  // The 2 × 2 × 2 cells of leaf (x, y, z), front to back: the first crossing of λ.
+  bool LeafCells(int x, int y, int z) {
+    const auto& origin = block_.origin;
+    const auto& cells = block_.cells;
+    // Ray distances of the leaf's three planes per axis, shared by its cells (RayBox's values).
+    double planes[3][3];
+    const int first[3] = {2 * x, 2 * y, 2 * z};
+    for (int a = 0; a < 3; ++a) {
+      for (int j = 0; j < 3; ++j) planes[a][j] = (double(origin[a] + first[a] + j) - ray_.origin[a]) * ray_.inv_dir[a];
+    }
+    for (int i = 0; i < 8; ++i) {
+      const int c = i ^ ray_.sign_mask;
+      const int cx = first[0] + (c & 1), cy = first[1] + ((c >> 1) & 1), cz = first[2] + (c >> 2);
+      if (cx >= cells[0] || cy >= cells[1] || cz >= cells[2]) continue;
+      // The ray meets at most 4 of the 8 cells: test the box before gathering the corners.
+      const Vec3 cell_lo{double(origin[0] + cx), double(origin[1] + cy), double(origin[2] + cz)};
+      double t0, t1;
+      if (ray_.regular) {
+        t0 = -kInf;
+        t1 = kInf;
+        for (int a = 0; a < 3; ++a) {
+          const int bit = (c >> a) & 1, negative = (ray_.sign_mask >> a) & 1;
+          t0 = std::max(t0, planes[a][bit + negative]);
+          t1 = std::min(t1, planes[a][bit + 1 - negative]);
+        }
+        if (!(t0 <= t1) || t1 < 0) continue;
+      } else if (!RayBox(ray_, cell_lo, cell_lo + Vec3{1, 1, 1}, &t0, &t1) || t1 < 0) {
+        continue;
+      }
+      const float* corner0 = block_.values.data() + cx + kSide * (cy + kSide * cz);
+      CellCorners corners;
+      double lo = kInf, hi = -kInf;
+      for (int k = 0; k < 8; ++k) {
+        const double v = corner0[(k & 1) + kSide * (((k >> 1) & 1) + kSide * (k >> 2))];
+        corners.v[k] = v;
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+      }
+      if (!(lo < iso_ && iso_ <= hi)) continue;
+      ++work_->intersections;
+      const Vec3 p = ray_.origin - cell_lo;
+      const std::optional<double> t = IntersectTrilinearCell(corners, p, ray_.dir, std::max(t0, 0.0), t1, iso_);
+      if (!t) continue;
+      Vec3 q = p + ray_.dir * *t;
+      q = {std::clamp(q.x, 0.0, 1.0), std::clamp(q.y, 0.0, 1.0), std::clamp(q.z, 0.0, 1.0)};
+      *hit_ = IsoHit{*t, TrilinearGradient(corners, q)};
+      return true;
+    }
+    return false;
+  }
+
+  const Ray& ray_;
+  const CachedBlock& block_;
+  const double iso_;
+  RayWork* work_;
+  std::optional<IsoHit>* hit_;
+};
+
 }  // namespace
 
 Ray::Ray(const Vec3& o, const Vec3& d) : origin(o), dir(d), inv_dir{1 / d.x, 1 / d.y, 1 / d.z} {
   sign_mask = (d.x < 0 ? 1 : 0) | (d.y < 0 ? 2 : 0) | (d.z < 0 ? 4 : 0);
+  regular = true;
+  for (int a = 0; a < 3; ++a) regular = regular && dir[a] != 0 && std::isfinite(inv_dir[a]);
 }
 
 bool IsoTracer::MeetsBlock(const Ray& ray, uint32_t id, RayWork* work) const {
@@ -37,66 +163,16 @@ bool IsoTracer::MeetsBlock(const Ray& ray, uint32_t id, RayWork* work) const {
   return RayMeetsNode(ray, lo, lo + Vec3{double(cells[0]), double(cells[1]), double(cells[2])});
 }
 
-bool IsoTracer::TraceLeafCells(const Ray& ray, const CachedBlock& block, int x, int y, int z, RayWork* work,
-                               std::optional<IsoHit>* hit) const {
-  const auto& origin = block.origin;
-  const auto& cells = block.cells;
-  const int side = volume_->grid().side();
-  for (int i = 0; i < 8; ++i) {
-    const int c = i ^ ray.sign_mask;
-    const int cx = 2 * x + (c & 1), cy = 2 * y + ((c >> 1) & 1), cz = 2 * z + (c >> 2);
-    if (cx >= cells[0] || cy >= cells[1] || cz >= cells[2]) continue;
-    // The ray meets at most 4 of the 8 cells: test the box before gathering the corners.
-    const Vec3 cell_lo{double(origin[0] + cx), double(origin[1] + cy), double(origin[2] + cz)};
-    double t0, t1;
-    if (!RayBox(ray, cell_lo, cell_lo + Vec3{1, 1, 1}, &t0, &t1) || t1 < 0) continue;
-    CellCorners corners;
-    double lo = kInf, hi = -kInf;
-    for (int k = 0; k < 8; ++k) {
-      const double v = block.values[(cx + (k & 1)) + side * ((cy + ((k >> 1) & 1)) + side * (cz + (k >> 2)))];
-      corners.v[k] = v;
-      lo = std::min(lo, v);
-      hi = std::max(hi, v);
-    }
-    if (!(lo < iso_ && iso_ <= hi)) continue;
-    ++work->intersections;
-    const Vec3 p = ray.origin - cell_lo;
-    const std::optional<double> t = IntersectTrilinearCell(corners, p, ray.dir, std::max(t0, 0.0), t1, iso_);
-    if (!t) continue;
-    Vec3 q = p + ray.dir * *t;
-    q = {std::clamp(q.x, 0.0, 1.0), std::clamp(q.y, 0.0, 1.0), std::clamp(q.z, 0.0, 1.0)};
-    *hit = IsoHit{*t, TrilinearGradient(corners, q)};
-    return true;
-  }
-  return false;
-}
-
-bool IsoTracer::TraceOctree(const Ray& ray, const CachedBlock& block, int level, int x, int y, int z,
-                            RayWork* work, std::optional<IsoHit>* hit) const {
-  ++work->traversal_steps;
-  if (!block.octree.node(level, x, y, z).Active(iso_)) return false;
-  const int s = block.octree.b() >> level;
-  const auto& origin = block.origin;
-  const auto& cells = block.cells;
-  const Vec3 lo{double(origin[0] + x * s), double(origin[1] + y * s), double(origin[2] + z * s)};
-  const Vec3 hi{double(origin[0] + std::min(x * s + s, cells[0])), double(origin[1] + std::min(y * s + s, cells[1])),
-                double(origin[2] + std::min(z * s + s, cells[2]))};
-  if (!RayMeetsNode(ray, lo, hi)) return false;
-  if (level == block.octree.leaf_level()) return TraceLeafCells(ray, block, x, y, z, work, hit);
-  for (int i = 0; i < 8; ++i) {
-    const int c = i ^ ray.sign_mask;
-    if (TraceOctree(ray, block, level + 1, 2 * x + (c & 1), 2 * y + ((c >> 1) & 1), 2 * z + (c >> 2), work, hit)) {
-      return true;
-    }
-  }
-  return false;
-}
-
 Status IsoTracer::TraceBlock(const Ray& ray, uint32_t id, IsoBlockMemo* memo, RayWork* work,
                              std::optional<IsoHit>* hit) const {
   VOXSTORE_ASSIGN_OR_RETURN(const IsoBlockMemo::Slot* slot,
                             memo->Get(volume_->cache(), id, [](const CachedBlock&, IsoBlockExtra*) { return Status::Ok(); }));
-  TraceOctree(ray, *slot->block, 0, 0, 0, 0, work, hit);
+  const CachedBlock& block = *slot->block;
+  if (block.octree.b() == 4) {
+    OctreeWalk<4>(ray, block, iso_, work, hit).Run();
+  } else {
+    OctreeWalk<8>(ray, block, iso_, work, hit).Run();
+  }
   return Status::Ok();
 }
 

@@ -27,6 +27,9 @@ struct Ray {
   Ray(const Vec3& o, const Vec3& d);
   Vec3 origin, dir, inv_dir;
   int sign_mask = 0;  // bit a set when dir[a] < 0: the octant a front-to-back walk enters first
+  // Every dir[a] != 0 with a finite inv_dir[a]: a box's near and far planes per axis follow from
+  // sign_mask alone (the isosurface walk's shortcut; RayBox serves every ray).
+  bool regular = false;
 };
 
 // Ray interval [*t0, *t1] inside the box [lo, hi] (t unrestricted); false when the ray misses it.
@@ -76,10 +79,6 @@ class IsoTracer {
                      std::optional<IsoHit>* hit) const;
 
  private:
-  bool TraceOctree(const Ray& ray, const CachedBlock& block, int level, int x, int y, int z, RayWork* work,
-                   std::optional<IsoHit>* hit) const;
-  bool TraceLeafCells(const Ray& ray, const CachedBlock& block, int x, int y, int z, RayWork* work,
-                      std::optional<IsoHit>* hit) const;
   Status TraceBonoNode(const Ray& ray, uint32_t node, const std::array<int64_t, 3>& origin,
                        std::span<const uint32_t> skip, IsoBlockMemo* memo, RayWork* work,
                        std::optional<IsoHit>* hit) const;
