@@ -47,8 +47,7 @@ class BlockMemo {
   // `Status fill(const CachedBlock& block, Payload* payload)`. Errors leave the slot empty.
   template <typename Fill>
   Result<const Slot*> Get(BlockCache& cache, uint32_t id, Fill&& fill) {
-    // A 64-bit shift, so that one slot (shift_ 32) takes every id.
-    Slot& slot = slots_[uint64_t{id * uint32_t{2654435769u}} >> shift_];
+    Slot& slot = slots_[SlotIndex(id)];
     if (slot.id == id) return &slot;
     slot.id = std::numeric_limits<uint32_t>::max();
     VOXSTORE_ASSIGN_OR_RETURN(slot.block, cache.Get(id));
@@ -57,8 +56,16 @@ class BlockMemo {
     slot.id = id;
     return &slot;
   }
+  // Block `id`'s slot when the memo holds it, else nullptr; reads nothing.
+  const Slot* Find(uint32_t id) const {
+    const Slot& slot = slots_[SlotIndex(id)];
+    return slot.id == id ? &slot : nullptr;
+  }
 
  private:
+  // A 64-bit shift, so that one slot (shift_ 32) takes every id.
+  size_t SlotIndex(uint32_t id) const { return uint64_t{id * uint32_t{2654435769u}} >> shift_; }
+
   std::vector<Slot> slots_;
   int shift_;
 };

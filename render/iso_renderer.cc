@@ -69,7 +69,6 @@ class Renderer {
       const int g = lists->Group(i, j);
       listed = lists->List(g);
       for (uint32_t id : listed) {
-        if (!tracer_.MeetsBlock(ray, id, &ray_work)) continue;
         VOXSTORE_RETURN_IF_ERROR(tracer_.TraceBlock(ray, id, memo, &ray_work, &hit));
         if (hit) break;
       }

@@ -13,12 +13,6 @@ namespace {
 constexpr double kNodeSlack = 1e-6;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-bool RayMeetsNode(const Ray& ray, Vec3 lo, Vec3 hi) {
-  const Vec3 slack{kNodeSlack, kNodeSlack, kNodeSlack};
-  double t0, t1;
-  return RayBox(ray, lo - slack, hi + slack, &t0, &t1) && t1 >= 0;
-}
-
 Vec3 ToVec(const std::array<int64_t, 3>& a) {
   return {static_cast<double>(a[0]), static_cast<double>(a[1]), static_cast<double>(a[2])};
 }
@@ -26,7 +20,7 @@ Vec3 ToVec(const std::array<int64_t, 3>& a) {
 // RayBox for a Ray::regular ray: the near plane of each axis is picked by the sign of dir rather
 // than by swapping the two distances, which gives RayBox's values bit for bit (for a finite
 // nonzero 1/dir, (lo − o)/d and (hi − o)/d are ordered as the sign says).
-inline bool RegularRayBox(const Ray& ray, const Vec3& lo, const Vec3& hi, double* t0, double* t1) {
+[[gnu::always_inline]] inline bool RegularRayBox(const Ray& ray, const Vec3& lo, const Vec3& hi, double* t0, double* t1) {
   double near = -kInf, far = kInf;
   for (int a = 0; a < 3; ++a) {
     const bool negative = (ray.sign_mask >> a) & 1;
@@ -38,9 +32,24 @@ inline bool RegularRayBox(const Ray& ray, const Vec3& lo, const Vec3& hi, double
   return near <= far;
 }
 
+// Whether the ray (t >= 0) meets the node box [lo, hi] enlarged by kNodeSlack.
+[[gnu::always_inline]] inline bool RayMeetsNode(const Ray& ray, const Vec3& lo, const Vec3& hi) {
+  const Vec3 slack{kNodeSlack, kNodeSlack, kNodeSlack};
+  double t0, t1;
+  const bool meets = ray.regular ? RegularRayBox(ray, lo - slack, hi + slack, &t0, &t1)
+                                 : RayBox(ray, lo - slack, hi + slack, &t0, &t1);
+  return meets && t1 >= 0;
+}
+
+// Whether the ray (t >= 0) meets a block's node box: its real cells from `origin`.
+bool RayMeetsBlock(const Ray& ray, const std::array<int64_t, 3>& origin, const std::array<int, 3>& cells) {
+  const Vec3 lo = ToVec(origin);
+  return RayMeetsNode(ray, lo, lo + Vec3{double(cells[0]), double(cells[1]), double(cells[2])});
+}
+
 // One ray's front-to-back walk through one block's min/max octree, kB (4 or 8) cells per side:
 // the levels and strides are constants, a child's range is tested before it is entered, and the
-// root's box is not tested again (the caller has: MeetsBlock). Visits and counts the same nodes,
+// root's box is not tested again (TraceBlock has). Visits and counts the same nodes,
 // and intersects the same cells in the same order, as a walk testing every node's box would.
 template <int kB>
 class OctreeWalk {
@@ -67,7 +76,7 @@ class OctreeWalk {
       const Vec3 lo{double(o[0] + x * s), double(o[1] + y * s), double(o[2] + z * s)};
       const Vec3 hi{double(o[0] + std::min(x * s + s, cells[0])), double(o[1] + std::min(y * s + s, cells[1])),
                     double(o[2] + std::min(z * s + s, cells[2]))};
-      if (!MeetsNode(lo, hi)) return false;
+      if (!RayMeetsNode(ray_, lo, hi)) return false;
     }
     if constexpr (kLevel == kLeafLevel) {
       return LeafCells(x, y, z);
@@ -80,13 +89,6 @@ class OctreeWalk {
       }
       return false;
     }
-  }
-
-  bool MeetsNode(const Vec3& lo, const Vec3& hi) const {
-    if (!ray_.regular) return RayMeetsNode(ray_, lo, hi);
-    const Vec3 slack{kNodeSlack, kNodeSlack, kNodeSlack};
-    double t0, t1;
-    return RegularRayBox(ray_, lo - slack, hi + slack, &t0, &t1) && t1 >= 0;
   }
 
   // The 2 × 2 × 2 cells of leaf (x, y, z), front to back: the first crossing of λ.
@@ -155,18 +157,19 @@ Ray::Ray(const Vec3& o, const Vec3& d) : origin(o), dir(d), inv_dir{1 / d.x, 1 /
   for (int a = 0; a < 3; ++a) regular = regular && dir[a] != 0 && std::isfinite(inv_dir[a]);
 }
 
-bool IsoTracer::MeetsBlock(const Ray& ray, uint32_t id, RayWork* work) const {
-  ++work->traversal_steps;
-  const BlockGrid& grid = volume_->grid();
-  const Vec3 lo = ToVec(grid.Origin(id));
-  const auto cells = grid.CellExtent(id);
-  return RayMeetsNode(ray, lo, lo + Vec3{double(cells[0]), double(cells[1]), double(cells[2])});
-}
-
 Status IsoTracer::TraceBlock(const Ray& ray, uint32_t id, IsoBlockMemo* memo, RayWork* work,
                              std::optional<IsoHit>* hit) const {
-  VOXSTORE_ASSIGN_OR_RETURN(const IsoBlockMemo::Slot* slot,
-                            memo->Get(volume_->cache(), id, [](const CachedBlock&, IsoBlockExtra*) { return Status::Ok(); }));
+  ++work->traversal_steps;
+  // A block in the memo gives its box without the grid's divisions.
+  const IsoBlockMemo::Slot* slot = memo->Find(id);
+  if (slot) {
+    if (!RayMeetsBlock(ray, slot->block->origin, slot->block->cells)) return Status::Ok();
+  } else {
+    const BlockGrid& grid = volume_->grid();
+    if (!RayMeetsBlock(ray, grid.Origin(id), grid.CellExtent(id))) return Status::Ok();
+    VOXSTORE_ASSIGN_OR_RETURN(slot, memo->Get(volume_->cache(), id,
+                                              [](const CachedBlock&, IsoBlockExtra*) { return Status::Ok(); }));
+  }
   const CachedBlock& block = *slot->block;
   if (block.octree.b() == 4) {
     OctreeWalk<4>(ray, block, iso_, work, hit).Run();
@@ -184,7 +187,6 @@ Status IsoTracer::TraceBonoNode(const Ray& ray, uint32_t index, const std::array
   if (!node.range.Active(iso_)) return Status::Ok();
   if (node.leaf()) {
     if (std::find(skip.begin(), skip.end(), node.first) != skip.end()) return Status::Ok();
-    if (!MeetsBlock(ray, node.first, work)) return Status::Ok();
     return TraceBlock(ray, node.first, memo, work, hit);
   }
   ++work->traversal_steps;

@@ -70,9 +70,8 @@ class IsoTracer {
  public:
   IsoTracer(PagedVolume* volume, double iso) : volume_(volume), iso_(iso) {}
 
-  // Whether the ray (t >= 0) meets block `id`'s box; counts one traversal step.
-  bool MeetsBlock(const Ray& ray, uint32_t id, RayWork* work) const;
-  // First crossing inside block `id`, or nullopt in *hit.
+  // First crossing inside block `id`, or nullopt in *hit. Tests the block's box first (one
+  // traversal step) and reads the block only when the ray (t >= 0) meets it.
   Status TraceBlock(const Ray& ray, uint32_t id, IsoBlockMemo* memo, RayWork* work, std::optional<IsoHit>* hit) const;
   // First crossing over the whole volume, skipping the blocks listed in `skip`.
   Status TraceVolume(const Ray& ray, std::span<const uint32_t> skip, IsoBlockMemo* memo, RayWork* work,
