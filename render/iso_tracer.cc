@@ -20,7 +20,8 @@ Vec3 ToVec(const std::array<int64_t, 3>& a) {
 // RayBox for a Ray::regular ray: the near plane of each axis is picked by the sign of dir rather
 // than by swapping the two distances, which gives RayBox's values bit for bit (for a finite
 // nonzero 1/dir, (lo − o)/d and (hi − o)/d are ordered as the sign says).
-[[gnu::always_inline]] inline bool RegularRayBox(const Ray& ray, const Vec3& lo, const Vec3& hi, double* t0, double* t1) {
+[[gnu::always_inline]] inline bool RegularRayBox(const Ray& ray, const Vec3& lo, const Vec3& hi, double* t0,
+                                                 double* t1) {
   double near = -kInf, far = kInf;
   for (int a = 0; a < 3; ++a) {
     const bool negative = (ray.sign_mask >> a) & 1;
@@ -42,7 +43,8 @@ Vec3 ToVec(const std::array<int64_t, 3>& a) {
 }
 
 // Whether the ray (t >= 0) meets a block's node box: its real cells from `origin`.
-bool RayMeetsBlock(const Ray& ray, const std::array<int64_t, 3>& origin, const std::array<int, 3>& cells) {
+[[gnu::always_inline]] inline bool RayMeetsBlock(const Ray& ray, const std::array<int64_t, 3>& origin,
+                                                 const std::array<int, 3>& cells) {
   const Vec3 lo = ToVec(origin);
   return RayMeetsNode(ray, lo, lo + Vec3{double(cells[0]), double(cells[1]), double(cells[2])});
 }
@@ -179,37 +181,45 @@ Status IsoTracer::TraceBlock(const Ray& ray, uint32_t id, IsoBlockMemo* memo, Ra
   return Status::Ok();
 }
 
-Status IsoTracer::TraceBonoNode(const Ray& ray, uint32_t index, const std::array<int64_t, 3>& origin,
-                                std::span<const uint32_t> skip, IsoBlockMemo* memo, RayWork* work,
-                                std::optional<IsoHit>* hit) const {
-  const index::BonoTree& bono = volume_->bono();
-  const index::BonoTree::Node& node = bono.nodes()[index];
-  if (!node.range.Active(iso_)) return Status::Ok();
-  if (node.leaf()) {
-    if (std::find(skip.begin(), skip.end(), node.first) != skip.end()) return Status::Ok();
-    return TraceBlock(ray, node.first, memo, work, hit);
-  }
-  ++work->traversal_steps;
-  const BlockGrid& grid = volume_->grid();
-  const Dims& d = grid.dims();
-  const int64_t span = int64_t{grid.b()} << node.level;
-  const Vec3 lo = ToVec(origin) * grid.b();
-  const Vec3 hi{double(std::min(origin[0] * grid.b() + span, d.x - 1)),
-                double(std::min(origin[1] * grid.b() + span, d.y - 1)),
-                double(std::min(origin[2] * grid.b() + span, d.z - 1))};
-  if (!RayMeetsNode(ray, lo, hi)) return Status::Ok();
-  for (int i = 0; i < 8 && !*hit; ++i) {
-    const int c = i ^ ray.sign_mask;
-    if (!((node.child_mask >> c) & 1)) continue;
-    VOXSTORE_RETURN_IF_ERROR(TraceBonoNode(ray, bono.Child(node, c), index::BonoTree::ChildOrigin(origin, node.level, c),
-                                           skip, memo, work, hit));
-  }
-  return Status::Ok();
-}
-
 Status IsoTracer::TraceVolume(const Ray& ray, std::span<const uint32_t> skip, IsoBlockMemo* memo, RayWork* work,
                               std::optional<IsoHit>* hit) const {
-  return TraceBonoNode(ray, 0, {0, 0, 0}, skip, memo, work, hit);
+  const index::BonoTree& bono = volume_->bono();
+  const BlockGrid& grid = volume_->grid();
+  const Dims& d = grid.dims();
+  // Depth first and front to back without recursion: a node's children are pushed back to front.
+  // At most 7 siblings wait per inner level, and the root's level is at most 32 (32-bit block ids).
+  struct Pending {
+    uint32_t node;
+    std::array<int64_t, 3> origin;  // in blocks
+  };
+  Pending stack[7 * 32 + 1];
+  int size = 0;
+  stack[size++] = {0, {0, 0, 0}};
+  while (size > 0 && !*hit) {
+    const Pending pending = stack[--size];
+    const index::BonoTree::Node& node = bono.nodes()[pending.node];
+    if (!node.range.Active(iso_)) continue;
+    if (node.leaf()) {
+      if (std::find(skip.begin(), skip.end(), node.first) != skip.end()) continue;
+      VOXSTORE_RETURN_IF_ERROR(TraceBlock(ray, node.first, memo, work, hit));
+      continue;
+    }
+    ++work->traversal_steps;
+    const std::array<int64_t, 3>& origin = pending.origin;
+    const int64_t span = int64_t{grid.b()} << node.level;
+    const Vec3 lo = ToVec(origin) * grid.b();
+    const Vec3 hi{double(std::min(origin[0] * grid.b() + span, d.x - 1)),
+                  double(std::min(origin[1] * grid.b() + span, d.y - 1)),
+                  double(std::min(origin[2] * grid.b() + span, d.z - 1))};
+    if (!RayMeetsNode(ray, lo, hi)) continue;
+    for (int i = 7; i >= 0; --i) {
+      const int c = i ^ ray.sign_mask;
+      if ((node.child_mask >> c) & 1) {
+        stack[size++] = {bono.Child(node, c), index::BonoTree::ChildOrigin(origin, node.level, c)};
+      }
+    }
+  }
+  return Status::Ok();
 }
 
 std::array<float, 4> ShadeHit(const Ray& ray, const IsoHit& hit) {

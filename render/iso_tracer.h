@@ -78,10 +78,6 @@ class IsoTracer {
                      std::optional<IsoHit>* hit) const;
 
  private:
-  Status TraceBonoNode(const Ray& ray, uint32_t node, const std::array<int64_t, 3>& origin,
-                       std::span<const uint32_t> skip, IsoBlockMemo* memo, RayWork* work,
-                       std::optional<IsoHit>* hit) const;
-
   PagedVolume* volume_;
   double iso_;
 };
