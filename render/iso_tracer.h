@@ -27,6 +27,9 @@ struct Ray {
   Ray(const Vec3& o, const Vec3& d);
   Vec3 origin, dir, inv_dir;
   int sign_mask = 0;  // bit a set when dir[a] < 0: the octant a front-to-back walk enters first
+  // Every dir[a] != 0 with a finite inv_dir[a]: a box's near and far planes per axis follow from
+  // sign_mask alone (the isosurface walk's shortcut; RayBox serves every ray).
+  bool regular = false;
 };
 
 // Ray interval [*t0, *t1] inside the box [lo, hi] (t unrestricted); false when the ray misses it.
@@ -67,23 +70,14 @@ class IsoTracer {
  public:
   IsoTracer(PagedVolume* volume, double iso) : volume_(volume), iso_(iso) {}
 
-  // Whether the ray (t >= 0) meets block `id`'s box; counts one traversal step.
-  bool MeetsBlock(const Ray& ray, uint32_t id, RayWork* work) const;
-  // First crossing inside block `id`, or nullopt in *hit.
+  // First crossing inside block `id`, or nullopt in *hit. Tests the block's box first (one
+  // traversal step) and reads the block only when the ray (t >= 0) meets it.
   Status TraceBlock(const Ray& ray, uint32_t id, IsoBlockMemo* memo, RayWork* work, std::optional<IsoHit>* hit) const;
   // First crossing over the whole volume, skipping the blocks listed in `skip`.
   Status TraceVolume(const Ray& ray, std::span<const uint32_t> skip, IsoBlockMemo* memo, RayWork* work,
                      std::optional<IsoHit>* hit) const;
 
  private:
-  bool TraceOctree(const Ray& ray, const CachedBlock& block, int level, int x, int y, int z, RayWork* work,
-                   std::optional<IsoHit>* hit) const;
-  bool TraceLeafCells(const Ray& ray, const CachedBlock& block, int x, int y, int z, RayWork* work,
-                      std::optional<IsoHit>* hit) const;
-  Status TraceBonoNode(const Ray& ray, uint32_t node, const std::array<int64_t, 3>& origin,
-                       std::span<const uint32_t> skip, IsoBlockMemo* memo, RayWork* work,
-                       std::optional<IsoHit>* hit) const;
-
   PagedVolume* volume_;
   double iso_;
 };
