@@ -192,6 +192,7 @@ py::dict Ingest(const PyStore& self, const py::object& source, int64_t timestep,
     if (!spacing.is_none()) ThrowStatus(Status::InvalidArgument("spacing: only for arrays (a file has its own)"));
     SourceSpec spec;
     spec.path = py::str(py::module_::import("os").attr("fspath")(source));
+    spec.reader_memory = ReaderMemoryOfIngestBudget(memory_budget);
     volume = ValueOrThrow(OpenVolumeSource(DefaultFileSystem(), spec));
   } else {
     throw py::type_error("ingest: source must be a numpy array (z, y, x) or a path, not " +

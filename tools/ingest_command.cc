@@ -117,6 +117,7 @@ int RunIngest(const std::vector<std::string>& args, CommandContext& ctx) {
   auto bytes = ParseByteSize("memory-budget", budget);
   if (!bytes.ok()) return ReportError("ingest", bytes.status(), ctx);
   ingest.memory_budget = *bytes;
+  spec->reader_memory = ReaderMemoryOfIngestBudget(ingest.memory_budget);
 
   if (!partition_dirs.empty()) ingest.partition_dirs = SplitList(partition_dirs);
   if (!timesteps.empty()) {

@@ -28,6 +28,9 @@ class VolumeSource {
   virtual Status ReadSlices(int64_t z_begin, int64_t z_count, void* out) = 0;
   // A one-line description for `info` and error messages, e.g. "nrrd head.nhdr (gzip)".
   virtual std::string Describe() const = 0;
+  // Memory the source holds for reading, beyond the caller's buffers (HDF5's chunk cache): an
+  // ingest counts it in its memory budget. 0 for the readers whose state is a few buffers.
+  virtual uint64_t MemoryBytes() const { return 0; }
 };
 
 // How to interpret headerless data (raw files and slice-stack slices).
@@ -56,7 +59,13 @@ struct SourceSpec {
   int time_axis = 0;
   // For a DICOM directory holding several series: the SeriesInstanceUID to read (the error lists them).
   std::string series;
+  // The most memory the reader may hold for decoding (HDF5's chunk cache of one layer of chunks;
+  // smaller, thin slabs decode a chunk more than once); 0: the reader's own cap (512 MiB).
+  uint64_t reader_memory = 0;
 };
+
+// The reader's share of an ingest's memory budget: what the CLI and Python set reader_memory to.
+inline constexpr uint64_t ReaderMemoryOfIngestBudget(uint64_t ingest_budget) { return ingest_budget / 4; }
 
 // Opens the source the spec names, chosen by the file name's extension (.nrrd/.nhdr → NRRD,
 // .mhd/.mha → MetaImage, .nii/.nii.gz/.hdr/.img → NIfTI, .h5/.hdf5/.he5 → HDF5,

@@ -128,7 +128,7 @@ Result<PartitionedIngestResult> IngestPartitionedTimeStep(FileSystem* fs, const 
   const MetacellGrid grid(info.dims, options.metacell_size);
   const ScalarType type = info.type;
   const size_t rb = grid.RecordBytes(type);
-  const uint64_t fixed = PartitionedIngestFixedMemoryBytes(info, options.metacell_size);
+  const uint64_t fixed = PartitionedIngestFixedMemoryBytes(info, options.metacell_size) + source->MemoryBytes();
   if (options.memory_budget < fixed + kMinIngestRecordBytes) {
     return Status::InvalidArgument("memory budget " + std::to_string(options.memory_budget >> 20) + " MiB: a " +
                                    DimsToString(info.dims) + " volume in " + std::to_string(p) +

@@ -248,7 +248,7 @@ Result<IngestResult> IngestTimeStep(FileSystem* fs, const std::string& store_dir
   const MetacellGrid grid(info.dims, options.metacell_size);
   const ScalarType type = info.type;
   const size_t rb = grid.RecordBytes(type);
-  const uint64_t fixed = IngestFixedMemoryBytes(info, options.metacell_size);
+  const uint64_t fixed = IngestFixedMemoryBytes(info, options.metacell_size) + source->MemoryBytes();
   if (options.memory_budget < fixed + kMinIngestRecordBytes) {
     return Status::InvalidArgument("memory budget " + std::to_string(options.memory_budget >> 20) +
                                    " MiB: a " + DimsToString(info.dims) + " volume needs at least " +

@@ -108,7 +108,7 @@ std::string ListDatasets(hid_t file) {
 class Hdf5Source final : public VolumeSource {
  public:
   Hdf5Source(Handle file, Handle dataset, Handle file_space, hid_t memory_type, const VolumeInfo& info,
-             int rank, int time_axis, int64_t volume, std::string description)
+             int rank, int time_axis, int64_t volume, uint64_t chunk_cache_bytes, std::string description)
       : file_(std::move(file)),
         dataset_(std::move(dataset)),
         file_space_(std::move(file_space)),
@@ -117,9 +117,11 @@ class Hdf5Source final : public VolumeSource {
         rank_(rank),
         time_axis_(time_axis),
         volume_(volume),
+        chunk_cache_bytes_(chunk_cache_bytes),
         description_(std::move(description)) {}
 
   const VolumeInfo& info() const override { return info_; }
+  uint64_t MemoryBytes() const override { return chunk_cache_bytes_; }
 
   Status ReadSlices(int64_t z_begin, int64_t z_count, void* out) override {
     VOXSTORE_RETURN_IF_ERROR(CheckSliceRange(info_, z_begin, z_count));
@@ -159,14 +161,16 @@ class Hdf5Source final : public VolumeSource {
   VolumeInfo info_;
   int rank_, time_axis_;
   int64_t volume_;
+  uint64_t chunk_cache_bytes_;
   std::string description_;
 };
 
-// Sizes the dataset's chunk cache to one layer of chunks along z (capped), so that consecutive thin
-// slabs decode each chunk once.
+// Sizes the dataset's chunk cache to one layer of chunks along z, at most `cap` bytes, so that
+// consecutive thin slabs decode each chunk once; *bytes: the size set (0 for a contiguous dataset).
 Handle ChunkCacheAccess(hid_t dataset_creation, ScalarType type, const std::array<hsize_t, 4>& dims, int rank,
-                        int time_axis) {
+                        int time_axis, uint64_t cap, uint64_t* cache_bytes) {
   Handle access(H5Pcreate(H5P_DATASET_ACCESS), H5Pclose);
+  *cache_bytes = 0;
   if (H5Pget_layout(dataset_creation) != H5D_CHUNKED) return access;
   std::array<hsize_t, 4> chunk{};
   if (H5Pget_chunk(dataset_creation, rank, chunk.data()) != rank) return access;
@@ -182,16 +186,16 @@ Handle ChunkCacheAccess(hid_t dataset_creation, ScalarType type, const std::arra
     }
     layer_chunks *= (dims[a] + chunk[a] - 1) / chunk[a];
   }
-  const uint64_t bytes = std::min(layer_chunks * chunk_bytes, kMaxChunkCacheBytes);
+  *cache_bytes = std::min(layer_chunks * chunk_bytes, cap);
   H5Pset_chunk_cache(access.get(), static_cast<size_t>(std::max<uint64_t>(layer_chunks * 8 + 1, 521)),
-                     static_cast<size_t>(bytes), 1.0);
+                     static_cast<size_t>(*cache_bytes), 1.0);
   return access;
 }
 
 }  // namespace
 
 Result<std::unique_ptr<VolumeSource>> OpenHdf5Source(const std::string& path, const std::string& dataset_path,
-                                                     int time_axis, int64_t volume) {
+                                                     int time_axis, int64_t volume, uint64_t cache_cap) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors become our one-line messages, not stderr dumps
 #if H5_VERSION_GE(1, 12, 0)
   const htri_t is_hdf5 = H5Fis_accessible(path.c_str(), H5P_DEFAULT);
@@ -255,14 +259,17 @@ Result<std::unique_ptr<VolumeSource>> OpenHdf5Source(const std::string& path, co
   VOXSTORE_RETURN_IF_ERROR(ValidateDims(info.dims, name + ": shape"));
 
   Handle creation(H5Dget_create_plist(dataset.get()), H5Pclose);
-  Handle access = ChunkCacheAccess(creation.get(), info.type, dims, rank, time_axis);
+  uint64_t cache_bytes = 0;
+  Handle access = ChunkCacheAccess(creation.get(), info.type, dims, rank, time_axis,
+                                   cache_cap > 0 ? std::min(cache_cap, kMaxChunkCacheBytes) : kMaxChunkCacheBytes,
+                                   &cache_bytes);
   dataset = Handle(H5Dopen2(file.get(), dataset_path.c_str(), access.get()), H5Dclose);
   if (!dataset.ok()) return Status::Corruption(name + ": " + LibraryError());
   std::string description = "hdf5 " + name;
   if (volumes > 1) description += " volume " + std::to_string(volume) + " of " + std::to_string(volumes);
   return std::unique_ptr<VolumeSource>(new Hdf5Source(std::move(file), std::move(dataset),
                                                       std::move(file_space), sample->second, info, rank,
-                                                      time_axis, volume, std::move(description)));
+                                                      time_axis, volume, cache_bytes, std::move(description)));
 }
 
 }  // namespace voxstore

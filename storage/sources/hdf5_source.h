@@ -5,8 +5,8 @@
 // other three axes are z, y, x in that order. Sample types: uint8, int16, uint16, float32 in either
 // byte order (the library converts). Contiguous and chunked datasets with any filter the library
 // decodes (gzip, shuffle, ...): ReadSlices reads a hyperslab of z_count slices, and the dataset's
-// chunk cache holds one layer of chunks (capped at kMaxChunkCacheBytes) so that thin slabs of
-// a chunked dataset do not decode a chunk more than once. Spacing stays 1 (HDF5 has no standard
+// chunk cache holds one layer of chunks (capped at `cache_cap`, 0: kMaxChunkCacheBytes; the
+// source's MemoryBytes) so that thin slabs of a chunked dataset do not decode a chunk more than once. Spacing stays 1 (HDF5 has no standard
 // attribute for it).
 //
 // Errors are one line naming the file and the dataset: a missing or wrong `dataset` lists the
@@ -29,6 +29,6 @@ namespace voxstore {
 inline constexpr uint64_t kMaxChunkCacheBytes = uint64_t{512} << 20;
 
 Result<std::unique_ptr<VolumeSource>> OpenHdf5Source(const std::string& path, const std::string& dataset,
-                                                     int time_axis, int64_t volume);
+                                                     int time_axis, int64_t volume, uint64_t cache_cap = 0);
 
 }  // namespace voxstore

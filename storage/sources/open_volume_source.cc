@@ -41,7 +41,7 @@ Result<std::unique_ptr<VolumeSource>> OpenNifti(FileSystem* fs, const SourceSpec
 
 Result<std::unique_ptr<VolumeSource>> OpenHdf5(const SourceSpec& spec) {
 #ifdef VOXSTORE_HAVE_HDF5
-  return OpenHdf5Source(spec.path, spec.dataset, spec.time_axis, spec.volume);
+  return OpenHdf5Source(spec.path, spec.dataset, spec.time_axis, spec.volume, spec.reader_memory);
 #else
   return NotBuilt(spec.path, "HDF5", "libhdf5-dev");
 #endif

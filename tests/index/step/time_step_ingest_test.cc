@@ -158,6 +158,37 @@ TEST(TimeStepIngestTest, RejectsABudgetBelowWhatTheVolumeNeeds) {
   EXPECT_NE(r.status().message().find("needs at least"), std::string::npos) << r.status().message();
 }
 
+// A source that holds memory of its own for reading (as HDF5's chunk cache does).
+class HoldingSource final : public VolumeSource {
+ public:
+  HoldingSource(VolumeSource* base, uint64_t held) : base_(base), held_(held) {}
+  const VolumeInfo& info() const override { return base_->info(); }
+  Status ReadSlices(int64_t z_begin, int64_t z_count, void* out) override {
+    return base_->ReadSlices(z_begin, z_count, out);
+  }
+  std::string Describe() const override { return base_->Describe(); }
+  uint64_t MemoryBytes() const override { return held_; }
+
+ private:
+  VolumeSource* base_;
+  uint64_t held_;
+};
+
+TEST(TimeStepIngestTest, CountsTheSourcesOwnMemoryInTheBudget) {
+  auto fs = NewMemoryFileSystem();
+  MemoryVolumeSource a = MakeVolume({20, 20, 20}, ScalarType::kUint8, 1);
+  const uint64_t held = 64u << 20;
+  HoldingSource holding(&a, held);
+  IngestOptions options;
+  options.memory_budget = IngestFixedMemoryBytes(a.info(), 8) + kMinIngestRecordBytes;
+  ASSERT_TRUE(IngestTimeStep(fs.get(), "/s", 0, &a, options, nullptr).ok());
+  auto refused = IngestTimeStep(fs.get(), "/s", 1, &holding, options, nullptr);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.status().message().find("needs at least"), std::string::npos) << refused.status().message();
+  options.memory_budget += held;
+  EXPECT_TRUE(IngestTimeStep(fs.get(), "/s", 1, &holding, options, nullptr).ok());
+}
+
 // Fails the Nth write of a replacing ingest for every N: the published step stays byte-identical
 // and readable, and the catalog never lists a step whose files are incomplete.
 TEST(TimeStepIngestCrashTest, KeepsPublishedStepsWhenAWriteFails) {

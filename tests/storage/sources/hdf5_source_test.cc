@@ -75,6 +75,14 @@ TEST(Hdf5SourceTest, ReadsChunkedGzipDatasetsInThinSlabs) {
   ASSERT_TRUE(source.ok()) << source.status().message();
   EXPECT_EQ((*source)->info().dims, dims);
   EXPECT_TRUE(ReadsVolume(source->get(), native));
+  // One layer of chunks (16 deep, 3 × 3 of 16² × 2 B) is what the source holds and reports.
+  EXPECT_EQ((*source)->MemoryBytes(), 9u * 16 * 16 * 16 * 2);
+
+  // Capped below a layer: the source holds no more than the cap, and still reads every sample.
+  auto capped = OpenHdf5Source(dir.File("big.h5"), "/v", 0, 0, /*cache_cap=*/20000);
+  ASSERT_TRUE(capped.ok()) << capped.status().message();
+  EXPECT_EQ((*capped)->MemoryBytes(), 20000u);
+  EXPECT_TRUE(ReadsVolume(capped->get(), native));
 }
 
 // Interleaves per-step volumes into a 4-D C-order array whose axis `time_axis` is time.
