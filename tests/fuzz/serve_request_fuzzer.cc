@@ -5,6 +5,7 @@
 #include <boost/beast/core.hpp>
 #include <chrono>
 #include <future>
+#include <thread>
 #include <nlohmann/json.hpp>
 
 #include "tests/fuzz/fuzz_support.h"
@@ -59,6 +60,13 @@ void FuzzOne(std::string_view input) {
     if (!j.is_object() || !j.contains("error") || !j["error"].is_string()) __builtin_trap();
   }
   if (!r.file.empty()) std::remove(r.file.c_str());  // a mesh's spool file, which the session would stream
+  // A mesh's thread replies before it lets go of what it holds: the input ends when it has, so that
+  // nothing allocated for this input is still held when the next begins (libFuzzer's leak check).
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (state.queries_running.load() != 0) {
+    if (std::chrono::steady_clock::now() > deadline) __builtin_trap();
+    std::this_thread::yield();
+  }
 }
 
 }  // namespace

@@ -198,23 +198,28 @@ void Query(const ServedStore& s, int64_t t, const Target& target, ServeState& st
     return reply(JsonError(503, "too many meshes being extracted; try again"));
   }
   std::thread([&state, name = s.name, t, step = *step, iso = *iso, normals, reply = Reply(reply)]() mutable {
-    const std::string path = state.SpoolPath(".ply");
-    Status st;
     {
-      auto sink = OpenMeshFile(path, normals, DefaultFileSystem());  // unfinished, it removes its files
-      st = sink.status();
-      if (st.ok()) st = QueryIsosurface(*step, iso, {.normals = normals}, sink->get());
+      // Everything the query holds (the step's files, the connection, the names) is moved into this
+      // scope and let go at its end, before the count: once it is 0, ~ServeState and whoever owns
+      // the file system may go on.
+      const std::shared_ptr<const Step> held_step = std::move(step);
+      const Reply held_reply = std::move(reply);
+      const std::string store_name = std::move(name);
+      const std::string path = state.SpoolPath(".ply");
+      Status st;
+      {
+        auto sink = OpenMeshFile(path, normals, DefaultFileSystem());  // unfinished, it removes its files
+        st = sink.status();
+        if (st.ok()) st = QueryIsosurface(*held_step, iso, {.normals = normals}, sink->get());
+      }
+      ApiResponse r = ErrorOf(st);
+      if (st.ok()) {
+        r = ApiResponse{.content_type = "application/octet-stream", .file = path};
+        r.headers.emplace_back("Content-Disposition",
+                               "attachment; filename=\"" + store_name + "_t" + std::to_string(t) + ".ply\"");
+      }
+      held_reply(std::move(r));
     }
-    ApiResponse r = ErrorOf(st);
-    if (st.ok()) {
-      r = ApiResponse{.content_type = "application/octet-stream", .file = path};
-      r.headers.emplace_back("Content-Disposition", "attachment; filename=\"" + name + "_t" + std::to_string(t) + ".ply\"");
-    }
-    reply(std::move(r));
-    // The step (its files) and the reply (the connection) are let go before the count: once it is
-    // 0, ~ServeState and whoever owns the file system may go on.
-    step.reset();
-    reply = nullptr;
     --state.queries_running;  // last: ~ServeState waits for it, and reply counts into state
   }).detach();
 }
