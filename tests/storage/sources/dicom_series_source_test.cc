@@ -123,6 +123,23 @@ TEST(DicomSeriesSourceTest, ReadsUnscaledAndFractionallyScaledSeries) {
   }
 }
 
+TEST(DicomSeriesSourceTest, DecodesACompressedTransferSyntax) {
+  VOXSTORE_REQUIRE_PYTHON_MODULE("pydicom", "python3-pydicom");
+  testing::ScratchDir scratch;
+  // RLE Lossless, encoded by pydicom and decoded by GDCM: the same samples as the uncompressed series.
+  for (ScalarType type : {ScalarType::kUint8, ScalarType::kInt16, ScalarType::kUint16}) {
+    SCOPED_TRACE(std::string(ScalarTypeName(type)));
+    const std::string native = testing::MakeSamples(type, kDims, 5);
+    const std::string dir = scratch.File(std::string("rle_") + std::string(ScalarTypeName(type)));
+    ASSERT_TRUE(WriteSeries(scratch, native, dir,
+                            "--dtype " + std::string(ScalarTypeName(type)) + " --series 1.2.5 --rle"));
+    auto source = OpenSeries(dir);
+    ASSERT_TRUE(source.ok()) << source.status().message();
+    EXPECT_EQ((*source)->info().dims, kDims);
+    EXPECT_TRUE(ReadsVolume(source->get(), native));
+  }
+}
+
 TEST(DicomSeriesSourceTest, SeveralSeriesInOneFolderAreListedAndOneIsPickedByUid) {
   VOXSTORE_REQUIRE_PYTHON_MODULE("pydicom", "python3-pydicom");
   testing::ScratchDir scratch;

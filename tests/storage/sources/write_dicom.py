@@ -2,11 +2,12 @@
 
 usage: write_dicom.py RAW DIR --dims X,Y,Z --dtype uint8|uint16|int16 --series UID
                       [--spacing DX,DY,DZ] [--orientation R1,R2,R3,C1,C2,C3] [--slope S --inter I]
-                      [--bits-stored N] [--prefix NAME] [--skip K] [--odd-size K]
+                      [--bits-stored N] [--prefix NAME] [--skip K] [--odd-size K] [--rle]
 
 RAW holds little-endian samples, x fastest, then y, z. Slice k goes to a file whose name comes from
 a fixed shuffle (so name order is not z order), at ImagePositionPatient = k·DZ along the normal
-row × column. --skip K leaves slice K out; --odd-size K writes slice K one column narrower.
+row × column. --skip K leaves slice K out; --odd-size K writes slice K one column narrower. --rle
+compresses the pixel data with pydicom's RLE Lossless encoder (a compressed transfer syntax).
 """
 import argparse
 import os
@@ -18,7 +19,7 @@ import numpy as np
 try:
     import pydicom
     from pydicom.dataset import FileDataset, FileMetaDataset
-    from pydicom.uid import CTImageStorage, ExplicitVRLittleEndian, generate_uid
+    from pydicom.uid import CTImageStorage, ExplicitVRLittleEndian, RLELossless, generate_uid
 except ImportError:
     sys.exit("write_dicom.py: python3-pydicom is not installed")
 
@@ -38,6 +39,7 @@ def main():
     p.add_argument("--prefix", default="IM")
     p.add_argument("--skip", type=int, default=-1)
     p.add_argument("--odd-size", type=int, default=-1)
+    p.add_argument("--rle", action="store_true")
     a = p.parse_args()
 
     x, y, z = (int(v) for v in a.dims.split(","))
@@ -84,6 +86,8 @@ def main():
         ds.PixelData = np.ascontiguousarray(pixels).tobytes()
         ds.is_little_endian = True
         ds.is_implicit_VR = False
+        if a.rle:
+            ds.compress(RLELossless)
         ds.save_as(path, write_like_original=False)
 
 
