@@ -10,7 +10,7 @@ void AddSourceOptions(po::options_description* options, SourceArgs* args) {
   options->add_options()
       ("input", po::value(&args->input),
        "input volume: .raw[.zst|.gz], .nrrd, .nhdr, .mhd, .mha, .nii[.gz], .hdr (+ .img), .h5 (with --dataset), "
-       ".tif/.tiff/.btf stacks (one page per slice), a directory of slices (with --slices) or of a DICOM series; "
+       ".tif/.tiff/.btf stacks (one page per slice), a directory of slices (with --slices) or of a DICOM series, a DICOMDIR; "
        "with ingest --timesteps, a printf pattern naming one of these per step (run/step_%04d.nhdr)")
       ("slices", po::value(&args->slices),
        "printf-style pattern of the slice files in --input, e.g. CThead.%d (raw) or img_%04d.tif (TIFF)")

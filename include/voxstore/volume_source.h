@@ -44,7 +44,7 @@ struct RawLayout {
 
 // What the user named on the command line.
 struct SourceSpec {
-  // A file (.raw, .raw.zst, .nrrd, .nhdr, .mhd, .mha, .nii, .nii.gz, .hdr, .h5, .tif), or a
+  // A file (.raw, .raw.zst, .nrrd, .nhdr, .mhd, .mha, .nii, .nii.gz, .hdr, .h5, .tif, DICOMDIR), or a
   // directory: a slice stack (with slice_pattern) or a DICOM series.
   std::string path;
   // For slice stacks: printf-style pattern of the slice names inside `path`, e.g. "CThead.%d".

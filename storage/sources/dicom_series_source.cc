@@ -2,7 +2,10 @@
 
 #include <gdcmDirectory.h>
 #include <gdcmImageReader.h>
+#include <gdcmReader.h>
+#include <gdcmSequenceOfItems.h>
 #include <gdcmScanner.h>
+#include <gdcmSystem.h>
 #include <gdcmTag.h>
 #include <gdcmTrace.h>
 
@@ -40,6 +43,58 @@ std::string Trimmed(const char* text) {
   std::string s = text ? text : "";
   while (!s.empty() && (s.back() == ' ' || s.back() == '\0')) s.pop_back();
   return s;
+}
+
+// The text of `tag` in `ds`, trailing padding removed; empty when absent.
+std::string TextOf(const gdcm::DataSet& ds, const gdcm::Tag& tag) {
+  if (!ds.FindDataElement(tag)) return "";
+  const gdcm::ByteValue* value = ds.GetDataElement(tag).GetByteValue();
+  if (value == nullptr) return "";
+  return Trimmed(std::string(value->GetPointer(), value->GetLength()).c_str());
+}
+
+// The image files a DICOMDIR lists: the ReferencedFileID of its IMAGE directory records, relative
+// to the DICOMDIR's folder (components separated by '\').
+Result<std::vector<std::string>> DicomDirImages(const std::string& dicomdir) {
+  const gdcm::Tag kRecords(0x0004, 0x1220), kRecordType(0x0004, 0x1430), kFileId(0x0004, 0x1500);
+  gdcm::Reader reader;
+  reader.SetFileName(dicomdir.c_str());
+  if (!reader.Read()) return Status::Corruption(dicomdir + ": not a DICOM file (expected a DICOMDIR)");
+  const gdcm::DataSet& ds = reader.GetFile().GetDataSet();
+  if (!ds.FindDataElement(kRecords))
+    return Status::Corruption(dicomdir + ": a DICOMDIR without a directory record sequence (0004,1220)");
+  const gdcm::SmartPointer<gdcm::SequenceOfItems> records = ds.GetDataElement(kRecords).GetValueAsSQ();
+  const std::string folder = dicomdir.substr(0, dicomdir.find_last_of('/') + 1);
+  std::vector<std::string> files;
+  for (size_t i = 1; records && i <= records->GetNumberOfItems(); ++i) {
+    const gdcm::DataSet& record = records->GetItem(i).GetNestedDataSet();
+    if (TextOf(record, kRecordType) != "IMAGE") continue;
+    std::string id = TextOf(record, kFileId);
+    if (id.empty() || id.find("..") != std::string::npos) {
+      return Status::Corruption(dicomdir + ": IMAGE record " + std::to_string(i) +
+                                ": expected a ReferencedFileID inside its folder, got '" + id + "'");
+    }
+    std::replace(id.begin(), id.end(), '\\', '/');
+    files.push_back(folder + id);
+  }
+  if (files.empty()) return Status::InvalidArgument(dicomdir + ": the DICOMDIR lists no IMAGE records");
+  return files;
+}
+
+// The files a series is looked for in: the images a DICOMDIR lists (named, or in the folder
+// named), else a folder's own files.
+Result<std::vector<std::string>> CandidateFiles(const std::string& input) {
+  const std::string dicomdir = input + "/DICOMDIR";
+  if (gdcm::System::FileIsDirectory(input.c_str()) && gdcm::System::FileExists(dicomdir.c_str())) {
+    return DicomDirImages(dicomdir);
+  }
+  if (gdcm::System::FileIsDirectory(input.c_str())) {
+    gdcm::Directory listing;
+    // Load() counts the files; GetFilenames() may only be asked after a Load() that found some.
+    if (listing.Load(input, /*recursive=*/false) == 0) return std::vector<std::string>{};
+    return listing.GetFilenames();
+  }
+  return DicomDirImages(input);
 }
 
 // Collects GDCM's warnings and errors (which it prints to stderr) while alive; GDCM reports some
@@ -150,22 +205,20 @@ std::string SeriesList(const std::map<std::string, std::vector<std::string>>& se
 
 Result<std::unique_ptr<VolumeSource>> OpenDicomSeriesSource(const std::string& directory,
                                                             const std::string& series) {
-  gdcm::Directory listing;
-  // Load() counts the files; GetFilenames() may only be asked after a Load() that found some.
-  const bool any_files = listing.Load(directory, /*recursive=*/false) > 0;
+  VOXSTORE_ASSIGN_OR_RETURN(const std::vector<std::string> candidates, CandidateFiles(directory));
   GdcmMessages messages;  // the scan's complaints about non-DICOM files are not ours to print
   gdcm::Scanner scanner;
   for (const gdcm::Tag& tag : {kSeriesUid, kPosition, kOrientation, kPixelSpacing, kRows, kColumns, kSamples,
                                kBitsAllocated, kBitsStored, kPixelRepresentation, kSlope, kIntercept}) {
     scanner.AddTag(tag);
   }
-  if (!any_files || listing.GetFilenames().empty() || !scanner.Scan(listing.GetFilenames())) {
+  if (candidates.empty() || !scanner.Scan(candidates)) {
     return Status::InvalidArgument(
         directory +
         ": is a directory with no DICOM files; a slice stack needs a slice pattern (e.g. CThead.%d)");
   }
   std::map<std::string, std::vector<std::string>> by_series;
-  for (const std::string& file : listing.GetFilenames()) {
+  for (const std::string& file : candidates) {
     if (scanner.IsKey(file.c_str()))
       by_series[Trimmed(scanner.GetValue(file.c_str(), kSeriesUid))].push_back(file);
   }

@@ -1,4 +1,6 @@
-// DICOM series: a directory of single-frame DICOM files, one slice each, read with GDCM.
+// DICOM series: a directory of single-frame DICOM files, one slice each, read with GDCM; or a
+// DICOMDIR file (or a directory holding one), whose IMAGE records name the files (relative to its
+// folder, in any subfolders).
 //
 // Files are grouped by SeriesInstanceUID; a directory holding several series needs `series` (the
 // error lists them with their file counts). Slices are ordered by the projection of
@@ -23,6 +25,7 @@
 
 namespace voxstore {
 
+// `directory`: a folder, or the path of a DICOMDIR.
 Result<std::unique_ptr<VolumeSource>> OpenDicomSeriesSource(const std::string& directory,
                                                             const std::string& series);
 

@@ -24,6 +24,9 @@ bool HasExtension(const std::string& path, std::string_view ext) {
   return path.size() >= ext.size() && path.compare(path.size() - ext.size(), ext.size(), ext) == 0;
 }
 
+// A DICOM media's index file, by the name the standard gives it.
+bool IsDicomDir(const std::string& path) { return path == "DICOMDIR" || HasExtension(path, "/DICOMDIR"); }
+
 // A format this build left out: names the file and the package that brings it.
 [[maybe_unused]] Status NotBuilt(const std::string& path, const std::string& format,
                                  const std::string& package) {
@@ -63,8 +66,8 @@ Result<std::unique_ptr<VolumeSource>> OpenTiff(FileSystem* fs, const SourceSpec&
 #endif
 }
 
-// A directory without a slice pattern: a DICOM series.
-Result<std::unique_ptr<VolumeSource>> OpenDirectory(const SourceSpec& spec) {
+// A directory without a slice pattern, or a DICOMDIR: a DICOM series.
+Result<std::unique_ptr<VolumeSource>> OpenDicom(const SourceSpec& spec) {
 #ifdef VOXSTORE_HAVE_GDCM
   return OpenDicomSeriesSource(spec.path, spec.series);
 #else
@@ -81,7 +84,7 @@ Result<std::unique_ptr<VolumeSource>> OpenVolumeSource(FileSystem* fs, const Sou
     return OpenSliceStackSource(fs, spec.path, spec.slice_pattern, spec.raw);
   }
   if (!fs->FileExists(spec.path)) return Status::NotFound(spec.path + ": no such file or directory");
-  if (fs->IsDirectory(spec.path)) return OpenDirectory(spec);
+  if (fs->IsDirectory(spec.path) || IsDicomDir(spec.path)) return OpenDicom(spec);
   if (HasExtension(spec.path, ".nrrd") || HasExtension(spec.path, ".nhdr"))
     return OpenNrrdSource(fs, spec.path);
   if (HasExtension(spec.path, ".mhd") || HasExtension(spec.path, ".mha"))

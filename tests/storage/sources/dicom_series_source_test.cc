@@ -140,6 +140,30 @@ TEST(DicomSeriesSourceTest, DecodesACompressedTransferSyntax) {
   }
 }
 
+TEST(DicomSeriesSourceTest, ReadsTheSeriesADicomdirLists) {
+  VOXSTORE_REQUIRE_PYTHON_MODULE("pydicom", "python3-pydicom");
+  testing::ScratchDir scratch;
+  const std::string native = testing::MakeSamples(ScalarType::kInt16, kDims, 6);
+  // pydicom's FileSet puts the files in subfolders (PT000000/ST000000/SE000000/IM…) under the DICOMDIR.
+  const std::string dir = scratch.File("media");
+  ASSERT_TRUE(WriteSeries(scratch, native, dir, "--dtype int16 --series 1.2.6 --dicomdir"));
+  auto source = OpenVolumeSource(DefaultFileSystem(), SourceSpec{.path = dir + "/DICOMDIR"});
+  ASSERT_TRUE(source.ok()) << source.status().message();
+  EXPECT_EQ((*source)->info().dims, kDims);
+  EXPECT_TRUE(ReadsVolume(source->get(), native));
+
+  // The folder holding the DICOMDIR reads through it (its slices are in subfolders); a DICOMDIR
+  // that is not one is a one-line error.
+  auto folder = OpenSeries(dir);
+  ASSERT_TRUE(folder.ok()) << folder.status().message();
+  EXPECT_TRUE(ReadsVolume(folder->get(), native));
+  const std::string fake = scratch.File("fake");
+  ASSERT_TRUE(DefaultFileSystem()->CreateDirs(fake).ok());
+  testing::WriteFile(DefaultFileSystem(), fake + "/DICOMDIR", "not a DICOM file\n");
+  const Status status = OpenVolumeSource(DefaultFileSystem(), SourceSpec{.path = fake + "/DICOMDIR"}).status();
+  EXPECT_TRUE(FailsWith(status, {fake + "/DICOMDIR", "DICOMDIR"})) << status.message();
+}
+
 TEST(DicomSeriesSourceTest, SeveralSeriesInOneFolderAreListedAndOneIsPickedByUid) {
   VOXSTORE_REQUIRE_PYTHON_MODULE("pydicom", "python3-pydicom");
   testing::ScratchDir scratch;
