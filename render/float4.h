@@ -22,7 +22,8 @@ inline int LaneBits(Int4 m) {
 #endif
 }
 
-inline int LaneBits(Long4 m) {
+// By reference: a 32-byte vector passed by value has another ABI with AVX than without (-Wpsabi).
+inline int LaneBits(const Long4& m) {
 #if defined(__SSE2__)
   using Long2 = long long __attribute__((vector_size(16)));
   using Double2 = double __attribute__((vector_size(16)));
