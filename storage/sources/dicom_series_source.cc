@@ -84,17 +84,14 @@ Result<std::vector<std::string>> DicomDirImages(const std::string& dicomdir) {
 // The files a series is looked for in: the images a DICOMDIR lists (named, or in the folder
 // named), else a folder's own files.
 Result<std::vector<std::string>> CandidateFiles(const std::string& input) {
+  const bool named = input == "DICOMDIR" || (input.size() > 9 && input.compare(input.size() - 9, 9, "/DICOMDIR") == 0);
+  if (named) return DicomDirImages(input);
   const std::string dicomdir = input + "/DICOMDIR";
-  if (gdcm::System::FileIsDirectory(input.c_str()) && gdcm::System::FileExists(dicomdir.c_str())) {
-    return DicomDirImages(dicomdir);
-  }
-  if (gdcm::System::FileIsDirectory(input.c_str())) {
-    gdcm::Directory listing;
-    // Load() counts the files; GetFilenames() may only be asked after a Load() that found some.
-    if (listing.Load(input, /*recursive=*/false) == 0) return std::vector<std::string>{};
-    return listing.GetFilenames();
-  }
-  return DicomDirImages(input);
+  if (gdcm::System::FileExists(dicomdir.c_str())) return DicomDirImages(dicomdir);
+  gdcm::Directory listing;
+  // Load() counts the files; GetFilenames() may only be asked after a Load() that found some.
+  if (listing.Load(input, /*recursive=*/false) == 0) return std::vector<std::string>{};
+  return listing.GetFilenames();
 }
 
 // Collects GDCM's warnings and errors (which it prints to stderr) while alive; GDCM reports some
@@ -205,8 +202,8 @@ std::string SeriesList(const std::map<std::string, std::vector<std::string>>& se
 
 Result<std::unique_ptr<VolumeSource>> OpenDicomSeriesSource(const std::string& directory,
                                                             const std::string& series) {
+  GdcmMessages messages;  // GDCM's complaints (non-DICOM files, a DICOMDIR that is not one) are not ours to print
   VOXSTORE_ASSIGN_OR_RETURN(const std::vector<std::string> candidates, CandidateFiles(directory));
-  GdcmMessages messages;  // the scan's complaints about non-DICOM files are not ours to print
   gdcm::Scanner scanner;
   for (const gdcm::Tag& tag : {kSeriesUid, kPosition, kOrientation, kPixelSpacing, kRows, kColumns, kSamples,
                                kBitsAllocated, kBitsStored, kPixelRepresentation, kSlope, kIntercept}) {
